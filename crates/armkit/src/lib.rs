@@ -1,1 +1,13 @@
+//! armkit: robot-arm models, kinematics, dynamics and control, built on nalgebra.
+//!
+//! The data flow is `Model` (immutable, built from a DH table, a URDF or a preset) and `Data`
+//! (a preallocated workspace, one per thread); algorithms take both and never allocate after
+//! `Data::new`. SI units and radians throughout; 6-D vectors are linear first, then angular.
+
+mod error;
+pub mod kinematics;
+pub mod model;
 pub mod spatial;
+
+pub use error::Error;
+pub use model::{Data, Model};

@@ -1,0 +1,10 @@
+//! Forward kinematics and Jacobians.
+
+mod fk;
+mod jacobian;
+
+pub use fk::{
+    forward_kinematics, forward_kinematics_velocity, frame_placement, joint_local_placement,
+    update_frame_placements,
+};
+pub use jacobian::{frame_jacobian, frame_jacobian_time_variation, ReferenceFrame};

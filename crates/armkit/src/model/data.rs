@@ -1,0 +1,101 @@
+//! The preallocated workspace of the algorithms.
+
+use nalgebra::{DMatrix, DVector, Matrix6xX};
+
+use super::Model;
+use crate::spatial::{Force, Inertia, Motion, Se3};
+
+/// Workspace for one thread. Created once with [`Data::new`]; the algorithms then only write
+/// into it and never allocate.
+#[derive(Clone, Debug)]
+pub struct Data {
+    /// `parent_t_joint` for the current `q`.
+    pub local_placements: Vec<Se3>,
+    /// `world_t_joint` for the current `q` (after forward kinematics).
+    pub joint_placements: Vec<Se3>,
+    /// `world_t_frame` (after [`crate::kinematics::update_frame_placements`]).
+    pub frame_placements: Vec<Se3>,
+    /// Spatial velocity of each joint frame, in that frame [m/s, rad/s].
+    pub velocities: Vec<Motion>,
+    /// Spatial acceleration of each joint frame, in that frame (gravity included as a base
+    /// acceleration by RNEA) [m/s², rad/s²].
+    pub accelerations: Vec<Motion>,
+    /// Spatial force transmitted to each body through its joint, in the joint frame [N, N·m].
+    pub forces: Vec<Force>,
+    /// Composite rigid-body inertia of each subtree, in its joint frame.
+    pub composite_inertias: Vec<Inertia>,
+    /// Joint axis of motion in the joint frame, as a unit spatial motion.
+    pub(crate) subspaces: Vec<Motion>,
+    /// Frame Jacobian, 6 × nv, linear rows first.
+    pub jacobian: Matrix6xX<f64>,
+    /// Time derivative of the frame Jacobian, 6 × nv.
+    pub jacobian_dot: Matrix6xX<f64>,
+    /// Joint torques [N·m or N] (RNEA output).
+    pub tau: DVector<f64>,
+    /// Joint accelerations [rad/s² or m/s²] (ABA output).
+    pub ddq: DVector<f64>,
+    /// Joint-space inertia matrix (CRBA output), full symmetric.
+    pub mass_matrix: DMatrix<f64>,
+    /// Coriolis matrix `C(q, v)`.
+    pub coriolis: DMatrix<f64>,
+    /// Generalised gravity `g(q)`.
+    pub gravity: DVector<f64>,
+    /// Scratch storage for ABA and the dynamics helpers.
+    pub(crate) scratch: Scratch,
+}
+
+/// Per-joint scratch of the articulated-body algorithm and friends.
+#[derive(Clone, Debug)]
+pub(crate) struct Scratch {
+    pub articulated: Vec<nalgebra::Matrix6<f64>>,
+    pub bias: Vec<nalgebra::Vector6<f64>>,
+    pub u_vec: Vec<nalgebra::Vector6<f64>>,
+    pub d_inv: Vec<f64>,
+    pub u_scalar: Vec<f64>,
+    pub bias_accel: Vec<Motion>,
+    pub v_tmp: DVector<f64>,
+}
+
+impl Data {
+    /// Allocates the workspace for `model`.
+    pub fn new(model: &Model) -> Self {
+        let n = model.nv();
+        let subspaces = model
+            .joints
+            .iter()
+            .map(|j| {
+                let axis = j.axis.vector();
+                match j.kind {
+                    super::JointKind::Prismatic => Motion::new(axis, nalgebra::Vector3::zeros()),
+                    _ => Motion::new(nalgebra::Vector3::zeros(), axis),
+                }
+            })
+            .collect();
+        Self {
+            local_placements: vec![Se3::identity(); n],
+            joint_placements: vec![Se3::identity(); n],
+            frame_placements: vec![Se3::identity(); model.frames.len()],
+            velocities: vec![Motion::zero(); n],
+            accelerations: vec![Motion::zero(); n],
+            forces: vec![Force::zero(); n],
+            composite_inertias: vec![Inertia::zero(); n],
+            subspaces,
+            jacobian: Matrix6xX::zeros(n),
+            jacobian_dot: Matrix6xX::zeros(n),
+            tau: DVector::zeros(n),
+            ddq: DVector::zeros(n),
+            mass_matrix: DMatrix::zeros(n, n),
+            coriolis: DMatrix::zeros(n, n),
+            gravity: DVector::zeros(n),
+            scratch: Scratch {
+                articulated: vec![nalgebra::Matrix6::zeros(); n],
+                bias: vec![nalgebra::Vector6::zeros(); n],
+                u_vec: vec![nalgebra::Vector6::zeros(); n],
+                d_inv: vec![0.0; n],
+                u_scalar: vec![0.0; n],
+                bias_accel: vec![Motion::zero(); n],
+                v_tmp: DVector::zeros(n),
+            },
+        }
+    }
+}
