@@ -4,6 +4,7 @@
 //! (a preallocated workspace, one per thread); algorithms take both and never allocate after
 //! `Data::new`. SI units and radians throughout; 6-D vectors are linear first, then angular.
 
+pub mod dynamics;
 mod error;
 pub mod kinematics;
 pub mod model;

@@ -3,7 +3,8 @@
 use nalgebra::{DMatrix, DVector, Matrix6xX};
 
 use super::Model;
-use crate::spatial::{Force, Inertia, Motion, Se3};
+use crate::dynamics::BodyInertia;
+use crate::spatial::{Force, Motion, Se3};
 
 /// Workspace for one thread. Created once with [`Data::new`]; the algorithms then only write
 /// into it and never allocate.
@@ -22,8 +23,10 @@ pub struct Data {
     pub accelerations: Vec<Motion>,
     /// Spatial force transmitted to each body through its joint, in the joint frame [N, N·m].
     pub forces: Vec<Force>,
-    /// Composite rigid-body inertia of each subtree, in its joint frame.
-    pub composite_inertias: Vec<Inertia>,
+    /// Each joint's body inertia in origin form (from `model.inertias`).
+    pub(crate) bodies: Vec<BodyInertia>,
+    /// Composite rigid-body inertia of each subtree, in its joint frame (CRBA).
+    pub(crate) composites: Vec<BodyInertia>,
     /// Joint axis of motion in the joint frame, as a unit spatial motion.
     pub(crate) subspaces: Vec<Motion>,
     /// Frame Jacobian, 6 × nv, linear rows first.
@@ -40,6 +43,8 @@ pub struct Data {
     pub coriolis: DMatrix<f64>,
     /// Generalised gravity `g(q)`.
     pub gravity: DVector<f64>,
+    /// `M(q)⁻¹`.
+    pub mass_matrix_inverse: DMatrix<f64>,
     /// Scratch storage for ABA and the dynamics helpers.
     pub(crate) scratch: Scratch,
 }
@@ -53,7 +58,10 @@ pub(crate) struct Scratch {
     pub d_inv: Vec<f64>,
     pub u_scalar: Vec<f64>,
     pub bias_accel: Vec<Motion>,
-    pub v_tmp: DVector<f64>,
+    pub world_subspace: Vec<nalgebra::Vector6<f64>>,
+    pub world_subspace_dot: Vec<nalgebra::Vector6<f64>>,
+    pub coriolis_b: Vec<nalgebra::Matrix6<f64>>,
+    pub cholesky: DMatrix<f64>,
 }
 
 impl Data {
@@ -78,7 +86,8 @@ impl Data {
             velocities: vec![Motion::zero(); n],
             accelerations: vec![Motion::zero(); n],
             forces: vec![Force::zero(); n],
-            composite_inertias: vec![Inertia::zero(); n],
+            bodies: model.inertias.iter().map(BodyInertia::from).collect(),
+            composites: vec![BodyInertia::default(); n],
             subspaces,
             jacobian: Matrix6xX::zeros(n),
             jacobian_dot: Matrix6xX::zeros(n),
@@ -87,6 +96,7 @@ impl Data {
             mass_matrix: DMatrix::zeros(n, n),
             coriolis: DMatrix::zeros(n, n),
             gravity: DVector::zeros(n),
+            mass_matrix_inverse: DMatrix::zeros(n, n),
             scratch: Scratch {
                 articulated: vec![nalgebra::Matrix6::zeros(); n],
                 bias: vec![nalgebra::Vector6::zeros(); n],
@@ -94,7 +104,10 @@ impl Data {
                 d_inv: vec![0.0; n],
                 u_scalar: vec![0.0; n],
                 bias_accel: vec![Motion::zero(); n],
-                v_tmp: DVector::zeros(n),
+                world_subspace: vec![nalgebra::Vector6::zeros(); n],
+                world_subspace_dot: vec![nalgebra::Vector6::zeros(); n],
+                coriolis_b: vec![nalgebra::Matrix6::zeros(); n],
+                cholesky: DMatrix::zeros(n, n),
             },
         }
     }

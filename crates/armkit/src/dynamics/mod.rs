@@ -1,0 +1,72 @@
+//! Rigid-body dynamics of a [`Model`](crate::Model): the recursive algorithms of Featherstone,
+//! *Rigid Body Dynamics Algorithms* (Springer, 2008), in joint frames as pinocchio implements
+//! them, plus the explicit link-frame Newton–Euler recursion of Craig (*Introduction to
+//! Robotics*, 3rd ed., §6.5) for DH models.
+//!
+//! Equation of motion: `M(q)·a + C(q, v)·v + g(q) = τ + Σ J_iᵀ·f_ext,i`. Gravity is
+//! `model.gravity` [m/s²] in the base frame. External forces are given per joint body, in the
+//! joint frame, as the wrench the environment applies to the body. All functions validate their
+//! inputs (lengths, finiteness, the model carrying inertias) and then run without allocating.
+
+mod aba;
+mod body;
+mod coriolis;
+mod crba;
+mod energy;
+mod gravity;
+mod minv;
+mod newton_euler;
+mod rnea;
+
+pub use aba::{aba, aba_with_forces};
+pub(crate) use body::BodyInertia;
+pub use coriolis::coriolis_matrix;
+pub use crba::crba;
+pub use energy::{kinetic_energy, potential_energy};
+pub use gravity::{gravity, nonlinear_effects};
+pub use minv::mass_matrix_inverse;
+pub use newton_euler::newton_euler;
+pub use rnea::{rnea, rnea_with_forces};
+
+use crate::error::check_vector;
+use crate::spatial::Force;
+use crate::{Error, Model};
+
+/// Checks that the model has inertial data and that each vector has one finite entry per joint.
+fn check_inputs(model: &Model, vectors: &[(&'static str, &[f64])]) -> Result<(), Error> {
+    if !model.has_inertias {
+        return Err(Error::InvalidModel {
+            reason: format!(
+                "model '{}' has no inertial data (its links are massless); load a URDF with \
+                 inertials or a DH file with masses",
+                model.name
+            ),
+        });
+    }
+    for (what, v) in vectors {
+        check_vector(what, v, model.nv())?;
+    }
+    Ok(())
+}
+
+/// Checks one external force per joint, all finite.
+fn check_forces(model: &Model, fext: &[Force]) -> Result<(), Error> {
+    if fext.len() != model.nv() {
+        return Err(Error::DimensionMismatch {
+            what: "external forces",
+            expected: model.nv(),
+            actual: fext.len(),
+        });
+    }
+    if fext.iter().any(|f| {
+        f.linear
+            .iter()
+            .chain(f.angular.iter())
+            .any(|x| !x.is_finite())
+    }) {
+        return Err(Error::NotFinite {
+            what: "external forces",
+        });
+    }
+    Ok(())
+}
