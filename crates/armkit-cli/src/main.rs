@@ -1,1 +1,71 @@
-fn main() {}
+//! `armkit`: robot-arm kinematics, dynamics and planning from the command line.
+//! JSON results on stdout; errors on stderr with exit status 1 (2 for usage errors).
+
+mod bench;
+mod demo;
+mod dynamics;
+mod input;
+mod kinematics;
+mod output;
+mod robot;
+
+use std::process::ExitCode;
+
+use clap::{Parser, Subcommand};
+
+/// Robot-arm kinematics, dynamics, planning and control.
+#[derive(Parser)]
+#[command(name = "armkit", version, about, long_about = None)]
+struct Cli {
+    #[command(subcommand)]
+    command: Command,
+}
+
+#[derive(Subcommand)]
+enum Command {
+    /// List the built-in robots.
+    Robots,
+    /// Forward kinematics: the pose of a frame.
+    Fk(kinematics::FkArgs),
+    /// The Jacobian of a frame.
+    Jacobian(kinematics::JacobianArgs),
+    /// Rigid-body dynamics: rnea, crba, aba, gravity, nle, coriolis.
+    Dynamics(dynamics::DynamicsArgs),
+    /// Time armkit's algorithms in-process.
+    Bench(bench::BenchArgs),
+    /// Run the whole job on the built-in default robot and scene.
+    Demo(demo::DemoArgs),
+}
+
+fn run(cli: Cli) -> anyhow::Result<serde_json::Value> {
+    match cli.command {
+        Command::Robots => Ok(robot::list()),
+        Command::Fk(args) => kinematics::fk(&args),
+        Command::Jacobian(args) => kinematics::jacobian(&args),
+        Command::Dynamics(args) => dynamics::run(&args),
+        Command::Bench(args) => bench::run(&args),
+        Command::Demo(args) => demo::run(&args),
+    }
+}
+
+fn main() -> ExitCode {
+    let cli = Cli::parse();
+    match run(cli) {
+        Ok(serde_json::Value::Null) => ExitCode::SUCCESS,
+        Ok(value) => {
+            println!(
+                "{}",
+                serde_json::to_string_pretty(&value).expect("JSON values serialise")
+            );
+            ExitCode::SUCCESS
+        }
+        Err(err) => {
+            eprintln!("error: {err:#}");
+            if err.downcast_ref::<input::UsageError>().is_some() {
+                ExitCode::from(2)
+            } else {
+                ExitCode::from(1)
+            }
+        }
+    }
+}

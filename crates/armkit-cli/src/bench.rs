@@ -1,0 +1,175 @@
+//! `armkit bench`: in-process timing of the hot paths, median nanoseconds per call.
+//!
+//! Each function runs on batches of 1000 precomputed random inputs (fixed seed); the figure is
+//! the median over 101 batches of the mean time per call in a batch, as the pinocchio benchmark
+//! in `shared/bench/pinocchio` measures.
+
+use std::hint::black_box;
+use std::time::Instant;
+
+use armkit::dynamics::{aba, crba, gravity, rnea};
+use armkit::kinematics::{forward_kinematics, frame_jacobian, frame_placement, ReferenceFrame};
+use armkit::{Data, Model};
+use serde_json::{json, Map, Value};
+
+use crate::robot::RobotArgs;
+
+/// What to time.
+#[derive(clap::ValueEnum, Clone, Copy, Debug)]
+pub enum Suite {
+    /// Forward kinematics (all joints + tool frame) and the tool-frame Jacobian.
+    Kinematics,
+    /// RNEA, CRBA, ABA and generalised gravity.
+    Dynamics,
+}
+
+/// Arguments of `armkit bench`.
+#[derive(clap::Args)]
+pub struct BenchArgs {
+    /// Which functions to time.
+    suite: Suite,
+    #[command(flatten)]
+    robot: RobotArgs,
+    /// Print JSON (the default output is a table).
+    #[arg(long)]
+    json: bool,
+}
+
+const BATCH: usize = 1000;
+const BATCHES: usize = 101;
+
+/// Median over batches of ns per call of `f(i)` for `i` in a batch.
+pub fn median_ns(mut f: impl FnMut(usize)) -> f64 {
+    for i in 0..BATCH {
+        f(i);
+    }
+    let mut samples: Vec<f64> = (0..BATCHES)
+        .map(|_| {
+            let start = Instant::now();
+            for i in 0..BATCH {
+                f(i);
+            }
+            start.elapsed().as_nanos() as f64 / BATCH as f64
+        })
+        .collect();
+    samples.sort_by(f64::total_cmp);
+    samples[BATCHES / 2]
+}
+
+/// Random joint vectors within limits (clipped to ±π), with a fixed seed.
+pub fn random_inputs(model: &Model, count: usize, scale: f64, seed: u64) -> Vec<Vec<f64>> {
+    // SplitMix64: a tiny, reproducible generator; quality is ample for benchmark inputs.
+    let mut state = seed;
+    let mut next = move || {
+        state = state.wrapping_add(0x9E37_79B9_7F4A_7C15);
+        let mut z = state;
+        z = (z ^ (z >> 30)).wrapping_mul(0xBF58_476D_1CE4_E5B9);
+        z = (z ^ (z >> 27)).wrapping_mul(0x94D0_49BB_1331_11EB);
+        (z ^ (z >> 31)) as f64 / u64::MAX as f64
+    };
+    (0..count)
+        .map(|_| {
+            model
+                .joints
+                .iter()
+                .map(|j| {
+                    let lo = j.limits.lower.max(-std::f64::consts::PI);
+                    let hi = j.limits.upper.min(std::f64::consts::PI);
+                    if scale == 0.0 {
+                        lo + (hi - lo) * next()
+                    } else {
+                        scale * (2.0 * next() - 1.0)
+                    }
+                })
+                .collect()
+        })
+        .collect()
+}
+
+fn kinematics(model: &Model) -> Map<String, Value> {
+    let mut data = Data::new(model);
+    let qs = random_inputs(model, BATCH, 0.0, 1);
+    let tip = model.tip_frame;
+    let mut out = Map::new();
+    out.insert(
+        "forward_kinematics".into(),
+        json!(median_ns(|i| {
+            forward_kinematics(model, &mut data, &qs[i]).unwrap();
+            black_box(frame_placement(model, &data, tip));
+        })),
+    );
+    out.insert(
+        "frame_jacobian".into(),
+        json!(median_ns(|i| {
+            black_box(
+                frame_jacobian(
+                    model,
+                    &mut data,
+                    &qs[i],
+                    tip,
+                    ReferenceFrame::LocalWorldAligned,
+                )
+                .unwrap(),
+            );
+        })),
+    );
+    out
+}
+
+fn dynamics(model: &Model) -> Map<String, Value> {
+    let mut data = Data::new(model);
+    let qs = random_inputs(model, BATCH, 0.0, 1);
+    let vs = random_inputs(model, BATCH, 1.0, 2);
+    let als = random_inputs(model, BATCH, 1.0, 3);
+    let mut out = Map::new();
+    out.insert(
+        "rnea".into(),
+        json!(median_ns(|i| {
+            black_box(rnea(model, &mut data, &qs[i], &vs[i], &als[i]).unwrap());
+        })),
+    );
+    out.insert(
+        "crba".into(),
+        json!(median_ns(|i| {
+            black_box(crba(model, &mut data, &qs[i]).unwrap());
+        })),
+    );
+    out.insert(
+        "aba".into(),
+        json!(median_ns(|i| {
+            black_box(aba(model, &mut data, &qs[i], &vs[i], &als[i]).unwrap());
+        })),
+    );
+    out.insert(
+        "gravity".into(),
+        json!(median_ns(|i| {
+            black_box(gravity(model, &mut data, &qs[i]).unwrap());
+        })),
+    );
+    out
+}
+
+/// Runs `armkit bench`.
+pub fn run(args: &BenchArgs) -> anyhow::Result<Value> {
+    let model = args.robot.load()?;
+    let timings = match args.suite {
+        Suite::Kinematics => kinematics(&model),
+        Suite::Dynamics => {
+            if !model.has_inertias {
+                anyhow::bail!(
+                    "robot '{}' has no inertial data to time dynamics on",
+                    model.name
+                );
+            }
+            dynamics(&model)
+        }
+    };
+    if args.json {
+        return Ok(Value::Object(timings));
+    }
+    println!("{} ({} DOF), median ns per call:", model.name, model.nv());
+    for (name, ns) in &timings {
+        println!("  {name:<20} {:>10.1}", ns.as_f64().unwrap_or(f64::NAN));
+    }
+    Ok(Value::Null)
+}

@@ -1,0 +1,71 @@
+//! Parsing of command-line vectors, poses and case files.
+
+use std::path::Path;
+
+use anyhow::Context;
+use serde_json::Value;
+
+/// A mistake in the command line itself (exit status 2).
+#[derive(Debug, thiserror::Error)]
+#[error("{0}")]
+pub struct UsageError(pub String);
+
+/// Parses a comma- or space-separated list of numbers.
+pub fn numbers(what: &str, text: &str) -> Result<Vec<f64>, UsageError> {
+    text.split(|c: char| c == ',' || c.is_whitespace())
+        .filter(|s| !s.is_empty())
+        .map(|s| {
+            s.parse::<f64>()
+                .map_err(|_| UsageError(format!("--{what}: '{s}' is not a number")))
+        })
+        .collect()
+}
+
+/// Parses a list of exactly `n` numbers.
+pub fn numbers_n(what: &str, text: &str, n: usize) -> Result<Vec<f64>, UsageError> {
+    let v = numbers(what, text)?;
+    if v.len() != n {
+        return Err(UsageError(format!(
+            "--{what} has {} values, expected {n}",
+            v.len()
+        )));
+    }
+    Ok(v)
+}
+
+/// Reads a JSON array of case objects.
+pub fn cases(path: &Path) -> anyhow::Result<Vec<Value>> {
+    let text = std::fs::read_to_string(path)
+        .with_context(|| format!("cannot read cases file {}", path.display()))?;
+    let value: Value = serde_json::from_str(&text)
+        .with_context(|| format!("{} is not valid JSON", path.display()))?;
+    match value {
+        Value::Array(items) => Ok(items),
+        _ => anyhow::bail!("{} must hold a JSON array of cases", path.display()),
+    }
+}
+
+/// A numeric array field of a case (`None` when absent).
+pub fn case_vector(case: &Value, field: &str) -> anyhow::Result<Option<Vec<f64>>> {
+    match case.get(field) {
+        None | Some(Value::Null) => Ok(None),
+        Some(Value::Array(items)) => items
+            .iter()
+            .map(|x| {
+                x.as_f64()
+                    .ok_or_else(|| anyhow::anyhow!("field '{field}' must hold numbers"))
+            })
+            .collect::<anyhow::Result<Vec<f64>>>()
+            .map(Some),
+        Some(_) => anyhow::bail!("field '{field}' must be an array of numbers"),
+    }
+}
+
+/// A string field of a case.
+pub fn case_string(case: &Value, field: &str) -> anyhow::Result<Option<String>> {
+    match case.get(field) {
+        None | Some(Value::Null) => Ok(None),
+        Some(Value::String(s)) => Ok(Some(s.clone())),
+        Some(_) => anyhow::bail!("field '{field}' must be a string"),
+    }
+}

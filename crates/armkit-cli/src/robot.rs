@@ -1,0 +1,67 @@
+//! The `--robot` option shared by every command.
+
+use std::path::PathBuf;
+
+use anyhow::Context;
+use armkit::model::presets;
+use armkit::Model;
+use armkit_urdf::{load_robot, UrdfOptions};
+use serde_json::{json, Value};
+
+/// Which robot to load.
+#[derive(clap::Args, Clone, Debug)]
+pub struct RobotArgs {
+    /// A preset name (see `armkit robots`), a `.urdf` file or a `.toml` DH file.
+    #[arg(long, default_value = "ur5e")]
+    pub robot: String,
+    /// URDF only: keep the chain from the root to this link.
+    #[arg(long)]
+    pub tip: Option<String>,
+    /// URDF only: directory against which `package://` paths resolve.
+    #[arg(long)]
+    pub package_dir: Option<PathBuf>,
+    /// URDF only: joints to fix at zero, comma-separated.
+    #[arg(long, value_delimiter = ',')]
+    pub lock: Vec<String>,
+}
+
+impl RobotArgs {
+    /// Loads the robot.
+    pub fn load(&self) -> anyhow::Result<Model> {
+        let options = UrdfOptions {
+            tip: self.tip.clone(),
+            lock: self.lock.clone(),
+            package_dir: self.package_dir.clone(),
+        };
+        load_robot(&self.robot, &options).with_context(|| format!("loading robot '{}'", self.robot))
+    }
+}
+
+/// `armkit robots`.
+pub fn list() -> Value {
+    Value::from(
+        presets::NAMES
+            .iter()
+            .map(|name| {
+                let model = presets::preset(name).expect("presets build");
+                json!({
+                    "name": name,
+                    "dof": model.nv(),
+                    "description": presets::describe(name),
+                    "inertias": model.has_inertias,
+                })
+            })
+            .collect::<Vec<_>>(),
+    )
+}
+
+/// Resolves `--frame` (default: the model's tip frame).
+pub fn frame(model: &Model, name: Option<&str>) -> anyhow::Result<usize> {
+    match name {
+        None => Ok(model.tip_frame),
+        Some(n) => model.frame_id(n).map_err(|e| {
+            let names: Vec<&str> = model.frames.iter().map(|f| f.name.as_str()).collect();
+            anyhow::anyhow!("{e} (frames: {})", names.join(", "))
+        }),
+    }
+}

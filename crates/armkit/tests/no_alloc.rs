@@ -1,0 +1,73 @@
+//! The hot paths allocate nothing after `Data::new`: FK, Jacobians, RNEA, CRBA, ABA, gravity,
+//! nonlinear effects, Coriolis, M⁻¹ and Newton–Euler, checked with a counting global allocator.
+//! One test function only, so no other test thread allocates while counting.
+
+use std::alloc::{GlobalAlloc, Layout, System};
+use std::sync::atomic::{AtomicUsize, Ordering};
+
+use armkit::dynamics::{
+    aba, coriolis_matrix, crba, gravity, mass_matrix_inverse, newton_euler, nonlinear_effects, rnea,
+};
+use armkit::kinematics::{
+    forward_kinematics, frame_jacobian, frame_jacobian_time_variation, update_frame_placements,
+    ReferenceFrame,
+};
+use armkit::model::presets;
+use armkit::Data;
+
+struct Counting;
+static ALLOCATIONS: AtomicUsize = AtomicUsize::new(0);
+
+unsafe impl GlobalAlloc for Counting {
+    unsafe fn alloc(&self, layout: Layout) -> *mut u8 {
+        ALLOCATIONS.fetch_add(1, Ordering::SeqCst);
+        unsafe { System.alloc(layout) }
+    }
+    unsafe fn dealloc(&self, ptr: *mut u8, layout: Layout) {
+        unsafe { System.dealloc(ptr, layout) }
+    }
+}
+
+#[global_allocator]
+static GLOBAL: Counting = Counting;
+
+fn count(f: impl FnOnce()) -> usize {
+    let before = ALLOCATIONS.load(Ordering::SeqCst);
+    f();
+    ALLOCATIONS.load(Ordering::SeqCst) - before
+}
+
+#[test]
+fn hot_paths_do_not_allocate() {
+    let model = presets::preset("ur5e").unwrap();
+    let mut data = Data::new(&model);
+    let q = [0.1, -1.2, 1.4, -0.3, 1.2, 0.5];
+    let v = [0.3, -0.2, 0.5, 0.1, -0.4, 0.2];
+    let a = [1.0, 0.5, -0.5, 0.2, 0.1, -0.3];
+    let tip = model.tip_frame;
+    let n = count(|| {
+        for _ in 0..10 {
+            forward_kinematics(&model, &mut data, &q).unwrap();
+            update_frame_placements(&model, &mut data);
+            for r in [
+                ReferenceFrame::World,
+                ReferenceFrame::Local,
+                ReferenceFrame::LocalWorldAligned,
+            ] {
+                frame_jacobian(&model, &mut data, &q, tip, r).unwrap();
+                frame_jacobian_time_variation(&model, &mut data, &q, &v, tip, r).unwrap();
+            }
+            rnea(&model, &mut data, &q, &v, &a).unwrap();
+            crba(&model, &mut data, &q).unwrap();
+            aba(&model, &mut data, &q, &v, &a).unwrap();
+            gravity(&model, &mut data, &q).unwrap();
+            nonlinear_effects(&model, &mut data, &q, &v).unwrap();
+            coriolis_matrix(&model, &mut data, &q, &v).unwrap();
+            mass_matrix_inverse(&model, &mut data, &q).unwrap();
+            newton_euler(&model, &mut data, &q, &v, &a, None).unwrap();
+        }
+    });
+    assert_eq!(n, 0, "{n} allocations in the hot paths");
+    // The counter itself works.
+    assert!(count(|| drop(vec![1u8; 16])) > 0);
+}
