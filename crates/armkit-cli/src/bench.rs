@@ -12,6 +12,8 @@ use armkit::kinematics::{forward_kinematics, frame_jacobian, frame_placement, Re
 use armkit::{Data, Model};
 use serde_json::{json, Map, Value};
 
+use armkit_bench::random_inputs;
+
 use crate::robot::RobotArgs;
 
 /// What to time.
@@ -54,36 +56,6 @@ pub fn median_ns(mut f: impl FnMut(usize)) -> f64 {
         .collect();
     samples.sort_by(f64::total_cmp);
     samples[BATCHES / 2]
-}
-
-/// Random joint vectors within limits (clipped to ±π), with a fixed seed.
-pub fn random_inputs(model: &Model, count: usize, scale: f64, seed: u64) -> Vec<Vec<f64>> {
-    // SplitMix64: a tiny, reproducible generator; quality is ample for benchmark inputs.
-    let mut state = seed;
-    let mut next = move || {
-        state = state.wrapping_add(0x9E37_79B9_7F4A_7C15);
-        let mut z = state;
-        z = (z ^ (z >> 30)).wrapping_mul(0xBF58_476D_1CE4_E5B9);
-        z = (z ^ (z >> 27)).wrapping_mul(0x94D0_49BB_1331_11EB);
-        (z ^ (z >> 31)) as f64 / u64::MAX as f64
-    };
-    (0..count)
-        .map(|_| {
-            model
-                .joints
-                .iter()
-                .map(|j| {
-                    let lo = j.limits.lower.max(-std::f64::consts::PI);
-                    let hi = j.limits.upper.min(std::f64::consts::PI);
-                    if scale == 0.0 {
-                        lo + (hi - lo) * next()
-                    } else {
-                        scale * (2.0 * next() - 1.0)
-                    }
-                })
-                .collect()
-        })
-        .collect()
 }
 
 fn kinematics(model: &Model) -> Map<String, Value> {
