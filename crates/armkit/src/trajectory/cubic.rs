@@ -30,7 +30,8 @@ pub enum SplineBoundary {
         end_velocity: Vec<f64>,
     },
     /// Given end velocities and accelerations, met by inserting a free control point at the
-    /// middle of the first and of the last interval whose positions are solved for.
+    /// middle of the first and of the last interval (at the thirds when there are only two
+    /// waypoints) whose positions are solved for.
     ControlPoints {
         /// Velocity at the start [rad/s].
         start_velocity: Vec<f64>,
@@ -100,16 +101,26 @@ impl CubicSpline {
                 check_vector("start_acceleration", start_acceleration, dof)?;
                 check_vector("end_velocity", end_velocity, dof)?;
                 check_vector("end_acceleration", end_acceleration, dof)?;
-                // Knots: t0, (t0+t1)/2, t1, ..., t_{n-2}, (t_{n-2}+t_{n-1})/2, t_{n-1}.
+                // Knots: t0, (t0+t1)/2, t1, ..., t_{n-2}, (t_{n-2}+t_{n-1})/2, t_{n-1}; with only
+                // two waypoints the single interval is split in thirds instead.
+                let (first, last) = if n == 2 {
+                    let h = times[1] - times[0];
+                    (times[0] + h / 3.0, times[0] + 2.0 * h / 3.0)
+                } else {
+                    (
+                        0.5 * (times[0] + times[1]),
+                        0.5 * (times[n - 2] + times[n - 1]),
+                    )
+                };
                 let mut knots = Vec::with_capacity(n + 2);
                 let mut y = Vec::with_capacity((n + 2) * dof);
                 knots.push(times[0]);
-                knots.push(0.5 * (times[0] + times[1]));
+                knots.push(first);
                 y.extend_from_slice(&flat[..dof]);
                 y.extend_from_slice(&flat[..dof]); // placeholder, solved below
                 knots.extend_from_slice(&times[1..n - 1]);
                 y.extend_from_slice(&flat[dof..(n - 1) * dof]);
-                knots.push(0.5 * (times[n - 2] + times[n - 1]));
+                knots.push(last);
                 knots.push(times[n - 1]);
                 y.extend_from_slice(&flat[(n - 1) * dof..]); // placeholder
                 y.extend_from_slice(&flat[(n - 1) * dof..]);
@@ -204,7 +215,20 @@ impl CubicSpline {
     #[inline]
     pub(crate) fn eval(&self, t: f64, p: &mut [f64], v: &mut [f64], a: &mut [f64], j: &mut [f64]) {
         let t = t.clamp(self.knots[0], self.knots[self.knots.len() - 1]);
-        let i = self.segment(t);
+        self.eval_segment(self.segment(t), t, p, v, a, j);
+    }
+
+    /// Evaluates the polynomial of segment `i` at `t` (not clamped; may lie outside the segment).
+    #[inline]
+    fn eval_segment(
+        &self,
+        i: usize,
+        t: f64,
+        p: &mut [f64],
+        v: &mut [f64],
+        a: &mut [f64],
+        j: &mut [f64],
+    ) {
         let dof = self.dof;
         let h = self.knots[i + 1] - self.knots[i];
         let inv_h = 1.0 / h;
@@ -222,6 +246,40 @@ impl CubicSpline {
             a[k] = (m0[k] * aa + m1[k] * bb) * inv_h;
             j[k] = (m1[k] - m0[k]) * inv_h;
         }
+    }
+
+    /// Evaluates the cubic of segment `segment` (between knots `segment` and `segment + 1`) at
+    /// `t` [s] without choosing the segment from `t`, e.g. to compare the two sides of a knot.
+    pub fn sample_segment_into(
+        &self,
+        segment: usize,
+        t: f64,
+        out: &mut JointSample,
+    ) -> Result<(), TrajectoryError> {
+        out.check(self.dof)?;
+        let nseg = self.knots.len() - 1;
+        if segment >= nseg {
+            return Err(TrajectoryError::DimensionMismatch {
+                what: "segment index",
+                expected: nseg,
+                got: segment,
+            });
+        }
+        if !t.is_finite() {
+            return Err(TrajectoryError::NonFinite {
+                what: "t",
+                index: 0,
+            });
+        }
+        self.eval_segment(
+            segment,
+            t,
+            &mut out.position,
+            &mut out.velocity,
+            &mut out.acceleration,
+            &mut out.jerk,
+        );
+        Ok(())
     }
 
     /// Number of joints.
