@@ -54,6 +54,8 @@ pub struct CubicSpline {
     y: Vec<f64>,
     /// Second derivatives at the knots [rad/s²].
     m: Vec<f64>,
+    /// Local power-basis coefficients `[(segment * dof + joint) * 4 + k]` of `τ^k`, `τ = t - t_i`.
+    coeffs: Vec<f64>,
 }
 
 impl CubicSpline {
@@ -167,6 +169,34 @@ impl CubicSpline {
         )
     }
 
+    /// Assembles the spline and its segment coefficients from knot values and second derivatives:
+    /// `c_0 = y_i`, `c_1 = (y_{i+1} - y_i)/h - h(2m_i + m_{i+1})/6`, `c_2 = m_i/2`,
+    /// `c_3 = (m_{i+1} - m_i)/(6h)`.
+    fn from_knots(dof: usize, knots: Vec<f64>, y: Vec<f64>, m: Vec<f64>) -> Self {
+        let nseg = knots.len() - 1;
+        let mut coeffs = Vec::with_capacity(4 * nseg * dof);
+        for i in 0..nseg {
+            let h = knots[i + 1] - knots[i];
+            for k in 0..dof {
+                let (y0, y1) = (y[i * dof + k], y[(i + 1) * dof + k]);
+                let (m0, m1) = (m[i * dof + k], m[(i + 1) * dof + k]);
+                coeffs.extend_from_slice(&[
+                    y0,
+                    (y1 - y0) / h - h * (2.0 * m0 + m1) / 6.0,
+                    0.5 * m0,
+                    (m1 - m0) / (6.0 * h),
+                ]);
+            }
+        }
+        Self {
+            dof,
+            knots,
+            y,
+            m,
+            coeffs,
+        }
+    }
+
     /// Knot times [s] (for the control-point spline these include the two inserted knots).
     pub fn knots(&self) -> &[f64] {
         &self.knots
@@ -193,12 +223,12 @@ impl CubicSpline {
             });
         }
         let t0 = self.knots[0];
-        Ok(Self {
-            dof: self.dof,
-            knots: self.knots.iter().map(|&t| t0 + (t - t0) * factor).collect(),
-            y: self.y.clone(),
-            m: self.m.iter().map(|&m| m / (factor * factor)).collect(),
-        })
+        Ok(Self::from_knots(
+            self.dof,
+            self.knots.iter().map(|&t| t0 + (t - t0) * factor).collect(),
+            self.y.clone(),
+            self.m.iter().map(|&m| m / (factor * factor)).collect(),
+        ))
     }
 
     /// Index of the segment containing `t` (clamped to the valid range).
@@ -230,21 +260,14 @@ impl CubicSpline {
         j: &mut [f64],
     ) {
         let dof = self.dof;
-        let h = self.knots[i + 1] - self.knots[i];
-        let inv_h = 1.0 / h;
-        let aa = self.knots[i + 1] - t;
-        let bb = t - self.knots[i];
-        let y0 = &self.y[i * dof..(i + 1) * dof];
-        let y1 = &self.y[(i + 1) * dof..(i + 2) * dof];
-        let m0 = &self.m[i * dof..(i + 1) * dof];
-        let m1 = &self.m[(i + 1) * dof..(i + 2) * dof];
+        let tau = t - self.knots[i];
+        let c = &self.coeffs[4 * i * dof..4 * (i + 1) * dof];
         for k in 0..dof {
-            let c0 = y0[k] * inv_h - m0[k] * h / 6.0;
-            let c1 = y1[k] * inv_h - m1[k] * h / 6.0;
-            p[k] = (m0[k] * aa * aa * aa + m1[k] * bb * bb * bb) * inv_h / 6.0 + c0 * aa + c1 * bb;
-            v[k] = (m1[k] * bb * bb - m0[k] * aa * aa) * inv_h * 0.5 + c1 - c0;
-            a[k] = (m0[k] * aa + m1[k] * bb) * inv_h;
-            j[k] = (m1[k] - m0[k]) * inv_h;
+            let (c0, c1, c2, c3) = (c[4 * k], c[4 * k + 1], c[4 * k + 2], c[4 * k + 3]);
+            p[k] = c0 + tau * (c1 + tau * (c2 + tau * c3));
+            v[k] = c1 + tau * (2.0 * c2 + 3.0 * c3 * tau);
+            a[k] = 2.0 * c2 + 6.0 * c3 * tau;
+            j[k] = 6.0 * c3;
         }
     }
 
@@ -443,5 +466,5 @@ fn solve(
         }
     }
     super::check_finite("spline coefficients", &m)?;
-    Ok(CubicSpline { dof, knots, y, m })
+    Ok(CubicSpline::from_knots(dof, knots, y, m))
 }
