@@ -226,6 +226,7 @@ pub fn run(args: &TrajArgs) -> Result<Value> {
             let topp = time_optimal(&path, l, &ToppOptions::default())?;
             extra.insert("discrete_duration".into(), json!(topp.discrete_duration()));
             extra.insert("verification_time_scale".into(), json!(topp.time_scale()));
+            extra.insert("jerk_limit_enforced".into(), json!(false));
             Box::new(topp)
         }
         Method::Scurve => {
@@ -492,4 +493,72 @@ where
             .map_err(err)?;
     }
     Ok(())
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    const EXAMPLE: &str = r#"{"waypoints": [[0,-1.2,1.4,-0.3,1.2,0], [0.6,-0.9,1.0,-0.6,1.0,0.8],
+        [1.2,-1.3,0.4,-0.1,0.6,1.6], [0.8,-0.6,0.9,0.5,0.2,0.9], [1.5,-0.4,0.2,0.9,-0.4,-0.5]],
+        "v_max": [2,2,2.5,3,3,3], "a_max": [5,5,6,8,8,8], "j_max": [50,50,60,80,80,80]}"#;
+
+    fn args(dir: &Path, method: Method, output: &str) -> TrajArgs {
+        TrajArgs {
+            method,
+            waypoints: dir.join("example.json"),
+            times: None,
+            vmax: None,
+            amax: None,
+            jmax: None,
+            rate: 1000.0,
+            output: Some(dir.join(output)),
+            plot: None,
+        }
+    }
+
+    #[test]
+    fn runs_every_timed_method_within_limits() {
+        let dir = std::env::temp_dir().join(format!("armkit-traj-test-{}", std::process::id()));
+        fs::create_dir_all(&dir).unwrap();
+        fs::write(dir.join("example.json"), EXAMPLE).unwrap();
+        for (method, out) in [
+            (Method::Optimal, "opt.csv"),
+            (Method::Scurve, "s.json"),
+            (Method::Natural, "n.csv"),
+            (Method::Clamped, "c.csv"),
+            (Method::ControlPoints, "cp.csv"),
+        ] {
+            let v = run(&args(&dir, method, out)).unwrap();
+            assert!(
+                v["max_velocity_ratio"].as_f64().unwrap() <= 1.0 + 1e-9,
+                "{v}"
+            );
+            assert!(
+                v["max_acceleration_ratio"].as_f64().unwrap() <= 1.0 + 1e-9,
+                "{v}"
+            );
+            assert!(dir.join(out).exists());
+        }
+        let csv = fs::read_to_string(dir.join("opt.csv")).unwrap();
+        assert!(csv.starts_with("t,q0,q1,q2,q3,q4,q5,qd0"));
+        let json: Value =
+            serde_json::from_str(&fs::read_to_string(dir.join("s.json")).unwrap()).unwrap();
+        assert_eq!(json["dof"], 6);
+        // No temporary files are left behind.
+        assert!(fs::read_dir(&dir).unwrap().all(|e| !e
+            .unwrap()
+            .file_name()
+            .to_string_lossy()
+            .contains(".tmp-")));
+        let mut bad = args(&dir, Method::Quintic, "q.csv");
+        assert!(run(&bad)
+            .unwrap_err()
+            .to_string()
+            .contains("exactly 2 waypoints"));
+        bad.method = Method::Natural;
+        bad.times = Some("0 1 1 2 3".into());
+        assert!(run(&bad).is_err());
+        fs::remove_dir_all(&dir).unwrap();
+    }
 }
