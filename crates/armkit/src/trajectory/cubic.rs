@@ -177,14 +177,15 @@ impl CubicSpline {
         let mut coeffs = Vec::with_capacity(4 * nseg * dof);
         for i in 0..nseg {
             let h = knots[i + 1] - knots[i];
+            let (inv_h, inv_6h) = (1.0 / h, 1.0 / (6.0 * h));
             for k in 0..dof {
                 let (y0, y1) = (y[i * dof + k], y[(i + 1) * dof + k]);
                 let (m0, m1) = (m[i * dof + k], m[(i + 1) * dof + k]);
                 coeffs.extend_from_slice(&[
                     y0,
-                    (y1 - y0) / h - h * (2.0 * m0 + m1) / 6.0,
+                    (y1 - y0) * inv_h - h * (2.0 * m0 + m1) / 6.0,
                     0.5 * m0,
-                    (m1 - m0) / (6.0 * h),
+                    (m1 - m0) * inv_6h,
                 ]);
             }
         }
@@ -262,12 +263,16 @@ impl CubicSpline {
         let dof = self.dof;
         let tau = t - self.knots[i];
         let c = &self.coeffs[4 * i * dof..4 * (i + 1) * dof];
-        for k in 0..dof {
-            let (c0, c1, c2, c3) = (c[4 * k], c[4 * k + 1], c[4 * k + 2], c[4 * k + 3]);
-            p[k] = c0 + tau * (c1 + tau * (c2 + tau * c3));
-            v[k] = c1 + tau * (2.0 * c2 + 3.0 * c3 * tau);
-            a[k] = 2.0 * c2 + 6.0 * c3 * tau;
-            j[k] = 6.0 * c3;
+        let outputs = p
+            .iter_mut()
+            .zip(v.iter_mut())
+            .zip(a.iter_mut().zip(j.iter_mut()));
+        for (c, ((p, v), (a, j))) in c.chunks_exact(4).zip(outputs) {
+            let (c0, c1, c2, c3) = (c[0], c[1], c[2], c[3]);
+            *p = c0 + tau * (c1 + tau * (c2 + tau * c3));
+            *v = c1 + tau * (2.0 * c2 + 3.0 * c3 * tau);
+            *a = 2.0 * c2 + 6.0 * c3 * tau;
+            *j = 6.0 * c3;
         }
     }
 
