@@ -624,3 +624,45 @@ fn sampling_allocates_nothing() {
     }
     assert_eq!(allocs() - before, 0);
 }
+
+// ---------- seeded random sweep ----------
+#[test]
+fn random_sweep_limits_and_continuity() {
+    use rand::{Rng, SeedableRng};
+    let mut rng = rand_chacha::ChaCha8Rng::seed_from_u64(61);
+    for case in 0..12 {
+        let dof = rng.random_range(1..=6);
+        let n = rng.random_range(2..=7);
+        let wp: Vec<Vec<f64>> = (0..n)
+            .map(|_| (0..dof).map(|_| rng.random_range(-2.0..2.0)).collect())
+            .collect();
+        let mut t = 0.0;
+        let times: Vec<f64> = (0..n)
+            .map(|i| {
+                if i > 0 {
+                    t += rng.random_range(0.2..1.5);
+                }
+                t
+            })
+            .collect();
+        assert_c2(&CubicSpline::natural(&times, &wp).unwrap());
+        let v: Vec<f64> = (0..dof).map(|_| rng.random_range(0.5..3.0)).collect();
+        let a: Vec<f64> = (0..dof).map(|_| rng.random_range(1.0..10.0)).collect();
+        let j: Vec<f64> = (0..dof).map(|_| rng.random_range(10.0..100.0)).collect();
+        let lim = JointLimits::new(v, a).unwrap().with_jerk(j).unwrap();
+        let path = geometric_path(&wp, KnotSpacing::ChordLength).unwrap();
+        let topp = time_optimal(&path, &lim, &ToppOptions::with_grid_points(300)).unwrap();
+        let samples = sample_fixed_rate(&topp, 1000.0).unwrap();
+        let r = max_limit_ratios(&samples, &lim).unwrap();
+        assert!(
+            r.velocity <= 1.0 + 1e-9 && r.acceleration <= 1.0 + 1e-9,
+            "case {case}: {r:?}"
+        );
+        let uniform = uniform_time_scaling(&path, &lim).unwrap();
+        assert_within_limits(&uniform.spline, &lim);
+        assert_within_limits(
+            &ScurveTrajectory::through_waypoints(&wp, &lim).unwrap(),
+            &lim,
+        );
+    }
+}
