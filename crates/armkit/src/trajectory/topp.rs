@@ -17,8 +17,8 @@
 //!    largest `u` allowed by the acceleration rows and by `x_i + 2Δu ∈ K_{i+1}`.
 //! 3. Time parameterisation: `u` is constant on each interval, so `s(t)` is quadratic there and
 //!    the interval lasts `2Δ / (ṡ_i + ṡ_{i+1})`. The limits hold at the grid points; between them
-//!    the trajectory is checked on `verify_substeps` points per interval (refined by golden-section
-//!    search around the largest) and at the path's knots (where the acceleration has kinks) and, if any ratio exceeds 1, uniformly slowed by the smallest factor that brings it back (plus a 1e-6 relative margin).
+//!    the trajectory is checked on `verify_substeps` points per interval (with the parabolic
+//!    estimate of the peak around the largest) and at the path's knots (where the acceleration has kinks) and, if any ratio exceeds 1, uniformly slowed by the smallest factor that brings it back (plus a 1e-6 relative margin).
 
 use super::cubic::CubicSpline;
 use super::sample::{JointSample, Trajectory};
@@ -375,8 +375,8 @@ pub fn time_optimal(
         time_scale: 1.0,
     };
 
-    // Verification on sub-steps of every interval (refined around the largest one by golden-section
-    // search) and at the path knots, then a uniform rescale if needed.
+    // Verification on sub-steps of every interval (with a parabolic peak estimate) and at the path
+    // knots, then a uniform rescale if needed.
     let mut buf = JointSample::new(dof);
     let mut ratio = |traj: &ToppTrajectory, i: usize, sigma: f64| -> f64 {
         traj.eval_interval(i, sigma, &mut buf);
@@ -389,40 +389,28 @@ pub fn time_optimal(
         rv.max(ra.sqrt())
     };
     let m = options.verify_substeps.max(2);
+    let mut sub = vec![0.0; m + 1];
     let mut needed = 0.0f64;
     let mut next_knot = 1;
     for i in 0..npts - 1 {
         let dt = traj.t[i + 1] - traj.t[i];
         let (mut best, mut best_k) = (f64::NEG_INFINITY, 0);
-        for k in 0..=m {
-            let r = ratio(&traj, i, dt * k as f64 / m as f64);
-            if r > best {
-                (best, best_k) = (r, k);
+        for (k, r) in sub.iter_mut().enumerate() {
+            *r = ratio(&traj, i, dt * k as f64 / m as f64);
+            if *r > best {
+                (best, best_k) = (*r, k);
             }
         }
         needed = needed.max(best);
-        // A smooth maximum between sub-steps: golden-section search on the bracketing sub-steps.
-        if best > 0.99 * needed {
-            let h = dt / m as f64;
-            let (mut lo, mut hi) = (
-                h * best_k.saturating_sub(1) as f64,
-                (h * (best_k + 1) as f64).min(dt),
-            );
-            const G: f64 = 0.618_033_988_749_894_8;
-            let (mut x1, mut x2) = (hi - G * (hi - lo), lo + G * (hi - lo));
-            let (mut f1, mut f2) = (ratio(&traj, i, x1), ratio(&traj, i, x2));
-            for _ in 0..12 {
-                if f1 > f2 {
-                    (hi, x2, f2) = (x2, x1, f1);
-                    x1 = hi - G * (hi - lo);
-                    f1 = ratio(&traj, i, x1);
-                } else {
-                    (lo, x1, f1) = (x1, x2, f2);
-                    x2 = lo + G * (hi - lo);
-                    f2 = ratio(&traj, i, x2);
-                }
+        // A smooth maximum between sub-steps: the vertex of the parabola through the largest
+        // sample and its neighbours.
+        if best_k > 0 && best_k < m {
+            let (f0, f1, f2) = (sub[best_k - 1], best, sub[best_k + 1]);
+            let curvature = 2.0 * f1 - f0 - f2;
+            if curvature > 0.0 {
+                let peak = f1 + (f2 - f0) * (f2 - f0) / (8.0 * curvature);
+                needed = needed.max(peak.min(2.0 * f1 - f0.min(f2)));
             }
-            needed = needed.max(f1).max(f2);
         }
         // The path's jerk jumps at its knots, so the acceleration has a kink (a possible peak)
         // there: check every knot inside the interval at its exact time,
