@@ -13,7 +13,7 @@
 use super::sample::{JointSample, Trajectory};
 use super::{check_vector, TrajectoryError};
 
-/// End conditions of one joint for [`Quintic`].
+/// The quintic polynomial of one joint in a [`Quintic`].
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct QuinticSegment {
     /// Coefficients `c_0..c_5` of `q(τ) = Σ c_k τ^k` [rad/s^k], `τ` [s] from the segment start.
