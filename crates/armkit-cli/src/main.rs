@@ -8,6 +8,7 @@ mod input;
 mod kinematics;
 mod output;
 mod robot;
+mod traj;
 
 use std::process::ExitCode;
 
@@ -31,6 +32,8 @@ enum Command {
     Jacobian(kinematics::JacobianArgs),
     /// Rigid-body dynamics: rnea, crba, aba, gravity, nle, coriolis.
     Dynamics(dynamics::DynamicsArgs),
+    /// Build, check and sample a joint trajectory.
+    Traj(traj::TrajArgs),
     /// Time armkit's algorithms in-process.
     Bench(bench::BenchArgs),
     /// Run the whole job on the built-in default robot and scene.
@@ -43,6 +46,7 @@ fn run(cli: Cli) -> anyhow::Result<serde_json::Value> {
         Command::Fk(args) => kinematics::fk(&args),
         Command::Jacobian(args) => kinematics::jacobian(&args),
         Command::Dynamics(args) => dynamics::run(&args),
+        Command::Traj(args) => traj::run(&args),
         Command::Bench(args) => bench::run(&args),
         Command::Demo(args) => demo::run(&args),
     }

@@ -9,6 +9,8 @@ mod error;
 pub mod kinematics;
 pub mod model;
 pub mod spatial;
+pub mod trajectory;
 
 pub use error::Error;
 pub use model::{Data, Model};
+
