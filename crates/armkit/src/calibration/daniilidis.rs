@@ -1,0 +1,104 @@
+//! Daniilidis, "Hand-eye calibration using dual quaternions", Int. J. Robotics Research 18(3),
+//! 1999.
+//!
+//! Each motion's dual quaternions `ǎ = a + ε·a′`, `b̌` (scalar parts made non-negative) give
+//! the 6×8 block `[[a − b, [a + b]×, 0, 0], [a′ − b′, [a′ + b′]×, a − b, [a + b]×]]` acting on
+//! `(q, q′)` of `X`; rotation and translation come together from the two-dimensional null
+//! space of the stacked blocks (here via the 8×8 normal matrix) and the unit / orthogonality
+//! constraints `|q| = 1`, `q·q′ = 0`.
+
+use nalgebra::{Isometry3, Quaternion, SMatrix, SVector, SymmetricEigen, UnitQuaternion, Vector4};
+
+use super::lie::skew;
+use super::{CalibrationError, Method, Motion};
+
+/// Real and dual part of a unit dual quaternion, scalar part of the real part ≥ 0.
+fn dual_quaternion(m: &Isometry3<f64>) -> (Quaternion<f64>, Quaternion<f64>) {
+    let q = *m.rotation.quaternion();
+    let q = if q.w < 0.0 { -q } else { q };
+    let t = m.translation.vector;
+    let dual = Quaternion::new(0.0, t.x, t.y, t.z) * q * 0.5;
+    (q, dual)
+}
+
+/// Solves `A·X = X·B` by Daniilidis' dual-quaternion method.
+pub fn daniilidis(motions: &[Motion]) -> Result<Isometry3<f64>, CalibrationError> {
+    let mut normal = SMatrix::<f64, 8, 8>::zeros();
+    for m in motions {
+        let (qa, da) = dual_quaternion(&m.a);
+        let (qb, db) = dual_quaternion(&m.b);
+        let (a, b, a_, b_) = (qa.imag(), qb.imag(), da.imag(), db.imag());
+        let mut s = SMatrix::<f64, 6, 8>::zeros();
+        s.fixed_view_mut::<3, 1>(0, 0).copy_from(&(a - b));
+        s.fixed_view_mut::<3, 3>(0, 1).copy_from(&skew(&(a + b)));
+        s.fixed_view_mut::<3, 1>(3, 0).copy_from(&(a_ - b_));
+        s.fixed_view_mut::<3, 3>(3, 1).copy_from(&skew(&(a_ + b_)));
+        s.fixed_view_mut::<3, 1>(3, 4).copy_from(&(a - b));
+        s.fixed_view_mut::<3, 3>(3, 5).copy_from(&skew(&(a + b)));
+        normal += s.transpose() * s;
+    }
+    let eig = SymmetricEigen::new(normal);
+    let mut idx: [usize; 8] = [0, 1, 2, 3, 4, 5, 6, 7];
+    idx.sort_by(|&i, &j| eig.eigenvalues[i].total_cmp(&eig.eigenvalues[j]));
+    let v1: SVector<f64, 8> = eig.eigenvectors.column(idx[0]).into();
+    let v2: SVector<f64, 8> = eig.eigenvectors.column(idx[1]).into();
+    let (u1, w1) = (
+        v1.fixed_rows::<4>(0).into_owned(),
+        v1.fixed_rows::<4>(4).into_owned(),
+    );
+    let (u2, w2) = (
+        v2.fixed_rows::<4>(0).into_owned(),
+        v2.fixed_rows::<4>(4).into_owned(),
+    );
+    let (l1, l2) =
+        null_space_weights(&u1, &w1, &u2, &w2).ok_or(CalibrationError::SolverFailed {
+            method: Method::Daniilidis,
+            reason: "no unit dual quaternion in the null space",
+        })?;
+    let q = u1 * l1 + u2 * l2;
+    let d = w1 * l1 + w2 * l2;
+    let q = Quaternion::new(q[0], q[1], q[2], q[3]);
+    let d = Quaternion::new(d[0], d[1], d[2], d[3]);
+    let rotation = UnitQuaternion::try_new(q, 1e-300).ok_or(CalibrationError::SolverFailed {
+        method: Method::Daniilidis,
+        reason: "zero real part",
+    })?;
+    let t = (d * rotation.quaternion().conjugate() * 2.0).imag();
+    Ok(Isometry3::from_parts(t.into(), rotation))
+}
+
+/// `(λ₁, λ₂)` with `|λ₁u₁ + λ₂u₂| = 1` and `(λ₁u₁ + λ₂u₂)·(λ₁w₁ + λ₂w₂) = 0`.
+fn null_space_weights(
+    u1: &Vector4<f64>,
+    w1: &Vector4<f64>,
+    u2: &Vector4<f64>,
+    w2: &Vector4<f64>,
+) -> Option<(f64, f64)> {
+    // Orthogonality: a·s² + b·s + c = 0 for s = λ₁/λ₂ (or, swapped, for λ₂/λ₁).
+    let (a, b, c) = (u1.dot(w1), u1.dot(w2) + u2.dot(w1), u2.dot(w2));
+    let swapped = a.abs() < c.abs();
+    let (a, c) = if swapped { (c, a) } else { (a, c) };
+    let (p, q) = if swapped { (u2, u1) } else { (u1, u2) };
+    let roots = if a.abs() > 1e-300 {
+        let disc = (b * b - 4.0 * a * c).max(0.0).sqrt();
+        [(-b + disc) / (2.0 * a), (-b - disc) / (2.0 * a)]
+    } else if b.abs() > 1e-300 {
+        [-c / b, -c / b]
+    } else {
+        [0.0, 0.0]
+    };
+    // Norm: |s·p + q|² · λ² = 1; keep the root with the larger |s·p + q| (Daniilidis §4).
+    let norm2 = |s: f64| (p * s + q).norm_squared();
+    let s = if norm2(roots[0]) >= norm2(roots[1]) {
+        roots[0]
+    } else {
+        roots[1]
+    };
+    let n2 = norm2(s);
+    if !(n2 > 1e-300) {
+        return None;
+    }
+    let lq = 1.0 / n2.sqrt();
+    let lp = s * lq;
+    Some(if swapped { (lq, lp) } else { (lp, lq) })
+}

@@ -1,0 +1,115 @@
+//! Relative motions `A·X = X·B` built from pose pairs, and the linear steps shared by the
+//! closed-form solvers.
+
+use nalgebra::{Isometry3, Matrix3, Quaternion, Rotation3, UnitQuaternion, Vector3};
+
+use super::{lie, CalibrationError, Method};
+
+/// One relative motion between two recorded poses `i` and `j`.
+///
+/// Eye-in-hand: `a = T_gripper2base[j]⁻¹ · T_gripper2base[i]` (motion of the gripper) and
+/// `b = T_target2cam[j] · T_target2cam[i]⁻¹` (motion of the camera), so that `a·X = X·b` with
+/// `X = T_cam2gripper`. Eye-to-hand uses `T_base2gripper = T_gripper2base⁻¹` in place of the
+/// robot poses and then `X = T_cam2base`.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Motion {
+    /// Robot-side motion `A` (translation [m]).
+    pub a: Isometry3<f64>,
+    /// Camera-side motion `B` (translation [m]).
+    pub b: Isometry3<f64>,
+    /// Rotation vector of `A` (axis · angle [rad]).
+    pub log_a: Vector3<f64>,
+    /// Rotation vector of `B` (axis · angle [rad]).
+    pub log_b: Vector3<f64>,
+}
+
+impl Motion {
+    /// Motion from pose `i` to pose `j` of `robot` (`T_gripper2base`, or its inverse for
+    /// eye-to-hand) and `camera` (`T_target2cam`).
+    pub fn between(
+        robot: &[Isometry3<f64>],
+        camera: &[Isometry3<f64>],
+        i: usize,
+        j: usize,
+    ) -> Self {
+        let a = robot[j].inv_mul(&robot[i]);
+        let b = camera[j] * camera[i].inverse();
+        Motion {
+            a,
+            b,
+            log_a: lie::log(&a.rotation),
+            log_b: lie::log(&b.rotation),
+        }
+    }
+}
+
+/// All `n(n−1)/2` motions `(i, j)`, `i < j`, of `n` pose pairs.
+///
+/// All pairs rather than consecutive ones: every pose then enters with the same weight
+/// whatever the recording order, and the closed forms are measurably more accurate.
+pub fn all_pair_motions(robot: &[Isometry3<f64>], camera: &[Isometry3<f64>]) -> Vec<Motion> {
+    let n = robot.len().min(camera.len());
+    let mut out = Vec::with_capacity(n * n.saturating_sub(1) / 2);
+    for i in 0..n {
+        for j in i + 1..n {
+            out.push(Motion::between(robot, camera, i, j));
+        }
+    }
+    out
+}
+
+/// Translation of `X` given its rotation: least squares over the stacked systems
+/// `(R_A − I)·p_X = R_X·p_B − p_A` (normal equations, 3×3).
+pub(crate) fn translation_least_squares(
+    motions: &[Motion],
+    r_x: &UnitQuaternion<f64>,
+    method: Method,
+) -> Result<Vector3<f64>, CalibrationError> {
+    let mut lhs = Matrix3::zeros();
+    let mut rhs = Vector3::zeros();
+    for m in motions {
+        let c = m.a.rotation.to_rotation_matrix().into_inner() - Matrix3::identity();
+        let d = r_x * m.b.translation.vector - m.a.translation.vector;
+        lhs += c.transpose() * c;
+        rhs += c.transpose() * d;
+    }
+    lhs.cholesky()
+        .map(|ch| ch.solve(&rhs))
+        .ok_or(CalibrationError::SolverFailed {
+            method,
+            reason: "the translation system (R_A − I) is singular",
+        })
+}
+
+/// Nearest rotation (Frobenius) to a 3×3 matrix, with the determinant forced to +1.
+pub(crate) fn project_to_so3(m: &Matrix3<f64>) -> Option<UnitQuaternion<f64>> {
+    let svd = m.svd(true, true);
+    let (u, v_t) = (svd.u?, svd.v_t?);
+    let d = (u * v_t).determinant().signum();
+    let r = u * Matrix3::from_diagonal(&Vector3::new(1.0, 1.0, d)) * v_t;
+    Some(UnitQuaternion::from_rotation_matrix(
+        &Rotation3::from_matrix_unchecked(r),
+    ))
+}
+
+/// `T_target2base` (eye-in-hand) or `T_target2gripper` (eye-to-hand) implied by `x`: the mean of
+/// `robot[i] · X · camera[i]` (chordal quaternion mean, arithmetic mean of translations).
+pub(crate) fn mean_target_pose(
+    robot: &[Isometry3<f64>],
+    camera: &[Isometry3<f64>],
+    x: &Isometry3<f64>,
+) -> Isometry3<f64> {
+    let mut q_sum = Quaternion::new(0.0, 0.0, 0.0, 0.0);
+    let mut t_sum = Vector3::zeros();
+    let mut first: Option<Quaternion<f64>> = None;
+    for (g, c) in robot.iter().zip(camera) {
+        let y = g * x * c;
+        let q = *y.rotation.quaternion();
+        let q0 = *first.get_or_insert(q);
+        q_sum += if q.dot(&q0) < 0.0 { -q } else { q };
+        t_sum += y.translation.vector;
+    }
+    let n = robot.len().max(1) as f64;
+    let rotation = UnitQuaternion::try_new(q_sum, 1e-300).unwrap_or_else(UnitQuaternion::identity);
+    Isometry3::from_parts((t_sum / n).into(), rotation)
+}

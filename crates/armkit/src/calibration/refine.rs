@@ -1,0 +1,324 @@
+//! Maximum-likelihood refinement of `X` together with the fixed target pose `Y`.
+//!
+//! Instead of relative motions (whose noise is correlated between pairs), every recorded pose
+//! pair `i` gives one residual of the loop `H_i · X · C_i = Y`, where `H_i` is the robot pose as
+//! it enters `A·X = X·B` (`T_gripper2base`, or `T_base2gripper` for eye-to-hand), `C_i =
+//! T_target2cam` and `Y` the constant target pose (`T_target2base`, or `T_target2gripper`):
+//!
+//! `r_i = (Log(R_{T_i}·R_Yᵀ), p_{T_i} − p_Y)`, `T_i = H_i·X·C_i`  (rad, m).
+//!
+//! Noise model (per axis, independent, on both pose lists): `R ← R·Exp(ω)`, `ω ~ N(0, σ_r²)`,
+//! `p ← p + ε`, `ε ~ N(0, σ_t²)` in the pose's parent frame. To first order the residual then
+//! has the 6×6 covariance `Σ_i = [[(σ_rR² + σ_rC²)·I, σ_rR²·[ℓ_i]×], [·ᵀ, σ_rR²·[ℓ_i]×[ℓ_i]×ᵀ +
+//! (σ_tR² + σ_tC²)·I]]` with `ℓ_i` the lever from the robot flange to the target (robot rotation
+//! noise moves the target by `ω × ℓ`). The refinement minimises `Σ w_i·r_iᵀ Σ_i⁻¹ r_i` by
+//! Levenberg–Marquardt on `SO(3) × R³` for `X` and `Y` (left perturbations, exact SO(3)
+//! Jacobians). Unless a [`NoiseModel`] is given, the scales are estimated from the residuals
+//! (moment matching, robot and camera assumed equally noisy) and the problem is re-solved, three
+//! rounds in all. The covariance of `X` is the inverse Gauss–Newton Hessian at the optimum.
+//!
+//! This is the "AX = YB" formulation of Zhuang, Roth & Sudhakar (IEEE T-RA 10(4), 1994) with the
+//! Mahalanobis weighting of Strobl & Hirzinger ("Optimal hand-eye calibration", IROS 2006).
+
+use nalgebra::{
+    Isometry3, Matrix3, Matrix6, SMatrix, SVector, Translation3, UnitQuaternion, Vector3, Vector6,
+};
+
+use super::lie::{left_jacobian_inv, log, skew};
+use super::motion::mean_target_pose;
+use super::{CalibrationError, Method, Setup};
+
+/// Standard deviations of the pose noise, per axis.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct NoiseModel {
+    /// Robot pose rotation noise [rad].
+    pub robot_rot_std: f64,
+    /// Robot pose translation noise [m].
+    pub robot_trans_std: f64,
+    /// Camera (target detection) rotation noise [rad].
+    pub camera_rot_std: f64,
+    /// Camera (target detection) translation noise [m].
+    pub camera_trans_std: f64,
+}
+
+/// Result of [`refine`].
+#[derive(Debug, Clone, PartialEq)]
+#[non_exhaustive]
+pub struct Refinement {
+    /// `X`: `T_cam2gripper` (eye-in-hand) or `T_cam2base` (eye-to-hand).
+    pub x: Isometry3<f64>,
+    /// `Y`: `T_target2base` (eye-in-hand) or `T_target2gripper` (eye-to-hand).
+    pub target: Isometry3<f64>,
+    /// Noise scales used in the last round (given or estimated).
+    pub noise: NoiseModel,
+    /// Standard deviation of the rotation of `X`, per axis of the robot-side frame [rad].
+    pub x_rot_std: Vector3<f64>,
+    /// Standard deviation of the translation of `X`, per axis of the robot-side frame [m].
+    pub x_trans_std: Vector3<f64>,
+    /// Mahalanobis norm `√(r_iᵀ Σ_i⁻¹ r_i)` of every pose pair's residual (dimensionless).
+    pub mahalanobis: Vec<f64>,
+}
+
+const ROUNDS: usize = 3;
+const MAX_ITERATIONS: usize = 50;
+
+/// Residual of pose pair `(h, c)` and its Jacobian with respect to
+/// `(δφ_X, δp_X, δφ_Y, δp_Y)`, plus the lever `ℓ` of the noise model.
+fn linearise(
+    h: &Isometry3<f64>,
+    c: &Isometry3<f64>,
+    x: &Isometry3<f64>,
+    y: &Isometry3<f64>,
+    setup: Setup,
+) -> (Vector6<f64>, SMatrix<f64, 6, 12>, Vector3<f64>) {
+    let t = h * x * c;
+    let r_rot = log(&(t.rotation * y.rotation.inverse()));
+    let r_trans = t.translation.vector - y.translation.vector;
+    let rh = h.rotation.to_rotation_matrix().into_inner();
+    let jl = left_jacobian_inv(&r_rot);
+    let mut jac = SMatrix::<f64, 6, 12>::zeros();
+    jac.fixed_view_mut::<3, 3>(0, 0).copy_from(&(jl * rh));
+    jac.fixed_view_mut::<3, 3>(0, 6)
+        .copy_from(&(-jl.transpose()));
+    jac.fixed_view_mut::<3, 3>(3, 0)
+        .copy_from(&(-rh * skew(&(x.rotation * c.translation.vector))));
+    jac.fixed_view_mut::<3, 3>(3, 3).copy_from(&rh);
+    jac.fixed_view_mut::<3, 3>(3, 9)
+        .copy_from(&(-Matrix3::identity()));
+    let lever = match setup {
+        Setup::EyeInHand => t.translation.vector - h.translation.vector,
+        Setup::EyeToHand => t.translation.vector,
+    };
+    let mut r = Vector6::zeros();
+    r.fixed_rows_mut::<3>(0).copy_from(&r_rot);
+    r.fixed_rows_mut::<3>(3).copy_from(&r_trans);
+    (r, jac, lever)
+}
+
+/// Information matrix `Σ⁻¹` of one residual under `noise` (see the module doc).
+fn information(noise: &NoiseModel, lever: &Vector3<f64>) -> Option<Matrix6<f64>> {
+    let (srr, src) = (noise.robot_rot_std.powi(2), noise.camera_rot_std.powi(2));
+    let st = noise.robot_trans_std.powi(2) + noise.camera_trans_std.powi(2);
+    let l = skew(lever);
+    let mut cov = Matrix6::zeros();
+    cov.fixed_view_mut::<3, 3>(0, 0)
+        .copy_from(&(Matrix3::identity() * (srr + src)));
+    cov.fixed_view_mut::<3, 3>(0, 3).copy_from(&(l * srr));
+    cov.fixed_view_mut::<3, 3>(3, 0)
+        .copy_from(&(l.transpose() * srr));
+    cov.fixed_view_mut::<3, 3>(3, 3)
+        .copy_from(&(l * l.transpose() * srr + Matrix3::identity() * st));
+    cov.cholesky().map(|c| c.inverse())
+}
+
+/// Moment estimate of the noise scales from residuals (robot and camera equally noisy):
+/// `E|r_rot|² = 6σ_r²`, `E|r_trans|² = 2σ_r²|ℓ|² + 6σ_t²`, corrected for the 12 fitted
+/// parameters.
+fn estimate_noise(residuals: &[(Vector6<f64>, Vector3<f64>, f64)]) -> NoiseModel {
+    let (mut wsum, mut rot2, mut trans2, mut lever2) = (0.0, 0.0, 0.0, 0.0);
+    for (r, l, w) in residuals {
+        wsum += w;
+        rot2 += w * r.fixed_rows::<3>(0).norm_squared();
+        trans2 += w * r.fixed_rows::<3>(3).norm_squared();
+        lever2 += w * l.norm_squared();
+    }
+    let dof = (6.0 * wsum - 12.0).max(1.0) / (6.0 * wsum);
+    let wsum = wsum.max(f64::MIN_POSITIVE);
+    let (rot2, trans2, lever2) = (rot2 / wsum / dof, trans2 / wsum / dof, lever2 / wsum);
+    let sr2 = (rot2 / 6.0).max(1e-30);
+    let lever_m = lever2.sqrt().max(1e-3);
+    let st2 = ((trans2 - 2.0 * sr2 * lever2) / 6.0)
+        .max(trans2 / 600.0)
+        .max((0.01 * lever_m).powi(2) * sr2)
+        .max(1e-30);
+    // Keep the rotation weight finite when the rotation residuals vanish.
+    let sr2 = sr2.max((0.01 / lever_m).powi(2) * st2);
+    NoiseModel {
+        robot_rot_std: sr2.sqrt(),
+        robot_trans_std: st2.sqrt(),
+        camera_rot_std: sr2.sqrt(),
+        camera_trans_std: st2.sqrt(),
+    }
+}
+
+fn retract(
+    x: &Isometry3<f64>,
+    y: &Isometry3<f64>,
+    d: &SVector<f64, 12>,
+) -> (Isometry3<f64>, Isometry3<f64>) {
+    let v = |k: usize| Vector3::new(d[k], d[k + 1], d[k + 2]);
+    let x2 = Isometry3::from_parts(
+        Translation3::from(x.translation.vector + v(3)),
+        UnitQuaternion::from_scaled_axis(v(0)) * x.rotation,
+    );
+    let y2 = Isometry3::from_parts(
+        Translation3::from(y.translation.vector + v(9)),
+        UnitQuaternion::from_scaled_axis(v(6)) * y.rotation,
+    );
+    (x2, y2)
+}
+
+struct Problem<'a> {
+    robot: &'a [Isometry3<f64>],
+    camera: &'a [Isometry3<f64>],
+    weights: &'a [f64],
+    setup: Setup,
+}
+
+impl Problem<'_> {
+    fn cost(&self, x: &Isometry3<f64>, y: &Isometry3<f64>, info: &[Matrix6<f64>]) -> f64 {
+        let mut cost = 0.0;
+        for i in 0..self.robot.len() {
+            if self.weights[i] > 0.0 {
+                let (r, _, _) = linearise(&self.robot[i], &self.camera[i], x, y, self.setup);
+                cost += self.weights[i] * (r.transpose() * info[i] * r)[0];
+            }
+        }
+        cost
+    }
+
+    /// Levenberg–Marquardt with fixed information matrices; returns the final Hessian.
+    fn solve(
+        &self,
+        x: &mut Isometry3<f64>,
+        y: &mut Isometry3<f64>,
+        info: &[Matrix6<f64>],
+    ) -> SMatrix<f64, 12, 12> {
+        let mut lambda = 1e-6;
+        let mut hess = SMatrix::<f64, 12, 12>::zeros();
+        let mut cost = self.cost(x, y, info);
+        for _ in 0..MAX_ITERATIONS {
+            hess.fill(0.0);
+            let mut grad = SVector::<f64, 12>::zeros();
+            for i in 0..self.robot.len() {
+                if self.weights[i] > 0.0 {
+                    let (r, j, _) = linearise(&self.robot[i], &self.camera[i], x, y, self.setup);
+                    let jtw = j.transpose() * info[i] * self.weights[i];
+                    hess += jtw * j;
+                    grad += jtw * r;
+                }
+            }
+            let mut improved = false;
+            while lambda < 1e12 {
+                let mut damped = hess;
+                for k in 0..12 {
+                    damped[(k, k)] += lambda * hess[(k, k)].max(1e-300);
+                }
+                let Some(step) = damped.cholesky().map(|c| -c.solve(&grad)) else {
+                    lambda *= 10.0;
+                    continue;
+                };
+                let (x2, y2) = retract(x, y, &step);
+                let cost2 = self.cost(&x2, &y2, info);
+                if cost2 <= cost {
+                    let converged = cost - cost2 <= 1e-14 * cost || step.amax() < 1e-15;
+                    (*x, *y, cost) = (x2, y2, cost2);
+                    lambda = (lambda / 10.0).max(1e-12);
+                    improved = !converged;
+                    break;
+                }
+                lambda *= 10.0;
+            }
+            if !improved {
+                break;
+            }
+        }
+        hess
+    }
+}
+
+/// Refines `x0` (and the target pose it implies) by weighted nonlinear least squares over all
+/// pose pairs; see the module documentation for the cost and the noise model.
+///
+/// * `robot` — robot poses as they enter `A·X = X·B`: `T_gripper2base` for eye-in-hand,
+///   `T_base2gripper` for eye-to-hand (translation [m]).
+/// * `camera` — `T_target2cam` (translation [m]).
+/// * `weights` — per pose-pair weight (`0` drops the pair; `None` = all `1`).
+/// * `noise` — known noise scales; `None` estimates them from the residuals.
+pub fn refine(
+    robot: &[Isometry3<f64>],
+    camera: &[Isometry3<f64>],
+    setup: Setup,
+    x0: &Isometry3<f64>,
+    weights: Option<&[f64]>,
+    noise: Option<&NoiseModel>,
+) -> Result<Refinement, CalibrationError> {
+    let n = robot.len();
+    if camera.len() != n || weights.is_some_and(|w| w.len() != n) {
+        return Err(CalibrationError::LengthMismatch {
+            gripper: n,
+            camera: camera.len(),
+        });
+    }
+    let ones = vec![1.0; n];
+    let weights = weights.unwrap_or(&ones);
+    let rx: Vec<_> = (0..n)
+        .filter(|&i| weights[i] > 0.0)
+        .map(|i| robot[i])
+        .collect();
+    let ry: Vec<_> = (0..n)
+        .filter(|&i| weights[i] > 0.0)
+        .map(|i| camera[i])
+        .collect();
+    if rx.len() < 3 {
+        return Err(CalibrationError::TooFewPoses {
+            got: rx.len(),
+            min: 3,
+        });
+    }
+    let problem = Problem {
+        robot,
+        camera,
+        weights,
+        setup,
+    };
+    let mut x = *x0;
+    let mut y = mean_target_pose(&rx, &ry, &x);
+    let failed = CalibrationError::SolverFailed {
+        method: Method::Refine,
+        reason: "singular residual covariance or normal equations",
+    };
+    let mut model = *noise.unwrap_or(&NoiseModel {
+        robot_rot_std: 1.0,
+        robot_trans_std: 1.0,
+        camera_rot_std: 1.0,
+        camera_trans_std: 1.0,
+    });
+    let mut hess = SMatrix::<f64, 12, 12>::zeros();
+    let mut info = vec![Matrix6::identity(); n];
+    for _ in 0..ROUNDS {
+        let lin: Vec<_> = (0..n)
+            .map(|i| {
+                let (r, _, l) = linearise(&robot[i], &camera[i], &x, &y, setup);
+                (r, l, weights[i])
+            })
+            .collect();
+        if noise.is_none() {
+            model = estimate_noise(&lin);
+        }
+        for (inf, (_, l, _)) in info.iter_mut().zip(&lin) {
+            *inf = information(&model, l).ok_or(failed.clone())?;
+        }
+        hess = problem.solve(&mut x, &mut y, &info);
+        if noise.is_some() {
+            break;
+        }
+    }
+    let cov = hess.cholesky().ok_or(failed)?.inverse();
+    let mahalanobis = (0..n)
+        .map(|i| {
+            let (r, _, l) = linearise(&robot[i], &camera[i], &x, &y, setup);
+            let inf = information(&model, &l).unwrap_or(info[i]);
+            (r.transpose() * inf * r)[0].max(0.0).sqrt()
+        })
+        .collect();
+    let d = cov.diagonal();
+    Ok(Refinement {
+        x,
+        target: y,
+        noise: model,
+        x_rot_std: Vector3::new(d[0], d[1], d[2]).map(f64::sqrt),
+        x_trans_std: Vector3::new(d[3], d[4], d[5]).map(f64::sqrt),
+        mahalanobis,
+    })
+}
