@@ -14,7 +14,8 @@
 //! noise moves the target by `ω × ℓ`). The refinement minimises `Σ w_i·r_iᵀ Σ_i⁻¹ r_i` by
 //! Levenberg–Marquardt on `SO(3) × R³` for `X` and `Y` (left perturbations, exact SO(3)
 //! Jacobians). Unless a [`NoiseModel`] is given, the scales are estimated from the residuals
-//! (moment matching, robot and camera assumed equally noisy) and the problem is re-solved, three
+//! (maximum likelihood over the two variance components, robot and camera assumed equally
+//! noisy) and the problem is re-solved, three
 //! rounds in all. The covariance of `X` is the inverse Gauss–Newton Hessian at the optimum.
 //!
 //! This is the "AX = YB" formulation of Zhuang, Roth & Sudhakar (IEEE T-RA 10(4), 1994) with the
@@ -111,28 +112,73 @@ fn information(noise: &NoiseModel, lever: &Vector3<f64>) -> Option<Matrix6<f64>>
     cov.cholesky().map(|c| c.inverse())
 }
 
-/// Moment estimate of the noise scales from residuals (robot and camera equally noisy):
-/// `E|r_rot|² = 6σ_r²`, `E|r_trans|² = 2σ_r²|ℓ|² + 6σ_t²`, corrected for the 12 fitted
-/// parameters.
+/// Residual covariance blocks for unit rotation / translation variance: `Σ = σ_r²·Q_r + σ_t²·Q_t`
+/// with robot and camera equally noisy (see the module doc).
+fn unit_covariances(lever: &Vector3<f64>) -> (Matrix6<f64>, Matrix6<f64>) {
+    let l = skew(lever);
+    let mut qr = Matrix6::zeros();
+    qr.fixed_view_mut::<3, 3>(0, 0)
+        .copy_from(&(Matrix3::identity() * 2.0));
+    qr.fixed_view_mut::<3, 3>(0, 3).copy_from(&l);
+    qr.fixed_view_mut::<3, 3>(3, 0).copy_from(&l.transpose());
+    qr.fixed_view_mut::<3, 3>(3, 3)
+        .copy_from(&(l * l.transpose()));
+    let mut qt = Matrix6::zeros();
+    qt.fixed_view_mut::<3, 3>(3, 3)
+        .copy_from(&(Matrix3::identity() * 2.0));
+    (qr, qt)
+}
+
+/// Maximum-likelihood estimate of the noise scales `(σ_r², σ_t²)` from residuals (robot and
+/// camera equally noisy), by the multiplicative fixed point of the variance-component
+/// likelihood equations, `θ_k ← θ_k · Σ rᵀΣ⁻¹Q_kΣ⁻¹r / Σ tr(Σ⁻¹Q_k)`, corrected for the 12
+/// fitted parameters. It uses the rotation–translation correlation through the lever, which
+/// separates robot rotation noise from translation noise far better than matching norms.
 fn estimate_noise(residuals: &[(Vector6<f64>, Vector3<f64>, f64)]) -> NoiseModel {
-    let (mut wsum, mut rot2, mut trans2, mut lever2) = (0.0, 0.0, 0.0, 0.0);
-    for (r, l, w) in residuals {
+    let (mut wsum, mut rot2, mut trans2) = (0.0, 0.0, 0.0);
+    for (r, _, w) in residuals {
         wsum += w;
         rot2 += w * r.fixed_rows::<3>(0).norm_squared();
         trans2 += w * r.fixed_rows::<3>(3).norm_squared();
-        lever2 += w * l.norm_squared();
     }
-    let dof = (6.0 * wsum - 12.0).max(1.0) / (6.0 * wsum);
     let wsum = wsum.max(f64::MIN_POSITIVE);
-    let (rot2, trans2, lever2) = (rot2 / wsum / dof, trans2 / wsum / dof, lever2 / wsum);
-    let sr2 = (rot2 / 6.0).max(1e-30);
-    let lever_m = lever2.sqrt().max(1e-3);
-    let st2 = ((trans2 - 2.0 * sr2 * lever2) / 6.0)
-        .max(trans2 / 600.0)
-        .max((0.01 * lever_m).powi(2) * sr2)
-        .max(1e-30);
-    // Keep the rotation weight finite when the rotation residuals vanish.
-    let sr2 = sr2.max((0.01 / lever_m).powi(2) * st2);
+    let dof = ((6.0 * wsum - 12.0) / (6.0 * wsum)).max(1.0 / (6.0 * wsum));
+    // Start: moment estimates, all translation residual attributed to translation noise.
+    let mut sr2 = (rot2 / wsum / 6.0).max(1e-30);
+    let mut st2 = (trans2 / wsum / 6.0).max(1e-30);
+    let blocks: Vec<_> = residuals
+        .iter()
+        .filter(|(_, _, w)| *w > 0.0)
+        .map(|(r, l, w)| (r, unit_covariances(l), *w))
+        .collect();
+    for _ in 0..30 {
+        let (mut num_r, mut den_r, mut num_t, mut den_t) = (0.0, 0.0, 0.0, 0.0);
+        for (r, (qr, qt), w) in &blocks {
+            let Some(inv) = (qr * sr2 + qt * st2).cholesky().map(|c| c.inverse()) else {
+                continue;
+            };
+            let u = inv * *r;
+            num_r += w * (u.transpose() * qr * u)[0];
+            num_t += w * (u.transpose() * qt * u)[0];
+            den_r += w * (inv * qr).trace();
+            den_t += w * (inv * qt).trace();
+        }
+        if !(den_r > 0.0 && den_t > 0.0) {
+            break;
+        }
+        let (nr, nt) = (
+            (sr2 * num_r / den_r).max(1e-30),
+            (st2 * num_t / den_t).max(1e-30),
+        );
+        let done = (nr / sr2 - 1.0).abs() < 1e-4 && (nt / st2 - 1.0).abs() < 1e-4;
+        (sr2, st2) = (nr, nt);
+        if done {
+            break;
+        }
+    }
+    let (sr2, st2) = (sr2 / dof, st2 / dof);
+    // Keep both weights finite relative to each other (1 m reference lever).
+    let (sr2, st2) = (sr2.max(1e-8 * st2), st2.max(1e-8 * sr2));
     NoiseModel {
         robot_rot_std: sr2.sqrt(),
         robot_trans_std: st2.sqrt(),
@@ -321,4 +367,38 @@ pub fn refine(
         x_trans_std: Vector3::new(d[3], d[4], d[5]).map(f64::sqrt),
         mahalanobis,
     })
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn jacobian_matches_finite_differences() {
+        let h = Isometry3::new(Vector3::new(0.3, -0.2, 0.5), Vector3::new(0.4, 0.1, -0.7));
+        let c = Isometry3::new(Vector3::new(0.05, 0.02, 0.4), Vector3::new(-0.3, 0.8, 0.2));
+        let x = Isometry3::new(
+            Vector3::new(0.02, 0.07, -0.03),
+            Vector3::new(1.0, -0.5, 0.3),
+        );
+        let y0 = h * x * c;
+        let y = Isometry3::new(
+            y0.translation.vector + Vector3::new(0.01, -0.02, 0.005),
+            Vector3::zeros(),
+        ) * Isometry3::rotation(Vector3::new(0.05, 0.1, -0.02))
+            * Isometry3::from_parts(Translation3::identity(), y0.rotation);
+        let (r0, jac, _) = linearise(&h, &c, &x, &y, Setup::EyeInHand);
+        for k in 0..12 {
+            let mut d = SVector::<f64, 12>::zeros();
+            d[k] = 1e-7;
+            let (x2, y2) = retract(&x, &y, &d);
+            let (r1, _, _) = linearise(&h, &c, &x2, &y2, Setup::EyeInHand);
+            let fd = (r1 - r0) / 1e-7;
+            assert!(
+                (fd - jac.column(k)).norm() < 1e-5,
+                "column {k}: {fd} vs {}",
+                jac.column(k)
+            );
+        }
+    }
 }
