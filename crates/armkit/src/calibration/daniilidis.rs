@@ -1,7 +1,7 @@
 //! Daniilidis, "Hand-eye calibration using dual quaternions", Int. J. Robotics Research 18(3),
 //! 1999.
 //!
-//! Each motion's dual quaternions `ǎ = a + ε·a′`, `b̌` (scalar parts made non-negative) give
+//! Each motion's dual quaternions `ǎ = a + ε·a′`, `b̌` (signs made consistent) give
 //! the 6×8 block `[[a − b, [a + b]×, 0, 0], [a′ − b′, [a′ + b′]×, a − b, [a + b]×]]` acting on
 //! `(q, q′)` of `X`; rotation and translation come together from the two-dimensional null
 //! space of the stacked blocks (here via the 8×8 normal matrix) and the unit / orthogonality
@@ -12,10 +12,12 @@ use nalgebra::{Isometry3, Quaternion, SMatrix, SVector, SymmetricEigen, UnitQuat
 use super::lie::skew;
 use super::{CalibrationError, Method, Motion};
 
-/// Real and dual part of a unit dual quaternion, scalar part of the real part ≥ 0.
-fn dual_quaternion(m: &Isometry3<f64>) -> (Quaternion<f64>, Quaternion<f64>) {
-    let q = *m.rotation.quaternion();
-    let q = if q.w < 0.0 { -q } else { q };
+/// Real and dual part of the unit dual quaternion of rotation `q` and the translation of `m`.
+fn dual_quaternion(
+    q: &UnitQuaternion<f64>,
+    m: &Isometry3<f64>,
+) -> (Quaternion<f64>, Quaternion<f64>) {
+    let q = *q.quaternion();
     let t = m.translation.vector;
     let dual = Quaternion::new(0.0, t.x, t.y, t.z) * q * 0.5;
     (q, dual)
@@ -25,8 +27,8 @@ fn dual_quaternion(m: &Isometry3<f64>) -> (Quaternion<f64>, Quaternion<f64>) {
 pub fn daniilidis(motions: &[Motion]) -> Result<Isometry3<f64>, CalibrationError> {
     let mut normal = SMatrix::<f64, 8, 8>::zeros();
     for m in motions {
-        let (qa, da) = dual_quaternion(&m.a);
-        let (qb, db) = dual_quaternion(&m.b);
+        let (qa, da) = dual_quaternion(&m.q_a, &m.a);
+        let (qb, db) = dual_quaternion(&m.q_b, &m.b);
         let (a, b, a_, b_) = (qa.imag(), qb.imag(), da.imag(), db.imag());
         let mut s = SMatrix::<f64, 6, 8>::zeros();
         s.fixed_view_mut::<3, 1>(0, 0).copy_from(&(a - b));

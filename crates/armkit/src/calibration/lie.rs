@@ -15,6 +15,17 @@ pub(crate) fn log(q: &UnitQuaternion<f64>) -> Vector3<f64> {
     v * (angle / n)
 }
 
+/// Rotation vector of a quaternion without choosing the short way round: the angle
+/// `2·atan2(|v|, w)` lies in [0, 2π], so `q` and `−q` give different (equivalent) vectors.
+pub(crate) fn log_unwrapped(q: &UnitQuaternion<f64>) -> Vector3<f64> {
+    let v = q.imag();
+    let n = v.norm();
+    if n < 1e-300 {
+        return Vector3::zeros();
+    }
+    v * (2.0 * n.atan2(q.w) / n)
+}
+
 /// Skew-symmetric matrix `[v]×` with `[v]× u = v × u`.
 pub(crate) fn skew(v: &Vector3<f64>) -> Matrix3<f64> {
     Matrix3::new(0.0, -v.z, v.y, v.z, 0.0, -v.x, -v.y, v.x, 0.0)

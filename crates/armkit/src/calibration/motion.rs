@@ -17,9 +17,14 @@ pub struct Motion {
     pub a: Isometry3<f64>,
     /// Camera-side motion `B` (translation [m]).
     pub b: Isometry3<f64>,
-    /// Rotation vector of `A` (axis · angle [rad]).
+    /// Rotation quaternion of `A`, scalar part ≥ 0.
+    pub q_a: UnitQuaternion<f64>,
+    /// Rotation quaternion of `B`, its sign consistent with `q_a` (`q_a = q_X·q_B·q_X⁻¹`, not
+    /// `−`); this matters for rotations near 180°, where noise flips the naive sign.
+    pub q_b: UnitQuaternion<f64>,
+    /// Rotation vector of `A` (axis · angle [rad], angle ≤ π).
     pub log_a: Vector3<f64>,
-    /// Rotation vector of `B` (axis · angle [rad]).
+    /// Rotation vector of `B` consistent with `q_b` (angle may slightly exceed π).
     pub log_b: Vector3<f64>,
 }
 
@@ -34,16 +39,59 @@ impl Motion {
     ) -> Self {
         let a = robot[j].inv_mul(&robot[i]);
         let b = camera[j] * camera[i].inverse();
+        let canonical = |q: UnitQuaternion<f64>| {
+            if q.w < 0.0 {
+                UnitQuaternion::new_unchecked(-q.into_inner())
+            } else {
+                q
+            }
+        };
+        let (q_a, q_b) = (canonical(a.rotation), canonical(b.rotation));
         Motion {
             a,
             b,
-            log_a: lie::log(&a.rotation),
-            log_b: lie::log(&b.rotation),
+            q_a,
+            q_b,
+            log_a: lie::log_unwrapped(&q_a),
+            log_b: lie::log_unwrapped(&q_b),
+        }
+    }
+
+    /// Flips the sign of `q_b` so that `r_x·q_b·r_x⁻¹` points the same way as `q_a`.
+    fn align(&mut self, r_x: &UnitQuaternion<f64>) {
+        let rotated = (r_x * self.q_b * r_x.inverse()).into_inner();
+        if rotated.dot(self.q_a.quaternion()) < 0.0 {
+            self.q_b = UnitQuaternion::new_unchecked(-self.q_b.into_inner());
+            self.log_b = lie::log_unwrapped(&self.q_b);
         }
     }
 }
 
-/// All `n(n−1)/2` motions `(i, j)`, `i < j`, of `n` pose pairs.
+/// Scalar part below which a motion's rotation (beyond ≈ 157°) is "near 180°" and the sign of
+/// its camera quaternion cannot be trusted.
+const AMBIGUOUS_W: f64 = 0.2;
+
+/// Aligns the quaternion signs of near-180° motions using a rotation estimated (Procrustes on
+/// the rotation vectors) from the unambiguous motions.
+fn align_signs(motions: &mut [Motion]) {
+    let ambiguous = |m: &Motion| m.q_a.w < AMBIGUOUS_W || m.q_b.w < AMBIGUOUS_W;
+    if !motions.iter().any(ambiguous) {
+        return;
+    }
+    let m: Matrix3<f64> = motions
+        .iter()
+        .filter(|m| !ambiguous(m))
+        .map(|m| m.log_a * m.log_b.transpose())
+        .sum();
+    if let Some(r_x) = project_to_so3(&m) {
+        for mo in motions.iter_mut().filter(|m| ambiguous(m)) {
+            mo.align(&r_x);
+        }
+    }
+}
+
+/// All `n(n−1)/2` motions `(i, j)`, `i < j`, of `n` pose pairs, with consistent quaternion
+/// signs (see [`Motion::q_b`]).
 ///
 /// All pairs rather than consecutive ones: every pose then enters with the same weight
 /// whatever the recording order, and the closed forms are measurably more accurate.
@@ -55,6 +103,7 @@ pub fn all_pair_motions(robot: &[Isometry3<f64>], camera: &[Isometry3<f64>]) -> 
             out.push(Motion::between(robot, camera, i, j));
         }
     }
+    align_signs(&mut out);
     out
 }
 

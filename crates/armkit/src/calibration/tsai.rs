@@ -1,7 +1,8 @@
 //! Tsai & Lenz, "A new technique for fully autonomous and efficient 3D robotics hand/eye
 //! calibration", IEEE Trans. Robotics and Automation 5(3), 1989.
 //!
-//! Rotation: with the modified Rodrigues vectors `P = 2·sin(θ/2)·n` of `R_A` and `R_B`, the
+//! Rotation: with the modified Rodrigues vectors `P = 2·sin(θ/2)·n` of `R_A` and `R_B` (twice
+//! the sign-consistent quaternion vector parts), the
 //! stacked `[P_A + P_B]×·P′ = P_B − P_A` is solved by least squares for
 //! `P′ = tan(θ_X/2)·n_X`. Translation: stacked `(R_A − I)·p_X = R_X·p_B − p_A`.
 //! The parametrisation is singular for a 180° rotation of `X` (as in the paper).
@@ -12,22 +13,12 @@ use super::lie::skew;
 use super::motion::translation_least_squares;
 use super::{CalibrationError, Method, Motion};
 
-/// `2·sin(θ/2)·n` from a rotation vector `θ·n`.
-fn modified_rodrigues(log: &Vector3<f64>) -> Vector3<f64> {
-    let theta = log.norm();
-    if theta < 1e-12 {
-        *log
-    } else {
-        log * (2.0 * (theta / 2.0).sin() / theta)
-    }
-}
-
 /// Solves `A·X = X·B` by the Tsai–Lenz closed form.
 pub fn tsai(motions: &[Motion]) -> Result<Isometry3<f64>, CalibrationError> {
     let mut lhs = Matrix3::zeros();
     let mut rhs = Vector3::zeros();
     for m in motions {
-        let (pa, pb) = (modified_rodrigues(&m.log_a), modified_rodrigues(&m.log_b));
+        let (pa, pb) = (m.q_a.imag() * 2.0, m.q_b.imag() * 2.0);
         let s = skew(&(pa + pb));
         lhs += s.transpose() * s;
         rhs += s.transpose() * (pb - pa);
