@@ -16,7 +16,7 @@ const CHI2_6_999: f64 = 22.458;
 /// Huber threshold on the Mahalanobis norm (√ of the χ²₆ 95 % quantile).
 const HUBER_K: f64 = 3.548;
 /// Most minimal sets tried (all of them when there are fewer).
-const MAX_HYPOTHESES: usize = 300;
+const MAX_HYPOTHESES: usize = 100;
 const MAX_REWEIGHTS: usize = 6;
 
 /// Result of [`robust_refine`].
