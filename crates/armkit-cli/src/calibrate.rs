@@ -64,6 +64,9 @@ pub struct HandEyeArgs {
     pub eye_to_hand: bool,
 }
 
+/// `(gripper2base, target2cam)` pose lists.
+pub type PoseLists = (Vec<Isometry3<f64>>, Vec<Isometry3<f64>>);
+
 fn matrix_from_json(v: &Value, list: PoseList, index: usize) -> Result<Isometry3<f64>> {
     let rows: Vec<f64> = match v.as_array() {
         Some(rows) if rows.len() == 4 && rows.iter().all(Value::is_array) => rows
@@ -90,7 +93,7 @@ fn matrix_from_json(v: &Value, list: PoseList, index: usize) -> Result<Isometry3
     Ok(pose_from_matrix(&m, list, index)?)
 }
 
-fn parse_json(text: &str) -> Result<(Vec<Isometry3<f64>>, Vec<Isometry3<f64>>)> {
+fn parse_json(text: &str) -> Result<PoseLists> {
     let doc: Value = serde_json::from_str(text).context("input is not valid JSON")?;
     let list = |key: &str, which: PoseList| -> Result<Vec<Isometry3<f64>>> {
         doc.get(key)
@@ -146,7 +149,7 @@ fn read(path: &Path) -> Result<String> {
 }
 
 /// Reads the two pose lists from the input file(s).
-pub fn load_poses(args: &HandEyeArgs) -> Result<(Vec<Isometry3<f64>>, Vec<Isometry3<f64>>)> {
+pub fn load_poses(args: &HandEyeArgs) -> Result<PoseLists> {
     let text = read(&args.input)?;
     let is_csv = args
         .input

@@ -97,7 +97,7 @@ fn null_space_weights(
         roots[1]
     };
     let n2 = norm2(s);
-    if !(n2 > 1e-300) {
+    if n2.is_nan() || n2 <= 1e-300 {
         return None;
     }
     let lq = 1.0 / n2.sqrt();

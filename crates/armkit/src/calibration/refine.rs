@@ -214,10 +214,10 @@ struct Problem<'a> {
 impl Problem<'_> {
     fn cost(&self, x: &Isometry3<f64>, y: &Isometry3<f64>, info: &[Matrix6<f64>]) -> f64 {
         let mut cost = 0.0;
-        for i in 0..self.robot.len() {
+        for (i, inf) in info.iter().enumerate() {
             if self.weights[i] > 0.0 {
                 let (r, _, _) = linearise(&self.robot[i], &self.camera[i], x, y, self.setup);
-                cost += self.weights[i] * (r.transpose() * info[i] * r)[0];
+                cost += self.weights[i] * (r.transpose() * inf * r)[0];
             }
         }
         cost
@@ -236,10 +236,10 @@ impl Problem<'_> {
         for _ in 0..MAX_ITERATIONS {
             hess.fill(0.0);
             let mut grad = SVector::<f64, 12>::zeros();
-            for i in 0..self.robot.len() {
+            for (i, inf) in info.iter().enumerate() {
                 if self.weights[i] > 0.0 {
                     let (r, j, _) = linearise(&self.robot[i], &self.camera[i], x, y, self.setup);
-                    let jtw = j.transpose() * info[i] * self.weights[i];
+                    let jtw = j.transpose() * inf * self.weights[i];
                     hess += jtw * j;
                     grad += jtw * r;
                 }
