@@ -52,30 +52,44 @@ pub fn daniilidis(motions: &[Motion]) -> Result<Isometry3<f64>, CalibrationError
         v2.fixed_rows::<4>(0).into_owned(),
         v2.fixed_rows::<4>(4).into_owned(),
     );
-    let (l1, l2) =
-        null_space_weights(&u1, &w1, &u2, &w2).ok_or(CalibrationError::SolverFailed {
-            method: Method::Daniilidis,
-            reason: "no unit dual quaternion in the null space",
-        })?;
-    let q = u1 * l1 + u2 * l2;
-    let d = w1 * l1 + w2 * l2;
-    let q = Quaternion::new(q[0], q[1], q[2], q[3]);
-    let d = Quaternion::new(d[0], d[1], d[2], d[3]);
-    let rotation = UnitQuaternion::try_new(q, 1e-300).ok_or(CalibrationError::SolverFailed {
+    // Both roots of the orthogonality constraint give a candidate; with noise the textbook
+    // rule (larger real-part norm) can pick the spurious one, so keep the one that fits the
+    // motions best (Frobenius norm of A·X − X·B: metres and unitless rotation entries).
+    let mut best: Option<(f64, Isometry3<f64>)> = None;
+    for (l1, l2) in null_space_weights(&u1, &w1, &u2, &w2).into_iter().flatten() {
+        let Some(x) = candidate(&(u1 * l1 + u2 * l2), &(w1 * l1 + w2 * l2)) else {
+            continue;
+        };
+        let misfit: f64 = motions
+            .iter()
+            .map(|m| ((m.a * x).to_homogeneous() - (x * m.b).to_homogeneous()).norm_squared())
+            .sum();
+        if best.as_ref().is_none_or(|(b, _)| misfit < *b) {
+            best = Some((misfit, x));
+        }
+    }
+    best.map(|(_, x)| x).ok_or(CalibrationError::SolverFailed {
         method: Method::Daniilidis,
-        reason: "zero real part",
-    })?;
-    let t = (d * rotation.quaternion().conjugate() * 2.0).imag();
-    Ok(Isometry3::from_parts(t.into(), rotation))
+        reason: "no unit dual quaternion in the null space",
+    })
 }
 
-/// `(λ₁, λ₂)` with `|λ₁u₁ + λ₂u₂| = 1` and `(λ₁u₁ + λ₂u₂)·(λ₁w₁ + λ₂w₂) = 0`.
+/// `X` from the real part `q` and the dual part `d` of its dual quaternion.
+fn candidate(q: &Vector4<f64>, d: &Vector4<f64>) -> Option<Isometry3<f64>> {
+    let q = Quaternion::new(q[0], q[1], q[2], q[3]);
+    let d = Quaternion::new(d[0], d[1], d[2], d[3]);
+    let rotation = UnitQuaternion::try_new(q, 1e-300)?;
+    let t = (d * rotation.quaternion().conjugate() * 2.0).imag();
+    Some(Isometry3::from_parts(t.into(), rotation))
+}
+
+/// Both `(λ₁, λ₂)` (one per root) with `|λ₁u₁ + λ₂u₂| = 1` and `(λ₁u₁ + λ₂u₂)·(λ₁w₁ + λ₂w₂) = 0`.
 fn null_space_weights(
     u1: &Vector4<f64>,
     w1: &Vector4<f64>,
     u2: &Vector4<f64>,
     w2: &Vector4<f64>,
-) -> Option<(f64, f64)> {
+) -> [Option<(f64, f64)>; 2] {
     // Orthogonality: a·s² + b·s + c = 0 for s = λ₁/λ₂ (or, swapped, for λ₂/λ₁).
     let (a, b, c) = (u1.dot(w1), u1.dot(w2) + u2.dot(w1), u2.dot(w2));
     let swapped = a.abs() < c.abs();
@@ -89,18 +103,14 @@ fn null_space_weights(
     } else {
         [0.0, 0.0]
     };
-    // Norm: |s·p + q|² · λ² = 1; keep the root with the larger |s·p + q| (Daniilidis §4).
-    let norm2 = |s: f64| (p * s + q).norm_squared();
-    let s = if norm2(roots[0]) >= norm2(roots[1]) {
-        roots[0]
-    } else {
-        roots[1]
-    };
-    let n2 = norm2(s);
-    if n2.is_nan() || n2 <= 1e-300 {
-        return None;
-    }
-    let lq = 1.0 / n2.sqrt();
-    let lp = s * lq;
-    Some(if swapped { (lq, lp) } else { (lp, lq) })
+    // Norm: |s·p + q|² · λ² = 1.
+    roots.map(|s| {
+        let n2 = (p * s + q).norm_squared();
+        if n2.is_nan() || n2 <= 1e-300 {
+            return None;
+        }
+        let lq = 1.0 / n2.sqrt();
+        let lp = s * lq;
+        Some(if swapped { (lq, lp) } else { (lp, lq) })
+    })
 }
