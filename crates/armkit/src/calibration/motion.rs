@@ -37,8 +37,10 @@ impl Motion {
         i: usize,
         j: usize,
     ) -> Self {
-        let a = robot[j].inv_mul(&robot[i]);
-        let b = camera[j] * camera[i].inverse();
+        Self::from_parts(robot[j].inv_mul(&robot[i]), camera[j] * camera[i].inverse())
+    }
+
+    fn from_parts(a: Isometry3<f64>, b: Isometry3<f64>) -> Self {
         let canonical = |q: UnitQuaternion<f64>| {
             if q.w < 0.0 {
                 UnitQuaternion::new_unchecked(-q.into_inner())
@@ -97,10 +99,14 @@ fn align_signs(motions: &mut [Motion]) {
 /// whatever the recording order, and the closed forms are measurably more accurate.
 pub fn all_pair_motions(robot: &[Isometry3<f64>], camera: &[Isometry3<f64>]) -> Vec<Motion> {
     let n = robot.len().min(camera.len());
+    let camera_inv: Vec<Isometry3<f64>> = camera[..n].iter().map(Isometry3::inverse).collect();
     let mut out = Vec::with_capacity(n * n.saturating_sub(1) / 2);
     for i in 0..n {
         for j in i + 1..n {
-            out.push(Motion::between(robot, camera, i, j));
+            out.push(Motion::from_parts(
+                robot[j].inv_mul(&robot[i]),
+                camera[j] * camera_inv[i],
+            ));
         }
     }
     align_signs(&mut out);

@@ -151,7 +151,7 @@ fn estimate_noise(residuals: &[(Vector6<f64>, Vector3<f64>, f64)]) -> NoiseModel
         .filter(|(_, _, w)| *w > 0.0)
         .map(|(r, l, w)| (r, unit_covariances(l), *w))
         .collect();
-    for _ in 0..30 {
+    for _ in 0..20 {
         let (mut num_r, mut den_r, mut num_t, mut den_t) = (0.0, 0.0, 0.0, 0.0);
         for (r, (qr, qt), w) in &blocks {
             let Some(inv) = (qr * sr2 + qt * st2).cholesky().map(|c| c.inverse()) else {
@@ -170,7 +170,7 @@ fn estimate_noise(residuals: &[(Vector6<f64>, Vector3<f64>, f64)]) -> NoiseModel
             (sr2 * num_r / den_r).max(1e-30),
             (st2 * num_t / den_t).max(1e-30),
         );
-        let done = (nr / sr2 - 1.0).abs() < 1e-4 && (nt / st2 - 1.0).abs() < 1e-4;
+        let done = (nr / sr2 - 1.0).abs() < 1e-3 && (nt / st2 - 1.0).abs() < 1e-3;
         (sr2, st2) = (nr, nt);
         if done {
             break;
