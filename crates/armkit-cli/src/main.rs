@@ -2,6 +2,7 @@
 //! JSON results on stdout; errors on stderr with exit status 1 (2 for usage errors).
 
 mod bench;
+mod calibrate;
 mod demo;
 mod dynamics;
 mod input;
@@ -34,10 +35,21 @@ enum Command {
     Dynamics(dynamics::DynamicsArgs),
     /// Build, check and sample a joint trajectory.
     Traj(traj::TrajArgs),
+    /// Calibration: hand-eye (AX = XB).
+    Calibrate {
+        #[command(subcommand)]
+        what: Calibrate,
+    },
     /// Time armkit's algorithms in-process.
     Bench(bench::BenchArgs),
     /// Run the whole job on the built-in default robot and scene.
     Demo(demo::DemoArgs),
+}
+
+#[derive(Subcommand)]
+enum Calibrate {
+    /// Hand-eye calibration AX = XB, eye-in-hand or eye-to-hand.
+    HandEye(calibrate::HandEyeArgs),
 }
 
 fn run(cli: Cli) -> anyhow::Result<serde_json::Value> {
@@ -47,6 +59,9 @@ fn run(cli: Cli) -> anyhow::Result<serde_json::Value> {
         Command::Jacobian(args) => kinematics::jacobian(&args),
         Command::Dynamics(args) => dynamics::run(&args),
         Command::Traj(args) => traj::run(&args),
+        Command::Calibrate {
+            what: Calibrate::HandEye(args),
+        } => calibrate::run(&args),
         Command::Bench(args) => bench::run(&args),
         Command::Demo(args) => demo::run(&args),
     }
