@@ -24,7 +24,13 @@ fn kinematics(c: &mut Criterion) {
         c.bench_function(&format!("{}/frame_jacobian", model.name), |b| {
             b.iter(|| {
                 i = (i + 1) % qs.len();
-                let j = frame_jacobian(&model, &mut data, &qs[i], tip, ReferenceFrame::LocalWorldAligned);
+                let j = frame_jacobian(
+                    &model,
+                    &mut data,
+                    &qs[i],
+                    tip,
+                    ReferenceFrame::LocalWorldAligned,
+                );
                 black_box(j.unwrap()[(0, 0)])
             })
         });

@@ -1,8 +1,8 @@
 //! `armkit traj`: build a joint trajectory from a waypoints file, report its limit ratios, write
 //! fixed-rate samples (CSV or JSON, atomically) and optionally plot them.
 
+use crate::output::write_atomic;
 use std::fs;
-use std::io::Write;
 use std::path::{Path, PathBuf};
 
 use anyhow::{bail, Context, Result};
@@ -321,71 +321,12 @@ fn to_json(s: &SampledTrajectory) -> Value {
     })
 }
 
-/// Writes `bytes` to a temporary file in the target's directory, syncs it and renames it over
-/// `path`, so readers never see a partial file.
-fn write_atomic(path: &Path, bytes: &[u8]) -> Result<()> {
-    let dir = path
-        .parent()
-        .filter(|p| !p.as_os_str().is_empty())
-        .unwrap_or(Path::new("."));
-    let name = path
-        .file_name()
-        .context("output path has no file name")?
-        .to_string_lossy();
-    let tmp = dir.join(format!(".{name}.tmp-{}", std::process::id()));
-    let result = (|| -> Result<()> {
-        let mut f =
-            fs::File::create(&tmp).with_context(|| format!("creating {}", tmp.display()))?;
-        f.write_all(bytes)?;
-        f.sync_all()?;
-        fs::rename(&tmp, path).with_context(|| format!("renaming to {}", path.display()))?;
-        Ok(())
-    })();
-    if result.is_err() {
-        let _ = fs::remove_file(&tmp);
-    }
-    result
-}
-
-/// Font files tried for PNG text, after `$ARMKIT_FONT`.
-const FONT_CANDIDATES: &[&str] = &[
-    "/usr/share/fonts/truetype/dejavu/DejaVuSans.ttf",
-    "/usr/share/fonts/TTF/DejaVuSans.ttf",
-    "/usr/share/fonts/dejavu/DejaVuSans.ttf",
-    "/usr/share/fonts/truetype/liberation/LiberationSans-Regular.ttf",
-    "/usr/share/fonts/liberation-sans/LiberationSans-Regular.ttf",
-    "/Library/Fonts/Arial.ttf",
-    "C:\\Windows\\Fonts\\arial.ttf",
-];
-
-/// Registers a TrueType font with plotters' `ab_glyph` text renderer (used to draw PNG text and
-/// to measure SVG text), once.
-fn register_font() -> Result<()> {
-    static DONE: std::sync::OnceLock<std::result::Result<(), String>> = std::sync::OnceLock::new();
-    DONE.get_or_init(|| {
-        let env = std::env::var("ARMKIT_FONT").ok();
-        let candidates = env.iter().map(String::as_str).chain(FONT_CANDIDATES.iter().copied());
-        for c in candidates {
-            if let Ok(bytes) = fs::read(c) {
-                let bytes: &'static [u8] = Box::leak(bytes.into_boxed_slice());
-                if plotters::style::register_font("sans-serif", plotters::style::FontStyle::Normal, bytes).is_ok() {
-                    return Ok(());
-                }
-            }
-        }
-        Err("plot labels need a TrueType font: set ARMKIT_FONT=/path/to/font.ttf or install fonts-dejavu-core"
-            .to_string())
-    })
-    .clone()
-    .map_err(anyhow::Error::msg)
-}
-
 fn plot(path: &Path, s: &SampledTrajectory) -> Result<()> {
     use plotters::prelude::*;
     const SIZE: (u32, u32) = (1200, 1100);
     match extension(path).as_str() {
         "png" => {
-            register_font()?;
+            crate::output::register_font();
             // Draw into a temporary file then rename, like the sample output.
             let dir = path
                 .parent()
@@ -410,7 +351,7 @@ fn plot(path: &Path, s: &SampledTrajectory) -> Result<()> {
         }
         "svg" => {
             // plotters measures text with the same font renderer for SVG layout.
-            register_font()?;
+            crate::output::register_font();
             let mut svg = String::new();
             {
                 let root = SVGBackend::with_string(&mut svg, SIZE).into_drawing_area();

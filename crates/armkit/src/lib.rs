@@ -14,4 +14,3 @@ pub mod trajectory;
 
 pub use error::Error;
 pub use model::{Data, Model};
-
