@@ -8,7 +8,7 @@ use crate::Error;
 
 /// `parent_t_joint` for the joint value `q` [rad or m]: the fixed placement followed by the
 /// joint motion about (or along) its axis.
-#[inline]
+#[inline(always)]
 pub fn joint_local_placement(joint: &Joint, q: f64) -> Se3 {
     let p = &joint.placement;
     match joint.kind {
@@ -17,7 +17,7 @@ pub fn joint_local_placement(joint: &Joint, q: f64) -> Se3 {
             p.translation + p.rotation * (joint.axis.vector() * q),
         ),
         JointKind::Revolute | JointKind::Continuous => {
-            let (s, c) = q.sin_cos();
+            let (s, c) = crate::spatial::trig::sin_cos(q);
             let r = &p.rotation;
             let rotation = match joint.axis {
                 // R·Rx(q): columns (r0, c·r1 + s·r2, −s·r1 + c·r2)

@@ -7,6 +7,7 @@ mod inertia;
 mod motion;
 mod se3;
 pub mod so3;
+pub mod trig;
 
 pub use inertia::Inertia;
 pub use motion::{Force, Motion};

@@ -205,10 +205,38 @@ impl std::ops::Mul for Se3 {
 
 impl std::ops::Mul<&Se3> for &Se3 {
     type Output = Se3;
+    #[inline(always)]
     fn mul(self, rhs: &Se3) -> Se3 {
         Se3::new(
-            self.rotation * rhs.rotation,
-            self.rotation * rhs.translation + self.translation,
+            mat3_mul(&self.rotation, &rhs.rotation),
+            mat3_vec(&self.rotation, &rhs.translation) + self.translation,
         )
     }
+}
+
+/// `a · b`, unrolled: nalgebra's generic product is slower at this size.
+#[inline(always)]
+pub(crate) fn mat3_mul(a: &Matrix3<f64>, b: &Matrix3<f64>) -> Matrix3<f64> {
+    let a = a.as_slice();
+    let b = b.as_slice();
+    let mut out = [0.0; 9];
+    // Column-major: out[:, j] = a[:, 0]·b[0, j] + a[:, 1]·b[1, j] + a[:, 2]·b[2, j].
+    for j in 0..3 {
+        let (b0, b1, b2) = (b[3 * j], b[3 * j + 1], b[3 * j + 2]);
+        for i in 0..3 {
+            out[3 * j + i] = a[i] * b0 + a[3 + i] * b1 + a[6 + i] * b2;
+        }
+    }
+    Matrix3::from_column_slice(&out)
+}
+
+/// `a · v`, unrolled.
+#[inline(always)]
+pub(crate) fn mat3_vec(a: &Matrix3<f64>, v: &Vector3<f64>) -> Vector3<f64> {
+    let a = a.as_slice();
+    Vector3::new(
+        a[0] * v.x + a[3] * v.y + a[6] * v.z,
+        a[1] * v.x + a[4] * v.y + a[7] * v.z,
+        a[2] * v.x + a[5] * v.y + a[8] * v.z,
+    )
 }
