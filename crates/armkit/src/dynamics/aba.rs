@@ -4,7 +4,7 @@
 use nalgebra::{DVector, Matrix3, Matrix6, Vector6};
 
 use super::{check_forces, check_inputs};
-use crate::kinematics::joint_local_placement;
+use crate::kinematics::local_placements;
 use crate::spatial::{so3::hat, Force, Motion, Se3};
 use crate::{Data, Error, Model};
 
@@ -61,11 +61,11 @@ fn transform_articulated(t: &Se3, ia: &Matrix6<f64>) -> Matrix6<f64> {
 
 fn run(model: &Model, data: &mut Data, q: &[f64], v: &[f64], tau: &[f64], fext: Option<&[Force]>) {
     let n = model.nv();
-    let s = &mut data.scratch;
     // Pass 1: velocities, bias accelerations and the bodies' own inertias and bias forces.
+    local_placements(model, data, q);
+    let s = &mut data.scratch;
     for (i, joint) in model.joints.iter().enumerate() {
-        let local = joint_local_placement(joint, q[i]);
-        data.local_placements[i] = local;
+        let local = data.local_placements[i];
         let vj = data.subspaces[i] * v[i];
         let vi = match joint.parent {
             Some(p) => local.act_inv_motion(&data.velocities[p]) + vj,

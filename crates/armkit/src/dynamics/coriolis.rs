@@ -9,7 +9,7 @@
 use nalgebra::{DMatrix, Matrix3, Matrix6, Vector3, Vector6};
 
 use super::check_inputs;
-use crate::kinematics::joint_local_placement;
+use crate::kinematics::local_placements;
 use crate::spatial::so3::hat;
 use crate::{Data, Error, Model};
 
@@ -44,10 +44,10 @@ pub fn coriolis_matrix<'a>(
 ) -> Result<&'a DMatrix<f64>, Error> {
     check_inputs(model, &[("q", q), ("v", v)])?;
     let n = model.nv();
+    local_placements(model, data, q);
     let s = &mut data.scratch;
     for (i, joint) in model.joints.iter().enumerate() {
-        let local = joint_local_placement(joint, q[i]);
-        data.local_placements[i] = local;
+        let local = data.local_placements[i];
         let vj = data.subspaces[i] * v[i];
         let (world, vi) = match joint.parent {
             Some(p) => (

@@ -1,10 +1,12 @@
 //! CRBA, the composite rigid-body algorithm for the joint-space inertia matrix (Walker & Orin
-//! 1982; Featherstone 2008, §6.2).
+//! 1982; Featherstone 2008, §6.2), in world coordinates: composite inertias of subtrees then add
+//! without transforms, and `M_ij = S_iᵀ·(I^c_j·S_j)` needs only dot products with the world-frame
+//! joint axes `S_i`.
 
 use nalgebra::DMatrix;
 
 use super::check_inputs;
-use crate::kinematics::joint_local_placement;
+use crate::kinematics::forward_kinematics;
 use crate::{Data, Error, Model};
 
 /// The joint-space inertia matrix `M(q)` (full, symmetric) into `data.mass_matrix`.
@@ -17,25 +19,29 @@ pub fn crba<'a>(model: &Model, data: &'a mut Data, q: &[f64]) -> Result<&'a DMat
 
 pub(super) fn run(model: &Model, data: &mut Data, q: &[f64]) {
     let n = model.nv();
-    for (i, joint) in model.joints.iter().enumerate() {
-        data.local_placements[i] = joint_local_placement(joint, q[i]);
-        data.composites[i] = data.bodies[i];
+    // Joint placements are valid: q was checked by the caller.
+    let _ = forward_kinematics(model, data, q);
+    for i in 0..n {
+        let world = &data.joint_placements[i];
+        data.composites[i] = data.bodies[i].transformed(world);
+        data.world_axes[i] = world.act_motion(&data.subspaces[i]);
+    }
+    for i in (0..n).rev() {
+        if let Some(p) = model.joints[i].parent {
+            let child = data.composites[i];
+            data.composites[p].add(&child);
+        }
     }
     data.mass_matrix.fill(0.0);
-    for i in (0..n).rev() {
-        let mut f = data.composites[i].mul(&data.subspaces[i]);
-        data.mass_matrix[(i, i)] = data.subspaces[i].dot(&f);
-        let mut j = i;
-        while let Some(p) = model.joints[j].parent {
-            f = data.local_placements[j].act_force(&f);
-            j = p;
-            let m = data.subspaces[j].dot(&f);
-            data.mass_matrix[(j, i)] = m;
+    for j in 0..n {
+        let f = data.composites[j].mul(&data.world_axes[j]);
+        data.mass_matrix[(j, j)] = data.world_axes[j].dot(&f);
+        let mut next = model.joints[j].parent;
+        while let Some(i) = next {
+            let m = data.world_axes[i].dot(&f);
             data.mass_matrix[(i, j)] = m;
-        }
-        if let Some(p) = model.joints[i].parent {
-            let moved = data.composites[i].transformed(&data.local_placements[i]);
-            data.composites[p].add(&moved);
+            data.mass_matrix[(j, i)] = m;
+            next = model.joints[i].parent;
         }
     }
 }

@@ -14,7 +14,7 @@
 use nalgebra::{DVector, Vector3};
 
 use super::check_inputs;
-use crate::kinematics::joint_local_placement;
+use crate::kinematics::local_placements;
 use crate::model::{Axis, JointKind};
 use crate::spatial::Force;
 use crate::{Data, Error, Model};
@@ -55,9 +55,9 @@ pub fn newton_euler<'a>(
     let (mut w, mut wd, mut vd) = (Vector3::zeros(), Vector3::zeros(), -model.gravity);
     // Outward: store ω, ω̇ in velocities[i].angular / accelerations[i].angular, v̇ in
     // accelerations[i].linear, and F_i, N_i in forces[i].
+    local_placements(model, data, q);
     for (i, joint) in model.joints.iter().enumerate() {
-        let local = joint_local_placement(joint, q[i]);
-        data.local_placements[i] = local;
+        let local = data.local_placements[i];
         let rt = local.rotation.transpose();
         let p = &local.translation;
         let vd_next = rt * (wd.cross(p) + w.cross(&w.cross(p)) + vd);

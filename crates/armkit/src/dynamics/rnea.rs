@@ -4,7 +4,7 @@
 use nalgebra::DVector;
 
 use super::{check_forces, check_inputs};
-use crate::kinematics::joint_local_placement;
+use crate::kinematics::local_placements;
 use crate::spatial::{Force, Motion};
 use crate::{Data, Error, Model};
 
@@ -47,9 +47,9 @@ pub(super) fn run(
     fext: Option<&[Force]>,
 ) {
     let base_acceleration = Motion::new(-model.gravity, nalgebra::Vector3::zeros());
+    local_placements(model, data, q);
     for (i, joint) in model.joints.iter().enumerate() {
-        let local = joint_local_placement(joint, q[i]);
-        data.local_placements[i] = local;
+        let local = data.local_placements[i];
         let s = data.subspaces[i];
         let vj = s * v[i];
         let (vi, ai) = match joint.parent {

@@ -3,6 +3,7 @@
 use nalgebra::{Matrix3, Vector3};
 
 use crate::model::{Axis, Data, Joint, JointKind, Model};
+use crate::spatial::trig::sin_cos_slice;
 use crate::spatial::{so3, Motion, Se3};
 use crate::Error;
 
@@ -10,6 +11,13 @@ use crate::Error;
 /// joint motion about (or along) its axis.
 #[inline(always)]
 pub fn joint_local_placement(joint: &Joint, q: f64) -> Se3 {
+    let (s, c) = crate::spatial::trig::sin_cos(q);
+    local_from_sin_cos(joint, q, s, c)
+}
+
+/// [`joint_local_placement`] with `s = sin q`, `c = cos q` already known.
+#[inline(always)]
+fn local_from_sin_cos(joint: &Joint, q: f64, s: f64, c: f64) -> Se3 {
     let p = &joint.placement;
     match joint.kind {
         JointKind::Prismatic => Se3::new(
@@ -17,7 +25,6 @@ pub fn joint_local_placement(joint: &Joint, q: f64) -> Se3 {
             p.translation + p.rotation * (joint.axis.vector() * q),
         ),
         JointKind::Revolute | JointKind::Continuous => {
-            let (s, c) = crate::spatial::trig::sin_cos(q);
             let r = &p.rotation;
             let rotation = match joint.axis {
                 // R·Rx(q): columns (r0, c·r1 + s·r2, −s·r1 + c·r2)
@@ -42,23 +49,58 @@ pub fn joint_local_placement(joint: &Joint, q: f64) -> Se3 {
     }
 }
 
-/// Computes `world_t_joint` of every joint into `data.joint_placements` (and `parent_t_joint`
-/// into `data.local_placements`). Allocation-free.
+/// Computes `world_t_joint` of every joint into `data.joint_placements`. Allocation-free.
 pub fn forward_kinematics<'a>(
     model: &Model,
     data: &'a mut Data,
     q: &[f64],
 ) -> Result<&'a [Se3], Error> {
     model.check_q(q)?;
+    let n = model.nv();
+    sin_cos_slice(q, &mut data.sin[..n], &mut data.cos[..n]);
     for (i, joint) in model.joints.iter().enumerate() {
-        let local = joint_local_placement(joint, q[i]);
-        data.local_placements[i] = local;
+        let (s, c) = (data.sin[i], data.cos[i]);
         data.joint_placements[i] = match joint.parent {
-            Some(p) => &data.joint_placements[p] * &local,
-            None => local,
+            Some(p) if model.translation_only[i] => {
+                turned(&data.joint_placements[p], joint, q[i], s, c)
+            }
+            Some(p) => &data.joint_placements[p] * &local_from_sin_cos(joint, q[i], s, c),
+            None => local_from_sin_cos(joint, q[i], s, c),
         };
     }
     Ok(&data.joint_placements)
+}
+
+/// Fills `data.local_placements` (`parent_t_joint` for `q`, already checked). Allocation-free.
+#[inline]
+pub(crate) fn local_placements(model: &Model, data: &mut Data, q: &[f64]) {
+    let n = model.nv();
+    sin_cos_slice(q, &mut data.sin[..n], &mut data.cos[..n]);
+    for (i, joint) in model.joints.iter().enumerate() {
+        data.local_placements[i] = local_from_sin_cos(joint, q[i], data.sin[i], data.cos[i]);
+    }
+}
+
+/// `parent · local` when the joint placement has no rotation: a revolute joint about a
+/// coordinate axis then only mixes two of the parent's axes (12 products instead of 27).
+#[inline(always)]
+fn turned(parent: &Se3, joint: &Joint, q: f64, s: f64, c: f64) -> Se3 {
+    let (a, b) = match (joint.kind, joint.axis) {
+        (JointKind::Prismatic, _) | (_, Axis::Other(_)) => {
+            return parent * &local_from_sin_cos(joint, q, s, c)
+        }
+        (_, Axis::X) => (1, 2),
+        (_, Axis::Y) => (2, 0),
+        (_, Axis::Z) => (0, 1),
+    };
+    let r = &parent.rotation;
+    let translation =
+        crate::spatial::mat3_vec(r, &joint.placement.translation) + parent.translation;
+    let (ca, cb) = (r.column(a), r.column(b));
+    let mut rotation = *r;
+    rotation.set_column(a, &(c * ca + s * cb));
+    rotation.set_column(b, &(c * cb - s * ca));
+    Se3::new(rotation, translation)
 }
 
 /// Forward kinematics with velocities: also fills `data.velocities` with each joint frame's
@@ -74,7 +116,7 @@ pub fn forward_kinematics_velocity(
     for (i, joint) in model.joints.iter().enumerate() {
         let own = data.subspaces[i] * v[i];
         data.velocities[i] = match joint.parent {
-            Some(p) => data.local_placements[i].act_inv_motion(&data.velocities[p]) + own,
+            Some(p) => joint_local_placement(joint, q[i]).act_inv_motion(&data.velocities[p]) + own,
             None => own,
         };
     }

@@ -10,7 +10,7 @@
 use nalgebra::{Matrix6xX, Vector3};
 
 use super::fk::{forward_kinematics, forward_kinematics_velocity, frame_placement, world_velocity};
-use crate::model::{Data, JointKind, Model};
+use crate::model::{Axis, Data, JointKind, Model};
 use crate::Error;
 
 /// The frame in which a Jacobian expresses velocities.
@@ -49,6 +49,17 @@ impl ReferenceFrame {
     }
 }
 
+/// The joint axis in world axes: a column of the joint's rotation for coordinate axes.
+#[inline(always)]
+fn world_axis(r: &nalgebra::Matrix3<f64>, axis: &Axis) -> Vector3<f64> {
+    match axis {
+        Axis::X => r.column(0).into(),
+        Axis::Y => r.column(1).into(),
+        Axis::Z => r.column(2).into(),
+        Axis::Other(v) => r * v,
+    }
+}
+
 fn check_frame(model: &Model, frame: usize) -> Result<(), Error> {
     if frame >= model.frames.len() {
         return Err(Error::UnknownFrame {
@@ -77,7 +88,7 @@ pub fn frame_jacobian<'a>(
     while let Some(j) = next {
         let joint = &model.joints[j];
         let placement = &data.joint_placements[j];
-        let a = placement.rotation * joint.axis.vector();
+        let a = world_axis(&placement.rotation, &joint.axis);
         let p_j = placement.translation;
         let (mut linear, mut angular) = match joint.kind {
             JointKind::Prismatic => (a, Vector3::zeros()),
@@ -130,7 +141,7 @@ pub fn frame_jacobian_time_variation<'a>(
     while let Some(j) = next {
         let joint = &model.joints[j];
         let placement = &data.joint_placements[j];
-        let a = placement.rotation * joint.axis.vector();
+        let a = world_axis(&placement.rotation, &joint.axis);
         let p_j = placement.translation;
         let (pdot_j, w_j) = world_velocity(data, j);
         let adot = w_j.cross(&a);

@@ -3,6 +3,7 @@
 mod fk;
 mod jacobian;
 
+pub(crate) use fk::local_placements;
 pub use fk::{
     forward_kinematics, forward_kinematics_velocity, frame_placement, joint_local_placement,
     update_frame_placements,

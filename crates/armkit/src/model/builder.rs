@@ -40,6 +40,7 @@ impl ModelBuilder {
                 gravity: Vector3::new(0.0, 0.0, -9.81),
                 tip_frame: 0,
                 has_inertias: false,
+                translation_only: Vec::new(),
             },
             tip: None,
         }
@@ -165,6 +166,12 @@ impl ModelBuilder {
                 reason: "the model has no moving joint".into(),
             });
         }
+        self.model.translation_only = self
+            .model
+            .joints
+            .iter()
+            .map(|j| j.placement.rotation == nalgebra::Matrix3::identity())
+            .collect();
         self.model.tip_frame = match &self.tip {
             Some(name) => self.model.frame_id(name)?,
             None => self.model.frames.len() - 1,

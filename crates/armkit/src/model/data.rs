@@ -10,7 +10,7 @@ use crate::spatial::{Force, Motion, Se3};
 /// into it and never allocate.
 #[derive(Clone, Debug)]
 pub struct Data {
-    /// `parent_t_joint` for the current `q`.
+    /// `parent_t_joint` for the current `q` (written by the dynamics recursions).
     pub local_placements: Vec<Se3>,
     /// `world_t_joint` for the current `q` (after forward kinematics).
     pub joint_placements: Vec<Se3>,
@@ -29,6 +29,8 @@ pub struct Data {
     pub(crate) composites: Vec<BodyInertia>,
     /// Joint axis of motion in the joint frame, as a unit spatial motion.
     pub(crate) subspaces: Vec<Motion>,
+    /// Joint axis of motion in world coordinates (CRBA).
+    pub(crate) world_axes: Vec<Motion>,
     /// Frame Jacobian, 6 × nv, linear rows first.
     pub jacobian: Matrix6xX<f64>,
     /// Time derivative of the frame Jacobian, 6 × nv.
@@ -45,6 +47,9 @@ pub struct Data {
     pub gravity: DVector<f64>,
     /// `M(q)⁻¹`.
     pub mass_matrix_inverse: DMatrix<f64>,
+    /// `sin q` and `cos q` of the last recursion.
+    pub(crate) sin: Vec<f64>,
+    pub(crate) cos: Vec<f64>,
     /// Scratch storage for ABA and the dynamics helpers.
     pub(crate) scratch: Scratch,
 }
@@ -68,7 +73,7 @@ impl Data {
     /// Allocates the workspace for `model`.
     pub fn new(model: &Model) -> Self {
         let n = model.nv();
-        let subspaces = model
+        let subspaces: Vec<Motion> = model
             .joints
             .iter()
             .map(|j| {
@@ -88,6 +93,7 @@ impl Data {
             forces: vec![Force::zero(); n],
             bodies: model.inertias.iter().map(BodyInertia::from).collect(),
             composites: vec![BodyInertia::default(); n],
+            world_axes: subspaces.clone(),
             subspaces,
             jacobian: Matrix6xX::zeros(n),
             jacobian_dot: Matrix6xX::zeros(n),
@@ -97,6 +103,8 @@ impl Data {
             coriolis: DMatrix::zeros(n, n),
             gravity: DVector::zeros(n),
             mass_matrix_inverse: DMatrix::zeros(n, n),
+            sin: vec![0.0; n],
+            cos: vec![1.0; n],
             scratch: Scratch {
                 articulated: vec![nalgebra::Matrix6::zeros(); n],
                 bias: vec![nalgebra::Vector6::zeros(); n],

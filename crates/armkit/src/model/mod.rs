@@ -221,6 +221,9 @@ pub struct Model {
     pub tip_frame: usize,
     /// Whether link masses and inertias come from a published or measured source.
     pub has_inertias: bool,
+    /// Per joint: the placement has no rotation (the common URDF case), which lets forward
+    /// kinematics turn the parent's axes directly.
+    pub(crate) translation_only: Vec<bool>,
 }
 
 impl Model {
