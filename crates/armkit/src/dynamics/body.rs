@@ -2,7 +2,7 @@
 
 use nalgebra::{Matrix3, Matrix6, Vector3};
 
-use crate::spatial::{so3::hat, Force, Inertia, Motion, Se3};
+use crate::spatial::{mat3_mul, mat3_vec, so3::hat, Force, Inertia, Motion, Se3};
 
 /// A body's spatial inertia about the frame origin: mass `m` [kg], first moment `h = m·c`
 /// [kg·m] and rotational inertia about the origin `I_o` [kg·m²]. Unlike the centre-of-mass form,
@@ -40,22 +40,24 @@ impl BodyInertia {
     pub fn transformed(&self, t: &Se3) -> BodyInertia {
         let r = &t.rotation;
         let p = &t.translation;
-        let y = r * self.first_moment;
+        let y = mat3_vec(r, &self.first_moment);
         let yp = y.dot(p);
         let pp = p.dot(p);
-        // [y]×[p]× + [p]×[y]× = y·pᵀ + p·yᵀ − 2(y·p)·I, and [p]×² = p·pᵀ − (p·p)·I.
-        let mut rot = r * self.rotational * r.transpose();
-        for a in 0..3 {
-            for b in 0..3 {
-                let delta = if a == b { 1.0 } else { 0.0 };
-                rot[(a, b)] -= y[a] * p[b] + p[a] * y[b] - 2.0 * yp * delta
-                    + self.mass * (p[a] * p[b] - pp * delta);
-            }
-        }
+        let m = self.mass;
+        // R·I·Rᵀ, symmetric: form A = R·I, then only the upper triangle of A·Rᵀ.
+        let a = mat3_mul(r, &self.rotational);
+        let entry = |i: usize, j: usize| {
+            let base = a[(i, 0)] * r[(j, 0)] + a[(i, 1)] * r[(j, 1)] + a[(i, 2)] * r[(j, 2)];
+            // [y]×[p]× + [p]×[y]× = y·pᵀ + p·yᵀ − 2(y·p)·I, and [p]×² = p·pᵀ − (p·p)·I.
+            let delta = if i == j { 1.0 } else { 0.0 };
+            base - (y[i] * p[j] + p[i] * y[j] - 2.0 * yp * delta) - m * (p[i] * p[j] - pp * delta)
+        };
+        let (xx, yy, zz) = (entry(0, 0), entry(1, 1), entry(2, 2));
+        let (xy, xz, yz) = (entry(0, 1), entry(0, 2), entry(1, 2));
         BodyInertia {
-            mass: self.mass,
-            first_moment: y + self.mass * p,
-            rotational: rot,
+            mass: m,
+            first_moment: y + m * p,
+            rotational: Matrix3::new(xx, xy, xz, xy, yy, yz, xz, yz, zz),
         }
     }
 

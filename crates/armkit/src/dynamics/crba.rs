@@ -6,7 +6,11 @@
 use nalgebra::DMatrix;
 
 use super::check_inputs;
-use crate::kinematics::forward_kinematics;
+use nalgebra::Vector3;
+
+use crate::kinematics::{forward_kinematics, world_axis};
+use crate::model::JointKind;
+use crate::spatial::Motion;
 use crate::{Data, Error, Model};
 
 /// The joint-space inertia matrix `M(q)` (full, symmetric) into `data.mass_matrix`.
@@ -24,7 +28,12 @@ pub(super) fn run(model: &Model, data: &mut Data, q: &[f64]) {
     for i in 0..n {
         let world = &data.joint_placements[i];
         data.composites[i] = data.bodies[i].transformed(world);
-        data.world_axes[i] = world.act_motion(&data.subspaces[i]);
+        let joint = &model.joints[i];
+        let a = world_axis(&world.rotation, &joint.axis);
+        data.world_axes[i] = match joint.kind {
+            JointKind::Prismatic => Motion::new(a, Vector3::zeros()),
+            _ => Motion::new(world.translation.cross(&a), a),
+        };
     }
     for i in (0..n).rev() {
         if let Some(p) = model.joints[i].parent {

@@ -51,7 +51,7 @@ impl ReferenceFrame {
 
 /// The joint axis in world axes: a column of the joint's rotation for coordinate axes.
 #[inline(always)]
-fn world_axis(r: &nalgebra::Matrix3<f64>, axis: &Axis) -> Vector3<f64> {
+pub(crate) fn world_axis(r: &nalgebra::Matrix3<f64>, axis: &Axis) -> Vector3<f64> {
     match axis {
         Axis::X => r.column(0).into(),
         Axis::Y => r.column(1).into(),

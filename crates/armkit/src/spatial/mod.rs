@@ -11,5 +11,5 @@ pub mod trig;
 
 pub use inertia::Inertia;
 pub use motion::{Force, Motion};
-pub(crate) use se3::mat3_vec;
 pub use se3::Se3;
+pub(crate) use se3::{mat3_mul, mat3_vec};
