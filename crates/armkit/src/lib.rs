@@ -5,6 +5,7 @@
 //! `Data::new`. SI units and radians throughout; 6-D vectors are linear first, then angular.
 
 mod error;
+pub mod ik;
 pub mod kinematics;
 pub mod model;
 pub mod spatial;
