@@ -265,7 +265,11 @@ pub(crate) struct Collector<'a> {
     pub out: &'a mut Solutions,
     pub bounds: &'a JointBounds,
     pub apply_limits: bool,
-    pub polish: Option<&'a poe::Chain6>,
+    /// The exact chain, for Newton polishing.
+    pub chain: &'a poe::Chain6,
+    /// Polish every solution (the model is only nearly ideal); otherwise only those in a
+    /// singular band, where the closed form loses digits.
+    pub polish_all: bool,
     pub target: &'a Se3,
     pub exact: usize,
     pub least_squares: Option<([f64; 6], f64)>,
@@ -277,8 +281,8 @@ impl Collector<'_> {
         for v in q.iter_mut() {
             *v = subproblem::wrap_pi(*v);
         }
-        if let Some(chain) = self.polish {
-            chain.refine(self.target, &mut q, 4);
+        if self.polish_all || singular.any() {
+            self.chain.refine(self.target, &mut q, 4);
         }
         self.exact += 1;
         let q = if self.apply_limits {

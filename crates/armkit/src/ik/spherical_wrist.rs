@@ -41,7 +41,8 @@ pub struct SphericalWristSolver {
     offset: f64,
     /// A unit vector perpendicular to axis 6.
     perp6: Vector3<f64>,
-    polish: Option<Chain6>,
+    chain: Chain6,
+    polish_all: bool,
     bounds: JointBounds,
     /// A solution is flagged singular when the relevant sine (or root separation) is below
     /// this value [rad]; the shoulder test uses it as a distance [m]. Default 1e-6.
@@ -76,7 +77,8 @@ impl SphericalWristSolver {
             frame,
             offset: g.h[1].dot(&(g.p[1] + g.p[2] + g.p[3])),
             perp6: h6.cross(&pick).normalize(),
-            polish: (g.deviation > POLISH_ABOVE).then_some(chain),
+            polish_all: g.deviation > POLISH_ABOVE,
+            chain,
             g,
             bounds: JointBounds::from_model(model),
             singular_tolerance: 1e-6,
@@ -123,7 +125,8 @@ impl SphericalWristSolver {
             out,
             bounds: &self.bounds,
             apply_limits: self.apply_limits,
-            polish: self.polish.as_ref(),
+            chain: &self.chain,
+            polish_all: self.polish_all,
             target,
             exact: 0,
             least_squares: None,

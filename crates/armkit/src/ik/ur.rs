@@ -43,8 +43,9 @@ pub struct UrSolver {
     /// `hᵢ = signᵢ·h` for joints 3 and 4.
     sign3: f64,
     sign4: f64,
-    /// The exact chain, kept when the model deviates from the ideal geometry.
-    polish: Option<Chain6>,
+    /// The exact chain (Newton polishing of near-singular or nearly-ideal solutions).
+    chain: Chain6,
+    polish_all: bool,
     bounds: JointBounds,
     /// A solution is flagged singular when the relevant sine (or root separation) is below
     /// this value [rad]; the shoulder test uses it as a distance [m]. Default 1e-6.
@@ -78,7 +79,8 @@ impl UrSolver {
             sign4: g.h[3].dot(&h).signum(),
             offset,
             perp,
-            polish: (g.deviation > POLISH_ABOVE).then_some(chain),
+            polish_all: g.deviation > POLISH_ABOVE,
+            chain,
             g,
             bounds: JointBounds::from_model(model),
             singular_tolerance: 1e-6,
@@ -128,7 +130,8 @@ impl UrSolver {
             out,
             bounds: &self.bounds,
             apply_limits: self.apply_limits,
-            polish: self.polish.as_ref(),
+            chain: &self.chain,
+            polish_all: self.polish_all,
             target,
             exact: 0,
             least_squares: None,
