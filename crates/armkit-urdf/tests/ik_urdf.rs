@@ -69,7 +69,10 @@ fn round_trip(n: usize) {
         "ur5 urdf: {n} poses, {:.3} solutions/pose, worst {worst_p:.2e} m {worst_r:.2e} rad, missing {missing}",
         total as f64 / n as f64
     );
-    assert!(worst_p <= 1e-9 && worst_r <= 1e-9, "{worst_p:e} m {worst_r:e} rad");
+    assert!(
+        worst_p <= 1e-9 && worst_r <= 1e-9,
+        "{worst_p:e} m {worst_r:e} rad"
+    );
     assert_eq!(missing, 0);
 }
 
@@ -119,8 +122,6 @@ fn a_solver_refuses_another_model() {
     let dh = preset("ur5").unwrap();
     let su = UrSolver::new(&urdf, tool0(&urdf)).unwrap();
     let mut out = Solutions::new();
-    let err = su
-        .solve(&dh, &Se3::identity(), None, &mut out)
-        .unwrap_err();
+    let err = su.solve(&dh, &Se3::identity(), None, &mut out).unwrap_err();
     assert!(matches!(err, IkError::ModelMismatch { .. }), "{err}");
 }

@@ -86,7 +86,10 @@ fn round_trip(model: &Model, n: usize, seed: u64) -> RoundTrip {
             r.worst_rotation = r.worst_rotation.max(dr);
             for (i, v) in s.iter().enumerate() {
                 let l = &model.joints[i].limits;
-                assert!(*v >= l.lower - 1e-12 && *v <= l.upper + 1e-12, "limit {i}: {v}");
+                assert!(
+                    *v >= l.lower - 1e-12 && *v <= l.upper + 1e-12,
+                    "limit {i}: {v}"
+                );
             }
         }
         if !out.as_slice().iter().any(|s| same_modulo_tau(s, &q, 1e-7)) {
@@ -106,8 +109,16 @@ fn check_round_trip(name: &str, model: &Model, n: usize) {
         r.worst_rotation,
         r.missing
     );
-    assert!(r.worst_position <= 1e-9, "{name}: position {:e}", r.worst_position);
-    assert!(r.worst_rotation <= 1e-9, "{name}: rotation {:e}", r.worst_rotation);
+    assert!(
+        r.worst_position <= 1e-9,
+        "{name}: position {:e}",
+        r.worst_position
+    );
+    assert!(
+        r.worst_rotation <= 1e-9,
+        "{name}: rotation {:e}",
+        r.worst_rotation
+    );
     assert_eq!(r.missing, 0, "{name}: generating configuration missing");
 }
 
@@ -130,7 +141,10 @@ fn detection_picks_the_family_of_every_preset() {
             .find(|(n, _)| *n == name)
             .map_or(Family::Numeric, |(_, f)| *f);
         assert_eq!(family, expected, "{name}");
-        assert_eq!(IkSolver::new(&model, model.tip_frame).unwrap().family(), expected);
+        assert_eq!(
+            IkSolver::new(&model, model.tip_frame).unwrap().family(),
+            expected
+        );
     }
 }
 
@@ -183,7 +197,10 @@ fn ur5_solution_counts_match_ik_geo() {
         assert_eq!(n, case["count"].as_u64().unwrap() as usize, "case {i}");
         histogram[n] += 1;
     }
-    eprintln!("ur5 counts: 8: {}, 6: {}, 4: {}, 2: {}", histogram[8], histogram[6], histogram[4], histogram[2]);
+    eprintln!(
+        "ur5 counts: 8: {}, 6: {}, 4: {}, 2: {}",
+        histogram[8], histogram[6], histogram[4], histogram[2]
+    );
 }
 
 #[test]
@@ -206,13 +223,18 @@ fn wrist_singularity_is_flagged_and_keeps_the_seed() {
             }
             found |= same_modulo_tau(s, &q, 1e-6);
         }
-        assert!(found, "q5 = {q5}: the seed's configuration is not among the solutions");
+        assert!(
+            found,
+            "q5 = {q5}: the seed's configuration is not among the solutions"
+        );
     }
     // Exactly singular: joint 6 keeps the seed's value.
     let q = [0.3, -1.0, 1.2, -0.5, 0.0, 0.7];
     let target = fk(&model, &mut data, &q);
     let seed = [0.0, 0.0, 0.0, 0.0, 0.0, -1.3];
-    solver.solve(&model, &target, Some(&seed), &mut out).unwrap();
+    solver
+        .solve(&model, &target, Some(&seed), &mut out)
+        .unwrap();
     let (s, flags) = out.iter().find(|(s, _)| s[4].abs() < 1e-9).unwrap();
     assert!(flags.wrist);
     assert!((s[5] + 1.3).abs() < 1e-12);
@@ -227,7 +249,10 @@ fn stretched_arm_is_an_elbow_singularity() {
     let q = [0.5, -0.7, 0.0, 0.4, 1.1, -0.2];
     let target = fk(&model, &mut data, &q);
     solver.solve(&model, &target, None, &mut out).unwrap();
-    let (s, flags) = out.iter().find(|(s, _)| same_modulo_tau(*s, &q, 1e-6)).unwrap();
+    let (s, flags) = out
+        .iter()
+        .find(|(s, _)| same_modulo_tau(*s, &q, 1e-6))
+        .unwrap();
     assert!(flags.elbow && !flags.wrist, "{flags:?}");
     let (dp, dr) = pose_error(&fk(&model, &mut data, s), &target);
     assert!(dp < 1e-9 && dr < 1e-9);
@@ -254,12 +279,21 @@ fn wrist_centre_on_the_base_axis() {
     let target = Se3::new(r, w - r * c);
     let mut out = Solutions::new();
     solver
-        .solve(&model, &target, Some(&[0.25, 0.0, 0.0, 0.0, 0.0, 0.0]), &mut out)
+        .solve(
+            &model,
+            &target,
+            Some(&[0.25, 0.0, 0.0, 0.0, 0.0, 0.0]),
+            &mut out,
+        )
         .unwrap();
     assert!(!out.is_empty());
     for (s, flags) in out.iter() {
         assert!(flags.shoulder);
-        assert!((s[0] - 0.25).abs() < 1e-12, "joint 1 keeps the seed: {}", s[0]);
+        assert!(
+            (s[0] - 0.25).abs() < 1e-12,
+            "joint 1 keeps the seed: {}",
+            s[0]
+        );
         let (dp, dr) = pose_error(&fk(&model, &mut data, s), &target);
         assert!(dp < 1e-9 && dr < 1e-9, "{dp:e} {dr:e}");
     }
@@ -283,7 +317,10 @@ fn unreachable_pose_gives_a_flagged_least_squares_configuration() {
         let model = preset(name).unwrap();
         data = Data::new(&model);
         let solver = IkSolver::new(&model, model.tip_frame).unwrap();
-        let target = Se3::new(so3::exp(&nalgebra::Vector3::new(0.1, 0.2, 0.3)), nalgebra::Vector3::new(2.0, 1.0, 0.5));
+        let target = Se3::new(
+            so3::exp(&nalgebra::Vector3::new(0.1, 0.2, 0.3)),
+            nalgebra::Vector3::new(2.0, 1.0, 0.5),
+        );
         let mut out = Solutions::new();
         let err = solve_any(&solver, &model, &target, &mut out).unwrap_err();
         let IkError::Unreachable { nearest, residual } = err else {
@@ -292,7 +329,10 @@ fn unreachable_pose_gives_a_flagged_least_squares_configuration() {
         assert!(residual > 0.5, "{name}: residual {residual}");
         let q = nearest.expect("least-squares configuration");
         let (dp, _) = pose_error(&fk(&model, &mut data, &q), &target);
-        assert!(dp > 0.5, "{name}: the least-squares configuration is not a solution");
+        assert!(
+            dp > 0.5,
+            "{name}: the least-squares configuration is not a solution"
+        );
         assert!(out.is_empty());
     }
 }
@@ -307,7 +347,10 @@ fn outside_limits_and_bad_input_are_typed() {
     let target = fk(&model, &mut data, &[-2.0, -1.0, 1.0, 0.3, 0.4, 0.5]);
     let mut out = Solutions::new();
     let err = solver.solve(&model, &target, None, &mut out).unwrap_err();
-    assert!(matches!(err, IkError::OutsideLimits { count } if count > 0), "{err}");
+    assert!(
+        matches!(err, IkError::OutsideLimits { count } if count > 0),
+        "{err}"
+    );
     let mut nan = target;
     nan.translation.x = f64::NAN;
     assert!(matches!(
@@ -350,16 +393,25 @@ fn equivalents_and_nearest_seed() {
     let seed = [0.5 - 2.0 * PI, -1.0, 1.5, -0.3, 1.0, 2.0 - 2.0 * PI];
     out.sort_nearest(&seed, &bounds, None);
     let first = out.as_slice()[0];
-    assert!(first.iter().zip(&seed).all(|(a, b)| (a - b).abs() < 1e-9), "{first:?}");
+    assert!(
+        first.iter().zip(&seed).all(|(a, b)| (a - b).abs() < 1e-9),
+        "{first:?}"
+    );
     assert_eq!(out.nearest(&seed, None), Some(0));
 }
 
-fn numeric_success(model: &Model, n: usize, budget_ms: u64) -> (f64, f64, f64) {
+fn numeric_success(
+    model: &Model,
+    n: usize,
+    budget_ms: u64,
+    max_restarts: usize,
+) -> (f64, f64, f64) {
     let mut ik = NumericIk::new(
         model,
         model.tip_frame,
         NumericOptions {
             time_budget: std::time::Duration::from_millis(budget_ms),
+            max_restarts,
             ..Default::default()
         },
     )
@@ -391,8 +443,14 @@ fn numeric_success(model: &Model, n: usize, budget_ms: u64) -> (f64, f64, f64) {
 fn numeric_ik_on_panda_and_ur5() {
     for name in ["panda", "ur5"] {
         let model = preset(name).unwrap();
-        let (rate, median, mean) = numeric_success(&model, 200, 50);
-        eprintln!("{name}: numeric success {:.2} %, median {:.1} µs, mean {:.1} µs (debug)", rate * 100.0, median * 1e6, mean * 1e6);
+        // Deterministic: bounded by restarts, not by the (debug-build, shared-CPU) clock.
+        let (rate, median, mean) = numeric_success(&model, 200, 60_000, 100);
+        eprintln!(
+            "{name}: numeric success {:.2} %, median {:.1} µs, mean {:.1} µs (debug)",
+            rate * 100.0,
+            median * 1e6,
+            mean * 1e6
+        );
         assert!(rate >= 0.98, "{name}: {rate}");
     }
 }
@@ -403,8 +461,13 @@ fn numeric_ik_on_panda_and_ur5() {
 fn numeric_ik_10k_on_panda_and_ur5() {
     for name in ["panda", "ur5"] {
         let model = preset(name).unwrap();
-        let (rate, median, mean) = numeric_success(&model, 10_000, 5);
-        eprintln!("{name}: numeric success {:.3} %, median {:.1} µs, mean {:.1} µs", rate * 100.0, median * 1e6, mean * 1e6);
+        let (rate, median, mean) = numeric_success(&model, 10_000, 5, usize::MAX);
+        eprintln!(
+            "{name}: numeric success {:.3} %, median {:.1} µs, mean {:.1} µs",
+            rate * 100.0,
+            median * 1e6,
+            mean * 1e6
+        );
         assert!(rate >= 0.995, "{name}: {rate}");
     }
 }
@@ -414,8 +477,12 @@ fn numeric_ik_rejects_bad_input() {
     let model = preset("panda").unwrap();
     let mut ik = NumericIk::new(&model, model.tip_frame, NumericOptions::default()).unwrap();
     let mut q = vec![0.0; 7];
-    assert!(ik.solve(&model, &Se3::identity(), Some(&[0.0; 3]), &mut q).is_err());
-    assert!(ik.solve(&model, &Se3::identity(), None, &mut [0.0; 6]).is_err());
+    assert!(ik
+        .solve(&model, &Se3::identity(), Some(&[0.0; 3]), &mut q)
+        .is_err());
+    assert!(ik
+        .solve(&model, &Se3::identity(), None, &mut [0.0; 6])
+        .is_err());
     let mut far = Se3::identity();
     far.translation.x = 5.0;
     ik.options.time_budget = std::time::Duration::from_millis(2);

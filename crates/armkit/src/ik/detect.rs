@@ -195,7 +195,9 @@ pub(crate) fn fingerprint(model: &Model, frame: usize) -> u64 {
         let a = j.axis.vector();
         mix(t.x.to_bits() ^ a.x.to_bits().rotate_left(17));
         mix(t.y.to_bits() ^ a.y.to_bits().rotate_left(17));
-        mix(t.z.to_bits() ^ a.z.to_bits().rotate_left(17) ^ j.parent.map_or(u64::MAX, |p| p as u64));
+        mix(t.z.to_bits()
+            ^ a.z.to_bits().rotate_left(17)
+            ^ j.parent.map_or(u64::MAX, |p| p as u64));
     }
     if let Some(f) = model.frames.get(frame) {
         let t = &f.placement.translation;

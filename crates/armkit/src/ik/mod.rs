@@ -114,7 +114,9 @@ impl Solutions {
 
     /// Iterates over `(configuration, flags)`.
     pub fn iter(&self) -> impl Iterator<Item = (&[f64; 6], Singularity)> + '_ {
-        self.as_slice().iter().zip(self.singularities().iter().copied())
+        self.as_slice()
+            .iter()
+            .zip(self.singularities().iter().copied())
     }
 
     /// Removes every solution.
@@ -208,8 +210,15 @@ pub enum IkError {
 
 /// Checks that a target pose is finite.
 pub(crate) fn check_target(target: &Se3) -> Result<(), IkError> {
-    if target.rotation.iter().chain(target.translation.iter()).any(|v| !v.is_finite()) {
-        return Err(IkError::Input(crate::Error::NotFinite { what: "target pose" }));
+    if target
+        .rotation
+        .iter()
+        .chain(target.translation.iter())
+        .any(|v| !v.is_finite())
+    {
+        return Err(IkError::Input(crate::Error::NotFinite {
+            what: "target pose",
+        }));
     }
     Ok(())
 }

@@ -39,7 +39,13 @@ pub struct NumericOptions {
     pub rotation_tolerance: f64,
     /// Damping floor `λ` of `J·Jᵀ + λ·I` [m² or rad²].
     pub damping: f64,
-    /// Gain `k` of the null-space term (redundant arms only; 0 disables it).
+    /// Error-proportional damping: each attempt starts from `λ = error_damping·|e|²`, and a
+    /// successful step lowers `λ` toward it (Sugihara's `E + w̄`).
+    pub error_damping: f64,
+    /// Largest change of one joint in one step [rad or m]; longer steps are scaled down.
+    pub max_step: f64,
+    /// Gain `k` of the null-space term (redundant arms only; 0 disables it). It acts while the
+    /// error is above 1e-3 so that it cannot stall the final convergence.
     pub null_space_gain: f64,
     /// Rest posture of the null-space term [rad or m]; the seed when `None`.
     pub rest: Option<Vec<f64>>,
@@ -50,12 +56,14 @@ pub struct NumericOptions {
 impl Default for NumericOptions {
     fn default() -> Self {
         Self {
-            max_iterations: 60,
+            max_iterations: 100,
             time_budget: Duration::from_millis(5),
             max_restarts: usize::MAX,
             position_tolerance: 1e-6,
             rotation_tolerance: 1e-6,
             damping: 1e-9,
+            error_damping: 1e-2,
+            max_step: 1.0,
             null_space_gain: 0.05,
             rest: None,
             rng_seed: 0x9e37_79b9_7f4a_7c15,
@@ -109,6 +117,7 @@ pub struct NumericIk {
     best: Vec<f64>,
     rest: Vec<f64>,
     dq: Vec<f64>,
+    active: Vec<bool>,
     rng: u64,
 }
 
@@ -135,13 +144,20 @@ impl NumericIk {
             rng: options.rng_seed | 1,
             options,
             data: Data::new(model),
-            lower: model.lower_limits().map(|v| finite(v, -UNBOUNDED_SPAN)).collect(),
-            upper: model.upper_limits().map(|v| finite(v, UNBOUNDED_SPAN)).collect(),
+            lower: model
+                .lower_limits()
+                .map(|v| finite(v, -UNBOUNDED_SPAN))
+                .collect(),
+            upper: model
+                .upper_limits()
+                .map(|v| finite(v, UNBOUNDED_SPAN))
+                .collect(),
             q: vec![0.0; n],
             trial: vec![0.0; n],
             best: vec![0.0; n],
             rest: vec![0.0; n],
             dq: vec![0.0; n],
+            active: vec![true; n],
         })
     }
 
@@ -226,9 +242,21 @@ impl NumericIk {
         let redundant = n > 6 && self.options.null_space_gain > 0.0;
         'attempts: loop {
             let mut e = self.error(model, target, false);
-            let mut lambda = self.options.damping.max(1e-3 * e.norm_squared());
+            let mut lambda = self
+                .options
+                .damping
+                .max(self.options.error_damping * e.norm_squared());
             let mut singular = false;
-            for _ in 0..self.options.max_iterations {
+            let mut checkpoint = e.norm();
+            for it in 0..self.options.max_iterations {
+                if it % 10 == 9 {
+                    // Restart when ten iterations did not halve the error.
+                    let now = e.norm();
+                    if now > 0.5 * checkpoint {
+                        break;
+                    }
+                    checkpoint = now;
+                }
                 if self.converged(&e) {
                     break;
                 }
@@ -247,20 +275,42 @@ impl NumericIk {
                     Ok(j) => j,
                     Err(_) => break,
                 };
-                let mut jjt = Matrix6::zeros();
-                for c in j.column_iter() {
-                    jjt += c * c.transpose();
+                // Active set: a joint at a limit whose step points outward is frozen and
+                // the step is solved again without it.
+                for a in self.active.iter_mut() {
+                    *a = true;
                 }
-                singular = jjt.symmetric_eigenvalues().min() < 1e-10;
-                let Some(chol) = (jjt + Matrix6::identity() * lambda).cholesky() else {
+                let mut chol = None;
+                for _pass in 0..3 {
+                    let mut jjt = Matrix6::zeros();
+                    for (c, _) in j.column_iter().zip(&self.active).filter(|(_, a)| **a) {
+                        jjt += c * c.transpose();
+                    }
+                    singular = jjt.symmetric_eigenvalues().min() < 1e-10;
+                    let Some(ch) = (jjt + Matrix6::identity() * lambda).cholesky() else {
+                        break;
+                    };
+                    let y = ch.solve(&e);
+                    let mut blocked = false;
+                    for (i, c) in j.column_iter().enumerate() {
+                        self.dq[i] = if self.active[i] { c.dot(&y) } else { 0.0 };
+                        let at_lower = self.q[i] <= self.lower[i] && self.dq[i] < 0.0;
+                        let at_upper = self.q[i] >= self.upper[i] && self.dq[i] > 0.0;
+                        if self.active[i] && (at_lower || at_upper) {
+                            self.active[i] = false;
+                            blocked = true;
+                        }
+                    }
+                    chol = Some(ch);
+                    if !blocked {
+                        break;
+                    }
+                }
+                let Some(chol) = chol else {
                     lambda *= 10.0;
                     continue;
                 };
-                let y = chol.solve(&e);
-                for (i, c) in j.column_iter().enumerate() {
-                    self.dq[i] = c.dot(&y);
-                }
-                if redundant {
+                if redundant && e.norm() > 1e-3 {
                     // (I − Jᵀ A⁻¹ J)·k·(rest − q)
                     let k = self.options.null_space_gain;
                     let mut jz = Vector6::zeros();
@@ -272,14 +322,25 @@ impl NumericIk {
                         self.dq[i] += k * (self.rest[i] - self.q[i]) - c.dot(&w);
                     }
                 }
+                let longest = self.dq.iter().fold(0.0f64, |m, d| m.max(d.abs()));
+                let scale = if longest > self.options.max_step {
+                    self.options.max_step / longest
+                } else {
+                    1.0
+                };
                 for i in 0..n {
-                    self.trial[i] = (self.q[i] + self.dq[i]).clamp(self.lower[i], self.upper[i]);
+                    self.trial[i] =
+                        (self.q[i] + scale * self.dq[i]).clamp(self.lower[i], self.upper[i]);
                 }
                 let e_trial = self.error(model, target, true);
                 if e_trial.norm_squared() < e.norm_squared() {
                     std::mem::swap(&mut self.q, &mut self.trial);
                     e = e_trial;
-                    lambda = (lambda * 0.1).max(self.options.damping.max(1e-3 * e.norm_squared()));
+                    lambda = (lambda * 0.1).max(
+                        self.options
+                            .damping
+                            .max(self.options.error_damping * e.norm_squared()),
+                    );
                 } else {
                     lambda *= 10.0;
                     if lambda > 1e6 {

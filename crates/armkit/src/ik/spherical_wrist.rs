@@ -22,9 +22,9 @@ use nalgebra::Vector3;
 
 use super::detect::{fingerprint, spherical_pattern, Ideal, DEFAULT_TOLERANCE, POLISH_ABOVE};
 use super::poe::Chain6;
-use super::subproblem::{rotate, sp1, sp2, sp3, sp4, Sp2};
+use super::subproblem::{rotate, rotate_sc, sp1, sp2, sp3, sp4, Sp2};
 use super::{check_target, roots, Collector, IkError, JointBounds, Singularity, Solutions};
-use crate::spatial::{so3, Se3};
+use crate::spatial::Se3;
 use crate::Model;
 
 /// Relative band in which subproblem roots are merged into one tangent root.
@@ -132,18 +132,27 @@ impl SphericalWristSolver {
             least_squares: None,
         };
         let shoulder_near = h[0].cross(&e1).norm() < tol;
-        let (q1s, n1, res1, sing1) = roots(sp4(&e1, &h[0], &h[1], self.offset, TANGENT), free[0], tol);
+        // R36 = (R1·R2·R3)ᵀ·R06 is only needed on h6 and on a perpendicular of it.
+        let (u6, w6) = (r06 * h[5], r06 * self.perp6);
+        let (q1s, n1, res1, sing1) =
+            roots(sp4(&e1, &h[0], &h[1], self.offset, TANGENT), free[0], tol);
         for &q1 in &q1s[..n1] {
-            let r1 = so3::exp(&(h[0] * q1));
-            let v = r1.transpose() * e1 - p[1];
+            let (s1, c1) = q1.sin_cos();
+            let v = rotate_sc(&h[0], -s1, c1, &e1) - p[1];
+            let (u1, w1) = (
+                rotate_sc(&h[0], -s1, c1, &u6),
+                rotate_sc(&h[0], -s1, c1, &w6),
+            );
             let (q3s, n3, res3, elbow) =
                 roots(sp3(&h[2], &p[3], &(-p[2]), v.norm(), TANGENT), free[2], tol);
             for &q3 in &q3s[..n3] {
                 let y = p[2] + rotate(&h[2], q3, &p[3]);
                 let q2 = sp1(&h[1], &y, &v).unwrap_or(free[1]);
-                let r03 = r1 * so3::exp(&(h[1] * q2)) * so3::exp(&(h[2] * q3));
-                let r36 = r03.transpose() * r06;
-                let a6 = r36 * h[5];
+                let (s2, c2) = q2.sin_cos();
+                let (s3, c3) = q3.sin_cos();
+                let back =
+                    |x: &Vector3<f64>| rotate_sc(&h[2], -s3, c3, &rotate_sc(&h[1], -s2, c2, x));
+                let (a6, b6) = (back(&u1), back(&w1)); // R36·h6, R36·perp6
                 let wrist = h[3].cross(&a6).norm() < tol;
                 let mut wrists = [(0.0, 0.0); 2];
                 let mut res_w = 0.0;
@@ -167,9 +176,8 @@ impl SphericalWristSolver {
                     }
                 };
                 for &(q4, q5) in &wrists[..nw] {
-                    let r45 = so3::exp(&(h[3] * q4)) * so3::exp(&(h[4] * q5));
-                    let q6 =
-                        sp1(&h[5], &self.perp6, &(r45.transpose() * r36 * self.perp6)).unwrap_or(0.0);
+                    let x = rotate(&h[4], -q5, &rotate(&h[3], -q4, &b6)); // R45ᵀ·R36·perp6
+                    let q6 = sp1(&h[5], &self.perp6, &x).unwrap_or(0.0);
                     let q = [q1, q2, q3, q4, q5, q6];
                     let residual = res1.max(res3).max(res_w);
                     if residual > 0.0 {

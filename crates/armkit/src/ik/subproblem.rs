@@ -15,8 +15,7 @@ pub(crate) const DEGENERATE: f64 = 1e-12;
 #[inline]
 pub(crate) fn rotate(k: &Vector3<f64>, theta: f64, p: &Vector3<f64>) -> Vector3<f64> {
     let (s, c) = theta.sin_cos();
-    let kp = k.dot(p);
-    p * c + k.cross(p) * s + k * (kp * (1.0 - c))
+    rotate_sc(k, s, c, p)
 }
 
 /// Subproblem 1: `θ` with `rot(k, θ)·p = q` (least squares when `|p| ≠ |q|` or the
@@ -76,11 +75,19 @@ pub(crate) fn sp4(
     let phi = a.atan2(b);
     let x = r / rho;
     if x.abs() > 1.0 + tangent_tol {
-        let theta = if x > 0.0 { phi } else { phi + std::f64::consts::PI };
+        let theta = if x > 0.0 {
+            phi
+        } else {
+            phi + std::f64::consts::PI
+        };
         return Sp4::LeastSquares(wrap_pi(theta), r.abs() - rho);
     }
     if x.abs() >= 1.0 - 1e-15 || x.abs() > 1.0 {
-        let theta = if x > 0.0 { phi } else { phi + std::f64::consts::PI };
+        let theta = if x > 0.0 {
+            phi
+        } else {
+            phi + std::f64::consts::PI
+        };
         return Sp4::Tangent(wrap_pi(theta));
     }
     let delta = x.acos();
@@ -154,17 +161,28 @@ pub(crate) fn sp2(
     }
 }
 
-/// `θ` wrapped into `(−π, π]`.
+/// `θ` wrapped into `(−π, π]` (no division for the common case `|θ| ≤ π`).
 #[inline]
 pub(crate) fn wrap_pi(theta: f64) -> f64 {
     use std::f64::consts::{PI, TAU};
-    let mut t = theta % TAU;
-    if t > PI {
-        t -= TAU;
-    } else if t <= -PI {
-        t += TAU;
+    if theta > -PI && theta <= PI {
+        return theta;
     }
-    t
+    let t = theta - TAU * (theta / TAU).round();
+    if t <= -PI {
+        t + TAU
+    } else if t > PI {
+        t - TAU
+    } else {
+        t
+    }
+}
+
+/// `rot(k, θ)·p` with `(sin θ, cos θ)` given.
+#[inline]
+pub(crate) fn rotate_sc(k: &Vector3<f64>, s: f64, c: f64, p: &Vector3<f64>) -> Vector3<f64> {
+    let kp = k.dot(p);
+    p * c + k.cross(p) * s + k * (kp * (1.0 - c))
 }
 
 #[cfg(test)]

@@ -21,7 +21,7 @@ use nalgebra::Vector3;
 
 use super::detect::{fingerprint, ur_pattern, Ideal, DEFAULT_TOLERANCE, POLISH_ABOVE};
 use super::poe::Chain6;
-use super::subproblem::{rotate, sp1, sp3, sp4};
+use super::subproblem::{rotate, rotate_sc, sp1, sp3, sp4};
 use super::{check_target, roots, Collector, IkError, JointBounds, Singularity, Solutions};
 use crate::spatial::{so3, Se3};
 use crate::Model;
@@ -137,24 +137,27 @@ impl UrSolver {
             least_squares: None,
         };
         // 1. q1 from the constant row.
-        let (q1s, n1, res1, sing1) = roots(sp4(&e1, &h[0], &axis, self.offset, TANGENT), free[0], tol);
+        let (q1s, n1, res1, sing1) =
+            roots(sp4(&e1, &h[0], &axis, self.offset, TANGENT), free[0], tol);
         for &q1 in &q1s[..n1] {
             let r1 = so3::exp(&(h[0] * q1));
             let m = r1.transpose() * r06; // R234·R5·R6
-            // 2. q5.
+                                          // 2. q5.
             let d5 = axis.dot(&(m * h[5]));
             let (q5s, n5, res5, _) = roots(sp4(&axis, &h[4], &h[5], d5, TANGENT), free[4], tol);
             for &q5 in &q5s[..n5] {
-                let r5t_h = rotate(&h[4], -q5, &axis);
+                let (s5, c5) = q5.sin_cos();
+                let r5t_h = rotate_sc(&h[4], -s5, c5, &axis);
                 // 3. q6 (free when axis 6 lines up with axes 2–4).
                 let wrist = h[5].cross(&r5t_h).norm() < tol;
                 let q6 = sp1(&h[5], &(m.transpose() * axis), &r5t_h).unwrap_or(free[5]);
-                // 4. q2 + q3 + q4.
-                let r56 = so3::exp(&(h[4] * q5)) * so3::exp(&(h[5] * q6));
-                let r234 = m * r56.transpose();
-                let psi = sp1(&axis, &self.perp, &(r234 * self.perp)).unwrap_or(0.0);
+                let (s6, c6) = q6.sin_cos();
+                // 4. q2 + q3 + q4 from R234 = m·R6ᵀ·R5ᵀ applied to vectors.
+                let r234 =
+                    |x: &Vector3<f64>| m * rotate_sc(&h[5], -s6, c6, &rotate_sc(&h[4], -s5, c5, x));
+                let psi = sp1(&axis, &self.perp, &r234(&self.perp)).unwrap_or(0.0);
                 // 5. Planar 3R.
-                let v = r1.transpose() * e1 - p[1] - r234 * p[4];
+                let v = r1.transpose() * e1 - p[1] - r234(&p[4]);
                 let (q3s, n3, res3, elbow) =
                     roots(sp3(&h[2], &p[3], &(-p[2]), v.norm(), TANGENT), free[2], tol);
                 for &q3 in &q3s[..n3] {

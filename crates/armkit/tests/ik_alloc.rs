@@ -1,0 +1,88 @@
+//! The analytic IK solvers and the numeric solver allocate nothing after setup (a counting
+//! global allocator; one test function so that no other test allocates concurrently).
+
+use std::alloc::{GlobalAlloc, Layout, System};
+use std::sync::atomic::{AtomicUsize, Ordering};
+
+use armkit::ik::{NumericIk, NumericOptions, Solutions, SphericalWristSolver, UrSolver};
+use armkit::kinematics::{forward_kinematics, frame_placement};
+use armkit::model::presets::preset;
+use armkit::spatial::Se3;
+use armkit::{Data, Model};
+
+struct Counting;
+
+static ALLOCATIONS: AtomicUsize = AtomicUsize::new(0);
+
+unsafe impl GlobalAlloc for Counting {
+    unsafe fn alloc(&self, layout: Layout) -> *mut u8 {
+        ALLOCATIONS.fetch_add(1, Ordering::SeqCst);
+        unsafe { System.alloc(layout) }
+    }
+    unsafe fn dealloc(&self, ptr: *mut u8, layout: Layout) {
+        unsafe { System.dealloc(ptr, layout) }
+    }
+    unsafe fn realloc(&self, ptr: *mut u8, layout: Layout, new_size: usize) -> *mut u8 {
+        ALLOCATIONS.fetch_add(1, Ordering::SeqCst);
+        unsafe { System.realloc(ptr, layout, new_size) }
+    }
+}
+
+#[global_allocator]
+static GLOBAL: Counting = Counting;
+
+fn targets(model: &Model, qs: &[[f64; 6]]) -> Vec<Se3> {
+    let mut data = Data::new(model);
+    qs.iter()
+        .map(|q| {
+            forward_kinematics(model, &mut data, q).unwrap();
+            frame_placement(model, &data, model.tip_frame)
+        })
+        .collect()
+}
+
+#[test]
+fn ik_hot_paths_do_not_allocate() {
+    let qs = [
+        [0.3, -1.0, 1.2, -0.5, 0.8, 0.7],
+        [0.3, -1.0, 1.2, -0.5, 0.0, 0.7], // wrist singular (polished)
+        [0.5, -0.7, 0.0, 0.4, 1.1, -0.2], // elbow singular
+        [-2.0, 0.4, -0.3, 1.5, -0.9, 2.2],
+    ];
+    let ur5 = preset("ur5").unwrap();
+    let rm65 = preset("rm65").unwrap();
+    let panda = preset("panda").unwrap();
+    let ur_targets = targets(&ur5, &qs);
+    let rm_targets = targets(&rm65, &qs);
+    let mut far = Se3::identity();
+    far.translation.x = 3.0;
+    let ur = UrSolver::new(&ur5, ur5.tip_frame).unwrap();
+    let sw = SphericalWristSolver::new(&rm65, rm65.tip_frame).unwrap();
+    let mut numeric = NumericIk::new(&panda, panda.tip_frame, NumericOptions::default()).unwrap();
+    let mut data = Data::new(&panda);
+    let q7 = [0.1, -0.3, 0.2, -2.0, 0.1, 1.5, 0.3];
+    forward_kinematics(&panda, &mut data, &q7).unwrap();
+    let panda_target = frame_placement(&panda, &data, panda.tip_frame);
+    let mut q_out = [0.0; 7];
+    let mut out = Solutions::new();
+
+    let before = ALLOCATIONS.load(Ordering::SeqCst);
+    let mut found = 0;
+    for t in &ur_targets {
+        ur.solve(&ur5, t, None, &mut out).unwrap();
+        found += out.len();
+    }
+    for t in &rm_targets {
+        sw.solve(&rm65, t, Some(&[0.0; 6]), &mut out).ok();
+        found += out.len();
+    }
+    let unreachable = ur.solve(&ur5, &far, None, &mut out).is_err();
+    let report = numeric
+        .solve(&panda, &panda_target, None, &mut q_out)
+        .unwrap();
+    let after = ALLOCATIONS.load(Ordering::SeqCst);
+
+    assert!(found > 0 && unreachable);
+    assert_eq!(report.status, armkit::ik::NumericStatus::Converged);
+    assert_eq!(after - before, 0, "IK allocated {} times", after - before);
+}
