@@ -16,7 +16,7 @@ use nalgebra::Vector3;
 use rand::{Rng, SeedableRng};
 use rand_chacha::ChaCha8Rng;
 
-use ik_geo::inverse_kinematics::auxiliary::Kinematics;
+use ik_geo::inverse_kinematics::auxiliary::{Kinematics, Matrix3x7};
 use ik_geo::nalgebra as ikn;
 use ik_geo::robot::{IKSolver, Robot};
 use rs_opw_kinematics::glam::{DMat3, DQuat, DVec3};
@@ -49,7 +49,7 @@ fn ik_geo_robot(model: &Model, frame: usize) -> (Robot, nalgebra::Matrix3<f64>) 
     let mut data = Data::new(model);
     forward_kinematics(model, &mut data, &[0.0; 6]).unwrap();
     let mut h = ikn::Matrix3x6::zeros();
-    let mut p = ikn::Matrix3x7::zeros();
+    let mut p = Matrix3x7::zeros();
     let o: Vec<Vector3<f64>> = (0..6)
         .map(|i| {
             if i == 4 {

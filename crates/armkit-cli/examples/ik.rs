@@ -15,6 +15,9 @@ struct Cli {
     /// Run the in-process benchmark instead.
     #[arg(long)]
     bench: bool,
+    /// Solve one case given as JSON, e.g. '{"pose": [0.4, 0.1, 0.3, 0, 1, 0, 0]}'.
+    #[arg(long)]
+    case: Option<String>,
     #[command(flatten)]
     ik: ik::IkArgs,
 }
@@ -24,6 +27,8 @@ fn main() -> anyhow::Result<()> {
     let model = armkit_urdf::load_robot(&cli.robot, &Default::default())?;
     let out = if cli.bench {
         ik::bench(&model)?
+    } else if let Some(case) = &cli.case {
+        ik::run_case(&model, &serde_json::from_str(case)?)?
     } else {
         ik::run(&model, &cli.ik)?
     };

@@ -58,7 +58,12 @@ fn ik_hot_paths_do_not_allocate() {
     far.translation.x = 3.0;
     let ur = UrSolver::new(&ur5, ur5.tip_frame).unwrap();
     let sw = SphericalWristSolver::new(&rm65, rm65.tip_frame).unwrap();
-    let mut numeric = NumericIk::new(&panda, panda.tip_frame, NumericOptions::default()).unwrap();
+    // A generous budget: a debug build on a shared CPU must not time out.
+    let options = NumericOptions {
+        time_budget: std::time::Duration::from_secs(10),
+        ..Default::default()
+    };
+    let mut numeric = NumericIk::new(&panda, panda.tip_frame, options).unwrap();
     let mut data = Data::new(&panda);
     let q7 = [0.1, -0.3, 0.2, -2.0, 0.1, 1.5, 0.3];
     forward_kinematics(&panda, &mut data, &q7).unwrap();

@@ -103,6 +103,9 @@ pub fn closest_equivalent(value: f64, reference: f64, lo: f64, hi: f64) -> Optio
         return None;
     }
     let target = reference.clamp(lo, hi);
+    if value >= lo && value <= hi && (value - target).abs() <= std::f64::consts::PI {
+        return Some(value); // the common case, without rounding
+    }
     let v = value + ((target - value) / TAU).round() * TAU;
     [v, v - TAU, v + TAU]
         .into_iter()
@@ -127,9 +130,9 @@ impl Iterator for Equivalents {
         if self.done {
             return None;
         }
-        let mut q = [0.0; 6];
-        for i in 0..6 {
-            q[i] = self.first[i] + self.index[i] as f64 * TAU;
+        let mut q = self.first;
+        for (v, k) in q.iter_mut().zip(&self.index) {
+            *v += *k as f64 * TAU;
         }
         // Advance the mixed-radix counter.
         let mut i = 0;
@@ -198,7 +201,8 @@ mod tests {
         b.upper[2] = PI;
         let q = [0.5, -3.0, 1.0, 0.0, 3.0, -0.1];
         let all: Vec<_> = b.equivalents(&q).collect();
-        assert_eq!(all.len(), 2 * 2 * 2 * 2 * 2); // joint 2 (±π) has one
+        // Joint 3 (±π) has one value, joint 4 (0 in [−2π, 2π]) three, the others two each.
+        assert_eq!(all.len(), 2 * 2 * 3 * 2 * 2);
         for e in &all {
             assert!(same_modulo_tau(e, &q, 1e-12));
             assert!((0..6).all(|i| e[i] >= b.lower[i] && e[i] <= b.upper[i]));
@@ -212,7 +216,7 @@ mod tests {
         let v = closest_equivalent(3.0, -3.0, -TAU, TAU).unwrap();
         assert!((v - (3.0 - TAU)).abs() < 1e-15);
         assert_eq!(closest_equivalent(3.0, 0.0, -1.0, 1.0), None);
-        let w = closest_equivalent(0.1, 100.0, -TAU, TAU).unwrap();
-        assert!((w - (0.1 + TAU)).abs() < 1e-12);
+        let w = closest_equivalent(-0.1, 100.0, -TAU, TAU).unwrap();
+        assert!((w - (TAU - 0.1)).abs() < 1e-12);
     }
 }

@@ -68,10 +68,10 @@ impl Chain6 {
     /// `base_t_frame(q)`.
     pub fn fk(&self, q: &[f64; 6]) -> Se3 {
         let mut acc = Se3::identity();
-        for i in 0..6 {
-            acc = &acc * &self.joint_motion(i, q[i]);
+        for (i, &qi) in q.iter().enumerate() {
+            acc = acc * self.joint_motion(i, qi);
         }
-        &acc * &self.home
+        acc * self.home
     }
 
     fn joint_motion(&self, i: usize, q: f64) -> Se3 {
@@ -117,9 +117,9 @@ impl Chain6 {
         let mut axes = [(Vector3::zeros(), Vector3::zeros()); 6];
         for i in 0..6 {
             axes[i] = (acc.rotation * self.h[i], acc.transform_point(&self.o[i]));
-            acc = &acc * &self.joint_motion(i, q[i]);
+            acc = acc * self.joint_motion(i, q[i]);
         }
-        let p = (&acc * &self.home).translation;
+        let p = (acc * self.home).translation;
         let mut j = Matrix6::zeros();
         for (i, (w, c)) in axes.iter().enumerate() {
             let v = w.cross(&(p - c));

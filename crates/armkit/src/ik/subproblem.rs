@@ -38,8 +38,7 @@ pub(crate) fn sp1(k: &Vector3<f64>, p: &Vector3<f64>, q: &Vector3<f64>) -> Optio
 pub(crate) enum Sp4 {
     /// Two distinct exact solutions.
     Two(f64, f64),
-    /// One (double) solution at a tangency; `near` when the two solutions were within the
-    /// singular band rather than exactly merged.
+    /// One (double) solution at a tangency (`|r/ρ|` in `[1, 1 + tangent_tol]`).
     Tangent(f64),
     /// Every angle solves it (`p` on the axis and the equation holds).
     Free,
@@ -82,7 +81,7 @@ pub(crate) fn sp4(
         };
         return Sp4::LeastSquares(wrap_pi(theta), r.abs() - rho);
     }
-    if x.abs() >= 1.0 - 1e-15 || x.abs() > 1.0 {
+    if x.abs() >= 1.0 {
         let theta = if x > 0.0 {
             phi
         } else {
