@@ -23,6 +23,8 @@ pub enum Suite {
     Kinematics,
     /// RNEA, CRBA, ABA and generalised gravity.
     Dynamics,
+    /// Inverse kinematics (the solver `armkit ik` picks for the robot).
+    Ik,
 }
 
 /// Arguments of `armkit bench`.
@@ -135,6 +137,10 @@ pub fn run(args: &BenchArgs) -> anyhow::Result<Value> {
             }
             dynamics(&model)
         }
+        Suite::Ik => match crate::ik::bench(&model)? {
+            Value::Object(map) => map,
+            other => Map::from_iter([("ik".to_string(), other)]),
+        },
     };
     if args.json {
         return Ok(Value::Object(timings));

@@ -5,6 +5,7 @@ mod bench;
 mod calibrate;
 mod demo;
 mod dynamics;
+mod ik;
 mod input;
 mod kinematics;
 mod output;
@@ -31,6 +32,13 @@ enum Command {
     Fk(kinematics::FkArgs),
     /// The Jacobian of a frame.
     Jacobian(kinematics::JacobianArgs),
+    /// Inverse kinematics: every analytic solution, or the numeric solver.
+    Ik {
+        #[command(flatten)]
+        robot: robot::RobotArgs,
+        #[command(flatten)]
+        args: ik::IkArgs,
+    },
     /// Rigid-body dynamics: rnea, crba, aba, gravity, nle, coriolis.
     Dynamics(dynamics::DynamicsArgs),
     /// Build, check and sample a joint trajectory.
@@ -57,6 +65,7 @@ fn run(cli: Cli) -> anyhow::Result<serde_json::Value> {
         Command::Robots => Ok(robot::list()),
         Command::Fk(args) => kinematics::fk(&args),
         Command::Jacobian(args) => kinematics::jacobian(&args),
+        Command::Ik { robot, args } => ik::run(&robot.load()?, &args),
         Command::Dynamics(args) => dynamics::run(&args),
         Command::Traj(args) => traj::run(&args),
         Command::Calibrate {

@@ -7,6 +7,7 @@
 pub mod calibration;
 pub mod dynamics;
 mod error;
+pub mod ik;
 pub mod kinematics;
 pub mod model;
 pub mod spatial;
