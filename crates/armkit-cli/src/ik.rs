@@ -234,22 +234,6 @@ fn seed_of(model: &Model, case: &Value) -> anyhow::Result<Option<Vec<f64>>> {
     }
 }
 
-/// Solves one case `{"pose": [...]}` or `{"matrix": [[...]]}` (optional `"seed"`, `"frame"`,
-/// `"all"`) for the model's tip frame (the test entry; `--cases` shares one solver instead).
-#[cfg(test)]
-pub fn run_case(model: &Model, case: &Value) -> anyhow::Result<Value> {
-    let frame = frame_of(model, case.get("frame").and_then(Value::as_str))?;
-    let mut solver = IkSolver::new(model, frame)?;
-    let all = case.get("all").and_then(Value::as_bool).unwrap_or(false);
-    solve(
-        &mut solver,
-        model,
-        &case_target(case)?,
-        seed_of(model, case)?.as_deref(),
-        all,
-    )
-}
-
 /// Runs `armkit ik` and returns the JSON to print.
 pub fn run(model: &Model, args: &IkArgs) -> anyhow::Result<Value> {
     let frame = frame_of(model, args.frame.as_deref())?;

@@ -1,4 +1,4 @@
-//! `armkit ik` through `ik::run` / `ik::run_case` (the module is compiled in here because the
+//! `armkit ik` through `ik::run` (the module is compiled in here because the
 //! binary crate has no library target).
 
 #[path = "../src/ik.rs"]
@@ -10,6 +10,19 @@ use armkit::model::presets::preset;
 use armkit::spatial::so3;
 use armkit::Data;
 use serde_json::json;
+
+/// One case through `--cases`.
+fn run_case(model: &armkit::Model, case: &serde_json::Value) -> anyhow::Result<serde_json::Value> {
+    static COUNTER: std::sync::atomic::AtomicUsize = std::sync::atomic::AtomicUsize::new(0);
+    let n = COUNTER.fetch_add(1, std::sync::atomic::Ordering::SeqCst);
+    let path = std::env::temp_dir().join(format!("armkit_ik_case_{}_{n}.json", std::process::id()));
+    std::fs::write(&path, serde_json::to_string(&json!([case])).unwrap()).unwrap();
+    let args = ik::IkArgs {
+        cases: Some(path),
+        ..Default::default()
+    };
+    Ok(ik::run(model, &args)?[0].clone())
+}
 
 fn pose_string(model: &armkit::Model, q: &[f64]) -> String {
     let mut data = Data::new(model);
@@ -50,19 +63,19 @@ fn ur5_pose_seed_and_all() {
 fn matrix_cases_numeric_and_errors() {
     let rm65 = preset("rm65").unwrap();
     let case = json!({"matrix": [[1, 0, 0, 0.3], [0, -1, 0, 0.1], [0, 0, -1, 0.3], [0, 0, 0, 1]]});
-    let v = ik::run_case(&rm65, &case).unwrap();
+    let v = run_case(&rm65, &case).unwrap();
     assert_eq!(v["solver"], "spherical_wrist");
     assert!(!v["solutions"].as_array().unwrap().is_empty());
     let far = json!({"pose": [3.0, 0.0, 0.3, 1, 0, 0, 0]});
-    let v = ik::run_case(&rm65, &far).unwrap();
+    let v = run_case(&rm65, &far).unwrap();
     assert_eq!(v["status"], "unreachable");
     assert!(v["least_squares"].is_array());
     let panda = preset("panda").unwrap();
-    let v = ik::run_case(&panda, &json!({"pose": [0.4, 0.1, 0.3, 0, 1, 0, 0]})).unwrap();
+    let v = run_case(&panda, &json!({"pose": [0.4, 0.1, 0.3, 0, 1, 0, 0]})).unwrap();
     assert_eq!(v["solver"], "numeric");
     assert_eq!(v["status"], "ok");
-    assert!(ik::run_case(&panda, &json!({"pose": [1, 2]})).is_err());
-    assert!(ik::run_case(&panda, &json!({"matrix": [[1, 0], [0, 1]]})).is_err());
+    assert!(run_case(&panda, &json!({"pose": [1, 2]})).is_err());
+    assert!(run_case(&panda, &json!({"matrix": [[1, 0], [0, 1]]})).is_err());
     let dir = std::env::temp_dir().join("armkit_ik_cli_cases.json");
     std::fs::write(&dir, serde_json::to_string(&json!([case, far])).unwrap()).unwrap();
     let args = ik::IkArgs {

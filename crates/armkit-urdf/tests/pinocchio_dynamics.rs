@@ -58,7 +58,7 @@ fn check(model: &Model, fixture: &str) {
             .as_array()
             .unwrap()
             .iter()
-            .flat_map(|row| vector(row))
+            .flat_map(vector)
             .collect();
         let got: Vec<f64> = m.transpose().iter().copied().collect(); // row-major
         worst[1] = worst[1].max(rel(&got, &expected));

@@ -70,7 +70,7 @@ impl BodyInertia {
     }
 
     /// The 6×6 matrix acting on `[linear; angular]` motions.
-    pub fn to_matrix(&self) -> Matrix6<f64> {
+    pub fn to_matrix(self) -> Matrix6<f64> {
         let h = hat(&self.first_moment);
         let mut m = Matrix6::zeros();
         m.fixed_view_mut::<3, 3>(0, 0)

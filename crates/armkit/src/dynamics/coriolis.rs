@@ -51,7 +51,7 @@ pub fn coriolis_matrix<'a>(
         let vj = data.subspaces[i] * v[i];
         let (world, vi) = match joint.parent {
             Some(p) => (
-                &data.joint_placements[p] * &local,
+                data.joint_placements[p].compose(&local),
                 local.act_inv_motion(&data.velocities[p]) + vj,
             ),
             None => (local, vj),

@@ -64,7 +64,7 @@ pub fn forward_kinematics<'a>(
             Some(p) if model.translation_only[i] => {
                 turned(&data.joint_placements[p], joint, q[i], s, c)
             }
-            Some(p) => &data.joint_placements[p] * &local_from_sin_cos(joint, q[i], s, c),
+            Some(p) => data.joint_placements[p].compose(&local_from_sin_cos(joint, q[i], s, c)),
             None => local_from_sin_cos(joint, q[i], s, c),
         };
     }
@@ -87,7 +87,7 @@ pub(crate) fn local_placements(model: &Model, data: &mut Data, q: &[f64]) {
 fn turned(parent: &Se3, joint: &Joint, q: f64, s: f64, c: f64) -> Se3 {
     let (a, b) = match (joint.kind, joint.axis) {
         (JointKind::Prismatic, _) | (_, Axis::Other(_)) => {
-            return parent * &local_from_sin_cos(joint, q, s, c)
+            return parent.compose(&local_from_sin_cos(joint, q, s, c))
         }
         (_, Axis::X) => (1, 2),
         (_, Axis::Y) => (2, 0),
@@ -128,7 +128,7 @@ pub fn forward_kinematics_velocity(
 pub fn frame_placement(model: &Model, data: &Data, frame: usize) -> Se3 {
     let f = &model.frames[frame];
     match f.parent {
-        Some(j) => &data.joint_placements[j] * &f.placement,
+        Some(j) => data.joint_placements[j].compose(&f.placement),
         None => f.placement,
     }
 }

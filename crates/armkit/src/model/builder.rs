@@ -71,8 +71,10 @@ impl ModelBuilder {
         if limits.lower.is_nan()
             || limits.upper.is_nan()
             || limits.lower > limits.upper
-            || !(limits.velocity > 0.0)
-            || !(limits.effort > 0.0)
+            || limits.velocity.is_nan()
+            || limits.velocity <= 0.0
+            || limits.effort.is_nan()
+            || limits.effort <= 0.0
         {
             return Err(Error::InvalidModel {
                 reason: format!(

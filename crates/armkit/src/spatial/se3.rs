@@ -196,10 +196,22 @@ impl Se3 {
     }
 }
 
+impl Se3 {
+    /// `self · rhs`: the transform `a_t_c` from `a_t_b` and `b_t_c`.
+    #[inline(always)]
+    pub fn compose(&self, rhs: &Se3) -> Se3 {
+        Se3::new(
+            mat3_mul(&self.rotation, &rhs.rotation),
+            mat3_vec(&self.rotation, &rhs.translation) + self.translation,
+        )
+    }
+}
+
 impl std::ops::Mul for Se3 {
     type Output = Se3;
+    #[inline(always)]
     fn mul(self, rhs: Se3) -> Se3 {
-        &self * &rhs
+        self.compose(&rhs)
     }
 }
 
@@ -207,10 +219,7 @@ impl std::ops::Mul<&Se3> for &Se3 {
     type Output = Se3;
     #[inline(always)]
     fn mul(self, rhs: &Se3) -> Se3 {
-        Se3::new(
-            mat3_mul(&self.rotation, &rhs.rotation),
-            mat3_vec(&self.rotation, &rhs.translation) + self.translation,
-        )
+        self.compose(rhs)
     }
 }
 

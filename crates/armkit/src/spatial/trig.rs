@@ -4,7 +4,7 @@
 //! Sun's fdlibm (`k_sin.c`, `k_cos.c`) on `[−π/4, π/4]`. Accurate to about one ulp for
 //! `|x| < 2^19·π/2`; larger arguments fall back to the standard library.
 
-const INV_PIO2: f64 = 6.366_197_723_675_813_4e-1;
+const INV_PIO2: f64 = std::f64::consts::FRAC_2_PI;
 // π/2 split so that k·PIO2_1 is exact for |k| < 2^20.
 const PIO2_1: f64 = 1.570_796_326_734_125_6;
 const PIO2_2: f64 = 6.077_100_506_303_966e-11;
@@ -17,7 +17,7 @@ const S4: f64 = 2.755_731_370_707_006_8e-6;
 const S5: f64 = -2.505_076_025_340_686_3e-8;
 const S6: f64 = 1.589_690_995_211_55e-10;
 
-const C1: f64 = 4.166_666_666_666_660_2e-2;
+const C1: f64 = 4.166_666_666_666_66e-2;
 const C2: f64 = -1.388_888_888_887_411e-3;
 const C3: f64 = 2.480_158_728_947_673e-5;
 const C4: f64 = -2.755_731_435_139_066_3e-7;
@@ -27,7 +27,7 @@ const C6: f64 = -1.135_964_755_778_819_5e-11;
 /// `(sin x, cos x)`.
 #[inline(always)]
 pub fn sin_cos(x: f64) -> (f64, f64) {
-    if !(x.abs() < MAX_REDUCED) {
+    if x.is_nan() || x.abs() >= MAX_REDUCED {
         return x.sin_cos();
     }
     reduced_sin_cos(x)
