@@ -16,6 +16,7 @@
 //! mass = 3.7                     # [kg], optional
 //! com = [0.0, -0.02, 0.0]        # [m] in DH link frame i
 //! inertia = [ixx, iyy, izz, ixy, ixz, iyz]   # [kg·m²] about the CoM, link-frame axes
+//! radius = 0.05                  # [m], optional: collision spheres along the link
 //! [flange]                       # last DH frame → flange, optional
 //! xyz = [0.0, 0.0, 0.107]
 //! [tool]                         # flange → tool, optional
@@ -61,6 +62,7 @@ struct Row {
     mass: Option<f64>,
     com: Option<[f64; 3]>,
     inertia: Option<[f64; 6]>,
+    radius: Option<f64>,
 }
 
 #[derive(Deserialize)]
@@ -140,6 +142,7 @@ pub fn parse_dh_toml(text: &str, default_name: &str) -> Result<Model, LoadError>
                 effort: r.effort.unwrap_or(f64::INFINITY),
             },
             inertia,
+            link_radius: r.radius,
         });
     }
     let placement = |t: Option<Tool>| {

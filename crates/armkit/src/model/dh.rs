@@ -12,7 +12,7 @@
 
 use nalgebra::Vector3;
 
-use super::{FrameKind, JointKind, JointLimits, Model, ModelBuilder};
+use super::{FrameKind, Geometry, JointKind, JointLimits, Model, ModelBuilder, Shape};
 use crate::spatial::{Inertia, Se3};
 use crate::Error;
 
@@ -42,6 +42,9 @@ pub struct DhJoint {
     pub limits: JointLimits,
     /// The link's inertia, expressed in DH link frame `i` (`None`: unknown, massless).
     pub inertia: Option<Inertia>,
+    /// Collision radius of the link [m]: when given, the link carries a chain of spheres of this
+    /// radius from its joint origin to the next joint origin (the flange for the last link).
+    pub link_radius: Option<f64>,
 }
 
 impl DhJoint {
@@ -55,6 +58,7 @@ impl DhJoint {
             kind: JointKind::Revolute,
             limits: JointLimits::position(lower, upper),
             inertia: None,
+            link_radius: None,
         }
     }
 }
@@ -88,6 +92,32 @@ fn modified_fixed(j: &DhJoint) -> Se3 {
         * Se3::from_translation(0.0, 0.0, j.d)
 }
 
+/// Spheres of `radius` [m] spaced at most one radius apart along the segment from the origin of
+/// joint `joint` to `end` (in that joint's frame), as collision geometry of link `joint + 1`.
+fn add_link_spheres(
+    b: &mut ModelBuilder,
+    joint: usize,
+    end: &Vector3<f64>,
+    radius: f64,
+) -> Result<(), Error> {
+    if !(radius.is_finite() && radius > 0.0) {
+        return Err(Error::InvalidModel {
+            reason: format!("link {} has collision radius {radius}", joint + 1),
+        });
+    }
+    let count = (end.norm() / radius).ceil().max(1.0) as usize;
+    for k in 0..=count {
+        let centre = end * (k as f64 / count as f64);
+        b.add_collision(Geometry {
+            link: format!("link{}", joint + 1),
+            parent: Some(joint),
+            placement: Se3::new(nalgebra::Matrix3::identity(), centre),
+            shape: Shape::Sphere { radius },
+        });
+    }
+    Ok(())
+}
+
 impl DhTable {
     /// Builds the model.
     pub fn build(&self) -> Result<Model, Error> {
@@ -104,6 +134,8 @@ impl DhTable {
             }
         }
         let mut b = ModelBuilder::new(&self.name);
+        // Joint-frame placements of each joint's successor (next joint or flange), for spheres.
+        let mut segments: Vec<(usize, Vector3<f64>)> = Vec::new();
         b.add_frame("base", None, Se3::identity(), FrameKind::Link)?;
         let mut parent = None;
         let mut previous_fixed = Se3::identity();
@@ -130,6 +162,9 @@ impl DhTable {
             if let Some(inertia) = row.inertia {
                 b.add_inertia(&format!("link{n}"), Some(id), &joint_t_link, inertia)?;
             }
+            if let Some(prev) = parent {
+                segments.push((prev, placement.translation));
+            }
             parent = Some(id);
         }
         let last = parent;
@@ -137,6 +172,14 @@ impl DhTable {
             Convention::Standard => previous_fixed * self.flange,
             Convention::Modified => self.flange,
         };
+        if let Some(l) = last {
+            segments.push((l, flange.translation));
+        }
+        for (joint, end) in segments {
+            if let Some(radius) = self.joints[joint].link_radius {
+                add_link_spheres(&mut b, joint, &end, radius)?;
+            }
+        }
         b.add_frame("flange", last, flange, FrameKind::Operational)?;
         b.add_frame("tool", last, flange * self.tool, FrameKind::Operational)?;
         b.tip("tool");

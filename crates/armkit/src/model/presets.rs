@@ -3,7 +3,7 @@
 //! Universal Robots: standard DH ("DH parameters for calculations of kinematics and dynamics",
 //! Universal Robots support article), joint limits ±2π, speed and torque limits from the
 //! e-Series and CB3 data sheets. The UR5e carries UR's published link masses, centres of mass
-//! and inertia tensors; the other UR presets are kinematics only. RealMan RM65-B and Franka Emika Panda:
+//! and inertia tensors, and collision spheres along its links; the other UR presets are kinematics only. RealMan RM65-B and Franka Emika Panda:
 //! modified DH from their manuals; neither publishes link inertias, so those presets are
 //! massless ([`Model::has_inertias`] is false) and the dynamics refuse them.
 
@@ -48,13 +48,21 @@ pub fn table(name: &str) -> Result<DhTable, Error> {
             [56.0, 56.0, 28.0, 12.0, 12.0, 12.0],
             None,
         )),
-        "ur5e" => Ok(ur(
-            name,
-            [0.1625, -0.425, -0.3922, 0.1333, 0.0997, 0.0996],
-            [PI; 6],
-            [150.0, 150.0, 150.0, 28.0, 28.0, 28.0],
-            Some(&UR5E_LINKS),
-        )),
+        "ur5e" => {
+            let mut t = ur(
+                name,
+                [0.1625, -0.425, -0.3922, 0.1333, 0.0997, 0.0996],
+                [PI; 6],
+                [150.0, 150.0, 150.0, 28.0, 28.0, 28.0],
+                Some(&UR5E_LINKS),
+            );
+            // Collision spheres sized to the UR5e's link housings (shoulder Ø 0.15 m, upper arm
+            // and forearm tubes, wrist housings Ø 0.09 m).
+            for (row, r) in t.joints.iter_mut().zip(UR5E_LINK_RADII) {
+                row.link_radius = Some(r);
+            }
+            Ok(t)
+        }
         "ur10e" => Ok(ur(
             name,
             [0.1807, -0.6127, -0.57155, 0.17415, 0.11985, 0.11655],
@@ -151,6 +159,9 @@ const UR5E_LINKS: [UrLink; 6] = [
         ],
     },
 ];
+
+/// Collision radii of the UR5e links [m].
+const UR5E_LINK_RADII: [f64; 6] = [0.075, 0.06, 0.05, 0.045, 0.045, 0.045];
 
 /// A Universal Robots arm: `[d1, a2, a3, d4, d5, d6]` [m], speed limits [rad/s], torque limits
 /// [N·m], and optional link data.
