@@ -8,8 +8,12 @@ mod dynamics;
 mod input;
 mod kinematics;
 mod output;
+// Used by `armkit demo --report DIR` (wired by the lead); until then only by its tests.
+#[cfg_attr(not(test), allow(dead_code))]
+mod report;
 mod robot;
 mod traj;
+mod viewer;
 
 use std::process::ExitCode;
 
@@ -44,6 +48,8 @@ enum Command {
     Bench(bench::BenchArgs),
     /// Run the whole job on the built-in default robot and scene.
     Demo(demo::DemoArgs),
+    /// Write an offline 3D viewer (one HTML file) of a robot moving along a joint path.
+    View(viewer::ViewArgs),
 }
 
 #[derive(Subcommand)]
@@ -64,6 +70,7 @@ fn run(cli: Cli) -> anyhow::Result<serde_json::Value> {
         } => calibrate::run(&args),
         Command::Bench(args) => bench::run(&args),
         Command::Demo(args) => demo::run(&args),
+        Command::View(args) => viewer::run(&args),
     }
 }
 
