@@ -90,7 +90,7 @@
     }
     slider.value = String(k);
     counter.textContent = "frame " + (k + 1) + " / " + frameCount +
-      "   t = " + (k * data.dt).toFixed(2) + " s";
+      " \u00b7 t = " + (k * data.dt).toFixed(2) + " s";
   }
   show(0);
 
@@ -101,7 +101,7 @@
   const radius = Math.max(bounds.getSize(new THREE.Vector3()).length() / 2, 0.2);
   const view = {
     target: bounds.getCenter(new THREE.Vector3()),
-    distance: 1.3 * radius / Math.sin(THREE.MathUtils.degToRad(camera.fov / 2)),
+    distance: 1.1 * radius / Math.sin(THREE.MathUtils.degToRad(camera.fov / 2)),
     azimuth: -Math.PI / 3,
     elevation: 0.4,
   };

@@ -200,6 +200,7 @@ pub fn draw_plot(path: &Path, plot: &Plot) -> Result<()> {
         let mut chart = ChartBuilder::on(&root)
             .caption(&plot.title, ("sans-serif", 22))
             .margin(12)
+            .margin_right(28)
             .x_label_area_size(45)
             .y_label_area_size(75)
             .build_cartesian_2d(x0..x1, y0..y1)?;
@@ -220,13 +221,17 @@ pub fn draw_plot(path: &Path, plot: &Plot) -> Result<()> {
             } else {
                 chart.draw_series(LineSeries::new(pts, style))?
             };
-            drawn
-                .label(series.label.as_str())
-                .legend(move |(x, y)| PathElement::new(vec![(x, y), (x + 22, y)], style));
+            let dashed = series.dashed;
+            drawn.label(series.label.as_str()).legend(move |(x, y)| {
+                let dash = |a, b| PathElement::new(vec![(x + a, y), (x + b, y)], style);
+                // Two strokes with a gap for dashed lines, touching for solid ones.
+                let gap = if dashed { 4 } else { 0 };
+                EmptyElement::at((0, 0)) + dash(0, 9) + dash(9 + gap, 22)
+            });
         }
         chart
             .configure_series_labels()
-            .position(SeriesLabelPosition::UpperRight)
+            .position(legend_corner(plot, (x0, x1), (y0, y1)))
             .label_font(("sans-serif", 15))
             .background_style(WHITE.mix(0.85))
             .border_style(RGBColor(160, 160, 160))
@@ -235,6 +240,36 @@ pub fn draw_plot(path: &Path, plot: &Plot) -> Result<()> {
         Ok(())
     };
     draw().map_err(|e| anyhow::anyhow!("drawing {}: {e}", path.display()))
+}
+
+/// The corner of the plot area with the fewest data points under it, for the legend.
+fn legend_corner(
+    plot: &Plot,
+    (x0, x1): (f64, f64),
+    (y0, y1): (f64, f64),
+) -> plotters::chart::SeriesLabelPosition {
+    use plotters::chart::SeriesLabelPosition as P;
+    // The legend box covers about this fraction of the width and, per line, of the height.
+    let w = 0.2 * (x1 - x0);
+    let h = (0.06 * plot.series.len() as f64 + 0.04).min(0.9) * (y1 - y0);
+    let corners = [
+        (P::UpperRight, x1 - w, x1, y1 - h, y1),
+        (P::UpperLeft, x0, x0 + w, y1 - h, y1),
+        (P::LowerRight, x1 - w, x1, y0, y0 + h),
+        (P::LowerLeft, x0, x0 + w, y0, y0 + h),
+    ];
+    let covered = |&(_, xa, xb, ya, yb): &(P, f64, f64, f64, f64)| {
+        plot.series
+            .iter()
+            .flat_map(|s| &s.points)
+            .filter(|&&(x, y)| x >= xa && x <= xb && y >= ya && y <= yb)
+            .count()
+    };
+    let best = corners
+        .iter()
+        .min_by_key(|c| covered(c))
+        .expect("four corners");
+    best.0.clone()
 }
 
 /// Tableau 10: distinguishable line colours.

@@ -285,7 +285,7 @@ pub fn load_path(path: &Path, frames_per_segment: usize, fps: f64) -> Result<Vec
     let value: Value = serde_json::from_str(&text)
         .with_context(|| format!("{} is not valid JSON", path.display()))?;
     let configurations = |v: &Value| -> Result<Vec<Vec<f64>>> {
-        Ok(serde_json::from_value(v.clone()).context("expected an array of joint vectors")?)
+        serde_json::from_value(v.clone()).context("expected an array of joint vectors")
     };
     let frames = if let Some(waypoints) = value.get("path") {
         interpolate(&configurations(waypoints)?, frames_per_segment)
