@@ -820,6 +820,40 @@ pub(crate) mod tests {
     }
 
     #[test]
+    fn view_command_reads_traj_output_and_defaults_to_zero() {
+        let dir = std::env::temp_dir().join(format!("armkit-view-test-{}", std::process::id()));
+        std::fs::create_dir_all(&dir).unwrap();
+        let traj = r#"{"dof": 6, "t": [0, 0.5, 1], "position": [[0,0,0,0,0,0],
+            [0.5,0,0,0,0,0], [1,0,0,0,0,0]], "velocity": []}"#;
+        std::fs::write(dir.join("traj.json"), traj).unwrap();
+        let mut args = ViewArgs {
+            robot: crate::robot::RobotArgs {
+                robot: "ur5e".into(),
+                tip: None,
+                package_dir: None,
+                lock: Vec::new(),
+            },
+            path: Some(dir.join("traj.json")),
+            scene: None,
+            output: dir.join("view.html"),
+            frames_per_segment: 30,
+            fps: 10.0,
+        };
+        assert_eq!(run(&args).unwrap()["frames"], 11);
+        let json = embedded_json(&std::fs::read_to_string(&args.output).unwrap());
+        let pose = |k: usize| json["poses"][k].as_array().unwrap()[0..7].to_vec();
+        assert_ne!(pose(5), pose(0), "joint 1 turns");
+        assert_eq!(pose(10)[0..3], pose(0)[0..3], "about its own origin");
+        assert!((json["dt"].as_f64().unwrap() - 0.1).abs() < 1e-12);
+        args.path = None;
+        assert_eq!(run(&args).unwrap()["frames"], 1);
+        std::fs::write(dir.join("bad.json"), r#"{"q": []}"#).unwrap();
+        args.path = Some(dir.join("bad.json"));
+        assert!(run(&args).is_err());
+        std::fs::remove_dir_all(&dir).unwrap();
+    }
+
+    #[test]
     fn clustering_decimates_a_dense_grid() {
         let n = 200;
         let vertices: Vec<Vector3<f64>> = (0..n * n)
