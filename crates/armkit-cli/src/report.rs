@@ -138,13 +138,15 @@ pub struct Report {
 /// temporary directory; `dir` is replaced only once they are all complete, so readers see the old
 /// report or the new one, never a mix.
 pub fn write_report(dir: &Path, report: &Report) -> Result<()> {
-    for plot in &report.plots {
+    for (k, plot) in report.plots.iter().enumerate() {
         ensure!(
-            !plot.file.is_empty()
-                && !plot.file.contains(['/', '\\'])
-                && plot.file.ends_with(".png")
-                && plot.file != "index.html",
+            plot.file.len() > 4 && !plot.file.contains(['/', '\\']) && plot.file.ends_with(".png"),
             "plot file '{}' must be a plain .png file name",
+            plot.file
+        );
+        ensure!(
+            report.plots[..k].iter().all(|p| p.file != plot.file),
+            "two plots are called '{}'",
             plot.file
         );
     }
@@ -495,6 +497,8 @@ mod tests {
         let mut bad = report.clone();
         bad.plots.push(Plot::new("empty.png", "Empty", "x", "y"));
         assert!(write_report(&dir, &bad).is_err());
+        bad.plots[2] = bad.plots[0].clone();
+        assert!(write_report(&dir, &bad).is_err(), "duplicate file names");
         assert!(dir.join("index.html").exists() && !dir.join("empty.png").exists());
         let names: Vec<_> = fs::read_dir(&parent)
             .unwrap()
