@@ -5,6 +5,7 @@
 //! `Data::new`. SI units and radians throughout; 6-D vectors are linear first, then angular.
 
 pub mod calibration;
+pub mod control;
 pub mod dynamics;
 mod error;
 pub mod kinematics;
