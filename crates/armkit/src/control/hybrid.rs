@@ -106,13 +106,16 @@ pub struct HybridParams {
 
 impl HybridParams {
     /// Defaults for pressing along `selection`: `K_p` = 2.5e-4 m/(N·s) (crossover 25 rad/s on
-    /// a 1e5 N/m contact), `K_i = 0.5 s⁻¹·K_p`, no feed-forward, approach at 1 cm/s, contact at
+    /// a 1e5 N/m contact, 2.5 rad/s on 1e4 N/m), `K_i = 0` (the loop through a position-
+    /// controlled arm is already an integrator, so a constant target force has no steady-state
+    /// error; an integral term helps against ramps, e.g. an inclined surface, at the cost of a
+    /// slow tail), no feed-forward, approach at 1 cm/s, contact at
     /// 2 N, loss below 0.5 N for 20 cycles, force axes at most 5 cm/s and 0.5 rad/s.
     pub fn new(selection: Selection) -> Self {
         Self {
             selection,
             force_gain: [2.5e-4, 2.5e-4, 2.5e-4, 2.5e-3, 2.5e-3, 2.5e-3],
-            force_integral_gain: [1.25e-4, 1.25e-4, 1.25e-4, 1.25e-3, 1.25e-3, 1.25e-3],
+            force_integral_gain: [0.0; 6],
             feedforward_compliance: [0.0; 6],
             approach_speed: 0.01,
             contact_force: 2.0,
