@@ -9,6 +9,7 @@ mod input;
 mod kinematics;
 mod output;
 mod robot;
+mod sim;
 mod traj;
 
 use std::process::ExitCode;
@@ -42,6 +43,8 @@ enum Command {
     },
     /// Time armkit's algorithms in-process.
     Bench(bench::BenchArgs),
+    /// Force control in closed loop against the built-in simulator.
+    Sim(sim::SimArgs),
     /// Run the whole job on the built-in default robot and scene.
     Demo(demo::DemoArgs),
 }
@@ -64,6 +67,7 @@ fn run(cli: Cli) -> anyhow::Result<serde_json::Value> {
         } => calibrate::run(&args),
         Command::Bench(args) => bench::run(&args),
         Command::Demo(args) => demo::run(&args),
+        Command::Sim(args) => sim::run(&args),
     }
 }
 

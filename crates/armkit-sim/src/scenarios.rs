@@ -9,8 +9,8 @@ use nalgebra::{Vector3, Vector6};
 use serde::Serialize;
 
 use armkit::control::{
-    AdmittanceParams, CommandMode, ContactState, Driver, HybridParams, HybridTarget,
-    JointCommand, RobotState, Selection, StopReason, WrenchConfig,
+    AdmittanceParams, CommandMode, ContactState, Driver, HybridParams, HybridTarget, JointCommand,
+    RobotState, Selection, StopReason, WrenchConfig,
 };
 use armkit::dynamics::rnea;
 use armkit::kinematics::{forward_kinematics, frame_placement};
@@ -145,7 +145,8 @@ pub fn admittance_step(
         [d, d, d, rot_d, rot_d, rot_d],
         [k, k, k, rot_k, rot_k, rot_k],
     );
-    let mut stack = AdmittanceStack::new(model, params, StackConfig::new(wrench_config(&sim_config)))?;
+    let mut stack =
+        AdmittanceStack::new(model, params, StackConfig::new(wrench_config(&sim_config)))?;
     let mut state = RobotState::new(model.nv());
     sim.read(&mut state)?;
     stack.start(&state)?;
@@ -274,7 +275,8 @@ pub fn handguide(
         max_linear_velocity: 0.25,
         ..AdmittanceParams::new([mass; 6], [damping; 6], [0.0; 6])
     };
-    let mut stack = AdmittanceStack::new(model, params, StackConfig::new(wrench_config(&sim_config)))?;
+    let mut stack =
+        AdmittanceStack::new(model, params, StackConfig::new(wrench_config(&sim_config)))?;
     let mut state = RobotState::new(model.nv());
     simu.read(&mut state)?;
     stack.start(&state)?;
@@ -451,7 +453,11 @@ pub fn hybrid_wipe(model: &Model, config: &HybridWipeConfig) -> Result<HybridWip
     surface.friction = config.friction;
     sim_config.surfaces.push(surface);
     let mut sim = Simulator::new(model, sim_config.clone())?;
-    let mut stack = HybridStack::new(model, config.params, StackConfig::new(wrench_config(&sim_config)))?;
+    let mut stack = HybridStack::new(
+        model,
+        config.params,
+        StackConfig::new(wrench_config(&sim_config)),
+    )?;
     let world_t_task = Se3::from_translation(p0.x, p0.y, plane_z);
     let task_t_tool0 = world_t_task.inv_mul(&world_t_tool0);
     let mut state = RobotState::new(model.nv());
@@ -524,7 +530,8 @@ pub fn hybrid_wipe(model: &Model, config: &HybridWipeConfig) -> Result<HybridWip
     let after: Vec<&[f64; 9]> = trace.iter().filter(|r| r[0] >= motion_start).collect();
     let n = after.len().max(1) as f64;
     let f = config.force;
-    let rms = |g: &dyn Fn(&[f64; 9]) -> f64| (after.iter().map(|r| g(r).powi(2)).sum::<f64>() / n).sqrt();
+    let rms =
+        |g: &dyn Fn(&[f64; 9]) -> f64| (after.iter().map(|r| g(r).powi(2)).sum::<f64>() / n).sqrt();
     let force_rms_error = rms(&|r| f - r[6]);
     let sensed_force_rms_error = rms(&|r| f - r[7]);
     let path_err = |r: &[f64; 9]| ((r[3] - r[1]).powi(2) + (r[4] - r[2]).powi(2)).sqrt();

@@ -385,7 +385,11 @@ impl Driver for Simulator {
         }
         self.wrote = false;
         let n = self.q.len();
-        for (what, len) in [("q", state.q.len()), ("dq", state.dq.len()), ("tau", state.tau.len())] {
+        for (what, len) in [
+            ("q", state.q.len()),
+            ("dq", state.dq.len()),
+            ("tau", state.tau.len()),
+        ] {
             if len != n {
                 return Err(armkit::control::ControlError::DimensionMismatch {
                     what,

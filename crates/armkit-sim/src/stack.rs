@@ -7,8 +7,8 @@ use nalgebra::Vector6;
 use armkit::control::{
     limit_pose_step, AdmittanceController, AdmittanceParams, CartesianToJoint, CommandMode,
     ControlError, ControlFrame, DlsStep, HybridController, HybridParams, HybridTarget,
-    JointCommand, JointLimiter, RobotState, SafetyLimits, SafetyMonitor, StopReason,
-    WrenchConfig, WrenchProcessor,
+    JointCommand, JointLimiter, RobotState, SafetyLimits, SafetyMonitor, StopReason, WrenchConfig,
+    WrenchProcessor,
 };
 use armkit::kinematics::{forward_kinematics, frame_placement};
 use armkit::spatial::Se3;
@@ -136,7 +136,10 @@ impl Common {
             }
             Err(e) => return Err(e),
         };
-        if let Some(stop) = self.monitor.check(self.wrench.compensated(), deadline_misses) {
+        if let Some(stop) = self
+            .monitor
+            .check(self.wrench.compensated(), deadline_misses)
+        {
             return Ok(Err(stop));
         }
         Ok(Ok(WrenchProcessor::to_control_frame(

@@ -120,7 +120,10 @@ fn force_spike_stops_within_one_cycle() {
         match stack.step(&state, sim.deadline_misses()).unwrap() {
             None => sim.write(stack.command()).unwrap(),
             Some(reason) => {
-                assert!(matches!(reason, StopReason::ForceLimit { .. }), "{reason:?}");
+                assert!(
+                    matches!(reason, StopReason::ForceLimit { .. }),
+                    "{reason:?}"
+                );
                 sim.protective_stop().unwrap();
                 stopped_at = Some(state.time);
                 break;
@@ -137,11 +140,19 @@ fn force_spike_stops_within_one_cycle() {
         sim.read(&mut state).unwrap();
     }
     let speed: f64 = state.dq.iter().map(|v| v.abs()).fold(0.0, f64::max);
-    let drift: f64 = state.q.iter().zip(&q_stop).map(|(a, b)| (a - b).abs()).fold(0.0, f64::max);
+    let drift: f64 = state
+        .q
+        .iter()
+        .zip(&q_stop)
+        .map(|(a, b)| (a - b).abs())
+        .fold(0.0, f64::max);
     eprintln!("after 100 ms: max joint speed {speed:.2e} rad/s, drift {drift:.2e} rad");
     assert!(speed < 1e-3 && drift < 2e-3);
     assert!(sim
-        .write(JointCommand { mode: CommandMode::Position, values: &q_stop })
+        .write(JointCommand {
+            mode: CommandMode::Position,
+            values: &q_stop
+        })
         .is_err());
 }
 
@@ -159,5 +170,11 @@ fn stalled_loop_trips_the_watchdog() {
     }
     assert_eq!(sim.deadline_misses(), 5);
     let stop = stack.step(&state, sim.deadline_misses()).unwrap();
-    assert_eq!(stop, Some(StopReason::Watchdog { missed: 5, limit: 3 }));
+    assert_eq!(
+        stop,
+        Some(StopReason::Watchdog {
+            missed: 5,
+            limit: 3
+        })
+    );
 }

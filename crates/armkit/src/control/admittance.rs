@@ -175,7 +175,10 @@ impl AdmittanceController {
                 params.stiffness[i],
                 period,
             );
-            check_finite("discretised admittance", phi[i].iter().chain(gamma[i].iter()))?;
+            check_finite(
+                "discretised admittance",
+                phi[i].iter().chain(gamma[i].iter()),
+            )?;
         }
         Ok(Self {
             params,

@@ -24,7 +24,9 @@ pub enum ControlError {
         what: &'static str,
     },
     /// A selection matrix is not diagonal with entries 0 or 1.
-    #[error("selection matrix entry ({row}, {col}) = {value}: S must be diagonal with 0/1 entries")]
+    #[error(
+        "selection matrix entry ({row}, {col}) = {value}: S must be diagonal with 0/1 entries"
+    )]
     InvalidSelection {
         /// Row of the offending entry.
         row: usize,

@@ -153,8 +153,18 @@ impl HybridParams {
                 reason: "must be below contact_force",
             });
         }
-        check_positive("max_force_axis_speed", Some(0), self.max_force_axis_speed[0], false)?;
-        check_positive("max_force_axis_speed", Some(1), self.max_force_axis_speed[1], false)?;
+        check_positive(
+            "max_force_axis_speed",
+            Some(0),
+            self.max_force_axis_speed[0],
+            false,
+        )?;
+        check_positive(
+            "max_force_axis_speed",
+            Some(1),
+            self.max_force_axis_speed[1],
+            false,
+        )?;
         Ok(())
     }
 }
@@ -231,7 +241,10 @@ impl HybridController {
     /// Starts over in the approach phase with the task frame `world_t_task` and the goal at
     /// the tool pose `world_t_tool`.
     pub fn reset(&mut self, world_t_task: &Se3, world_t_tool: &Se3) -> Result<(), ControlError> {
-        for (what, t) in [("world_t_task", world_t_task), ("world_t_tool", world_t_tool)] {
+        for (what, t) in [
+            ("world_t_task", world_t_task),
+            ("world_t_tool", world_t_tool),
+        ] {
             check_finite(what, t.rotation.iter().chain(t.translation.iter()))?;
         }
         self.world_t_task = *world_t_task;

@@ -224,7 +224,10 @@ impl JointLimiter {
         period: f64,
     ) -> Result<bool, ControlError> {
         let n = self.lower.len();
-        for (what, len) in [("q_previous", q_previous.len()), ("q_command", q_command.len())] {
+        for (what, len) in [
+            ("q_previous", q_previous.len()),
+            ("q_command", q_command.len()),
+        ] {
             if len != n {
                 return Err(ControlError::DimensionMismatch {
                     what,
