@@ -630,12 +630,12 @@ pub fn track_trajectory(
                 value: t,
                 reason: "cannot be sampled",
             })?;
-        for i in 0..n {
+        for (i, ai) in a.iter_mut().enumerate() {
             let e = sample.position[i] - state.q[i];
             sum += e * e;
             count += 1;
             max_error = max_error.max(e.abs());
-            a[i] = sample.acceleration[i] + kp * e + kd * (sample.velocity[i] - state.dq[i]);
+            *ai = sample.acceleration[i] + kp * e + kd * (sample.velocity[i] - state.dq[i]);
         }
         forward_kinematics(&plant, &mut ref_data, &sample.position)?;
         forward_kinematics(&plant, &mut data, &state.q)?;

@@ -133,7 +133,7 @@ fn force_spike_stops_within_one_cycle() {
     }
     let t = stopped_at.expect("the spike stops the arm");
     eprintln!("spike at 0.300 s, stop commanded at {t:.4} s");
-    assert!(t >= 0.3 && t <= 0.3 + 1.001e-3, "stop at {t}");
+    assert!((0.3..=0.3 + 1.001e-3).contains(&t), "stop at {t}");
     // The arm comes to rest and refuses commands.
     let q_stop = state.q.clone();
     for _ in 0..100 {
@@ -177,4 +177,16 @@ fn stalled_loop_trips_the_watchdog() {
             limit: 3
         })
     );
+}
+
+#[test]
+fn computed_torque_tracks_a_quintic() {
+    let q0 = home_pose();
+    let q1 = [0.6, -1.2, 1.2, -1.9, -1.2, 0.5];
+    let z = [0.0; 6];
+    let traj = armkit::trajectory::Quintic::new(1.5, &q0, &z, &z, &q1, &z, &z).unwrap();
+    let r =
+        armkit_sim::scenarios::track_trajectory(&ur5e(), &traj, 40.0, SimConfig::new(q0)).unwrap();
+    eprintln!("quintic tracking: {r:?}");
+    assert!(r.max_error < 1e-3 && r.max_tool_error < 1e-3, "{r:?}");
 }
