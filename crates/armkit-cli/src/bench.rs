@@ -25,6 +25,8 @@ pub enum Suite {
     Dynamics,
     /// Inverse kinematics (the solver `armkit ik` picks for the robot).
     Ik,
+    /// Admittance and hybrid controller steps and the simulator's real-time factor.
+    Control,
 }
 
 /// Arguments of `armkit bench`.
@@ -137,6 +139,10 @@ pub fn run(args: &BenchArgs) -> anyhow::Result<Value> {
             }
             dynamics(&model)
         }
+        Suite::Control => match armkit_sim::bench() {
+            Value::Object(map) => map,
+            other => Map::from_iter([("control".to_string(), other)]),
+        },
         Suite::Ik => match crate::ik::bench(&model)? {
             Value::Object(map) => map,
             other => Map::from_iter([("ik".to_string(), other)]),

@@ -13,6 +13,7 @@ mod output;
 #[cfg_attr(not(test), allow(dead_code))]
 mod report;
 mod robot;
+mod sim;
 mod traj;
 mod viewer;
 
@@ -54,6 +55,8 @@ enum Command {
     },
     /// Time armkit's algorithms in-process.
     Bench(bench::BenchArgs),
+    /// Force control in closed loop against the built-in simulator.
+    Sim(sim::SimArgs),
     /// Run the whole job on the built-in default robot and scene.
     Demo(demo::DemoArgs),
     /// Write an offline 3D viewer (one HTML file) of a robot moving along a joint path.
@@ -80,6 +83,7 @@ fn run(cli: Cli) -> anyhow::Result<serde_json::Value> {
         Command::Bench(args) => bench::run(&args),
         Command::Demo(args) => demo::run(&args),
         Command::View(args) => viewer::run(&args),
+        Command::Sim(args) => sim::run(&args),
     }
 }
 
