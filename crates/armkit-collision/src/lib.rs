@@ -1,0 +1,26 @@
+//! Collision detection for armkit: shapes (primitives, convex hulls, triangle meshes), scenes of
+//! named objects, robot link geometry posed from forward kinematics, and FCL's five queries
+//! (collision, distance, tolerance, continuous collision, contacts) between two shapes and
+//! between a robot configuration and a scene.
+//!
+//! Units are SI (metres, radians); poses are `nalgebra::Isometry3<f64>` of a shape's frame in
+//! the world frame. parry3d-f64 answers convex–convex pairs; meshes use this crate's own
+//! balanced AABB tree with a two-tree traversal.
+
+mod adapter;
+pub mod bvh;
+pub mod error;
+pub mod mesh;
+pub mod query;
+pub mod shape;
+mod triangle;
+
+pub use bvh::Aabb;
+pub use error::{CollisionError, Result};
+pub use mesh::TriangleMesh;
+pub use query::collision::{colliding_features, intersects, FeaturePair};
+pub use query::contact::{contacts, Contact};
+pub use query::continuous::{time_of_contact, ContinuousOptions, PoseMotion};
+pub use query::distance::{distance, DistanceResult};
+pub use query::tolerance::within_distance;
+pub use shape::{Shape, ShapeKind};

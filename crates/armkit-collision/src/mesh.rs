@@ -1,0 +1,175 @@
+//! Triangle meshes: loading (STL, OBJ, DAE through mesh-loader), duplicate-vertex merging,
+//! URDF scale, and the per-mesh AABB tree used by mesh queries.
+
+use std::collections::HashMap;
+use std::path::Path;
+
+use nalgebra::{Point3, Vector3};
+
+use crate::bvh::{Aabb, Bvh};
+use crate::error::{CollisionError, Result};
+
+/// An indexed triangle mesh in its own frame [m], with its AABB tree over triangles.
+///
+/// Meshes are surfaces: like FCL, a query reports contact when the surfaces touch, not when one
+/// mesh lies wholly inside another's closed volume.
+#[derive(Clone, Debug)]
+pub struct TriangleMesh {
+    vertices: Vec<Point3<f64>>,
+    triangles: Vec<[u32; 3]>,
+    bvh: Bvh,
+    bounding_radius: f64,
+}
+
+impl TriangleMesh {
+    /// Builds a mesh from vertices [m] and triangles (vertex indices, counter-clockwise seen
+    /// from outside). Triangles that repeat a vertex index are dropped. `source_name` names the
+    /// mesh in errors.
+    pub fn new(
+        vertices: Vec<Point3<f64>>,
+        triangles: Vec<[u32; 3]>,
+        source_name: &str,
+    ) -> Result<Self> {
+        for (index, v) in vertices.iter().enumerate() {
+            if !v.coords.iter().all(|c| c.is_finite()) {
+                return Err(CollisionError::NonFiniteVertex {
+                    source_name: source_name.to_owned(),
+                    index,
+                });
+            }
+        }
+        let mut kept = Vec::with_capacity(triangles.len());
+        for (triangle, t) in triangles.into_iter().enumerate() {
+            if let Some(&vertex) = t.iter().find(|&&i| i as usize >= vertices.len()) {
+                return Err(CollisionError::BadTriangleIndex {
+                    source_name: source_name.to_owned(),
+                    triangle,
+                    vertex,
+                    vertex_count: vertices.len(),
+                });
+            }
+            if t[0] != t[1] && t[1] != t[2] && t[0] != t[2] {
+                kept.push(t);
+            }
+        }
+        if kept.is_empty() {
+            return Err(CollisionError::EmptyMesh {
+                source_name: source_name.to_owned(),
+            });
+        }
+        let aabbs: Vec<Aabb> = kept
+            .iter()
+            .map(|t| {
+                let mut b = Aabb::empty();
+                t.iter().for_each(|&i| b.include(&vertices[i as usize]));
+                b
+            })
+            .collect();
+        let bvh = Bvh::build(&aabbs);
+        let bounding_radius = vertices.iter().map(|v| v.coords.norm()).fold(0.0, f64::max);
+        Ok(Self {
+            vertices,
+            triangles: kept,
+            bvh,
+            bounding_radius,
+        })
+    }
+
+    /// Loads an STL, OBJ or COLLADA (.dae) file, merges all its meshes and duplicate vertices,
+    /// and multiplies coordinates by `scale` (the URDF `<mesh scale>`, per axis).
+    pub fn load(path: &Path, scale: Vector3<f64>) -> Result<Self> {
+        for (what, s) in [
+            ("mesh scale x", scale.x),
+            ("mesh scale y", scale.y),
+            ("mesh scale z", scale.z),
+        ] {
+            crate::error::check_positive(s, what)?;
+        }
+        let ext = path
+            .extension()
+            .and_then(|e| e.to_str())
+            .map(str::to_ascii_lowercase);
+        if !matches!(ext.as_deref(), Some("stl" | "obj" | "dae")) {
+            return Err(CollisionError::UnsupportedMeshFormat {
+                path: path.to_owned(),
+            });
+        }
+        let loaded = mesh_loader::Loader::default()
+            .merge_meshes(true)
+            .load(path)
+            .map_err(|source| CollisionError::MeshLoad {
+                path: path.to_owned(),
+                source,
+            })?;
+        let mut index_of: HashMap<[u32; 3], u32> = HashMap::new();
+        let mut vertices = Vec::new();
+        let mut triangles = Vec::new();
+        let name = path.display().to_string();
+        for m in &loaded.meshes {
+            let mut remap = Vec::with_capacity(m.vertices.len());
+            for v in &m.vertices {
+                let key = [v[0].to_bits(), v[1].to_bits(), v[2].to_bits()];
+                let next = vertices.len() as u32;
+                let id = *index_of.entry(key).or_insert_with(|| {
+                    vertices.push(Point3::new(
+                        f64::from(v[0]) * scale.x,
+                        f64::from(v[1]) * scale.y,
+                        f64::from(v[2]) * scale.z,
+                    ));
+                    next
+                });
+                remap.push(id);
+            }
+            for f in &m.faces {
+                let mut t = [0u32; 3];
+                for k in 0..3 {
+                    t[k] = *remap
+                        .get(f[k] as usize)
+                        .ok_or(CollisionError::BadTriangleIndex {
+                            source_name: name.clone(),
+                            triangle: triangles.len(),
+                            vertex: f[k],
+                            vertex_count: m.vertices.len(),
+                        })?;
+                }
+                triangles.push(t);
+            }
+        }
+        Self::new(vertices, triangles, &name)
+    }
+
+    /// Vertices in the mesh frame [m].
+    pub fn vertices(&self) -> &[Point3<f64>] {
+        &self.vertices
+    }
+
+    /// Triangles as vertex indices.
+    pub fn triangles(&self) -> &[[u32; 3]] {
+        &self.triangles
+    }
+
+    /// Largest distance of a vertex from the mesh origin [m].
+    pub fn bounding_radius(&self) -> f64 {
+        self.bounding_radius
+    }
+
+    /// Bounding box in the mesh frame [m].
+    pub fn local_aabb(&self) -> Aabb {
+        self.bvh.root_aabb()
+    }
+
+    /// The three corners of triangle `i` in the mesh frame [m].
+    #[inline]
+    pub(crate) fn triangle(&self, i: u32) -> [Point3<f64>; 3] {
+        let t = self.triangles[i as usize];
+        [
+            self.vertices[t[0] as usize],
+            self.vertices[t[1] as usize],
+            self.vertices[t[2] as usize],
+        ]
+    }
+
+    pub(crate) fn bvh(&self) -> &Bvh {
+        &self.bvh
+    }
+}

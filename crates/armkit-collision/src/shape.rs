@@ -1,0 +1,228 @@
+//! Collision shapes: primitives (box, sphere, capsule, cylinder), convex hulls and triangle
+//! meshes. Capsules and cylinders lie along their local z axis, as in URDF and MotionBenchMaker.
+
+use std::sync::Arc;
+
+use nalgebra::{Isometry3, Point3, UnitQuaternion, Vector3};
+use parry3d_f64::math::Pose;
+use parry3d_f64::shape::SharedShape;
+
+use crate::adapter;
+use crate::bvh::Aabb;
+use crate::error::{check_positive, CollisionError, Result};
+use crate::mesh::TriangleMesh;
+
+/// What a [`Shape`] is.
+#[derive(Clone, Debug)]
+#[non_exhaustive]
+pub enum ShapeKind {
+    /// Box centred on the origin.
+    Box {
+        /// Half extents along x, y, z [m].
+        half_extents: Vector3<f64>,
+    },
+    /// Sphere centred on the origin.
+    Sphere {
+        /// Radius [m].
+        radius: f64,
+    },
+    /// Capsule along z, centred on the origin.
+    Capsule {
+        /// Radius [m].
+        radius: f64,
+        /// Half the length of the axis segment, without the caps [m].
+        half_length: f64,
+    },
+    /// Cylinder along z, centred on the origin.
+    Cylinder {
+        /// Radius [m].
+        radius: f64,
+        /// Half the length [m].
+        half_length: f64,
+    },
+    /// Convex hull of points (solid).
+    ConvexHull {
+        /// The hull's vertices [m].
+        points: Vec<Point3<f64>>,
+    },
+    /// Triangle mesh (a surface).
+    Mesh(Arc<TriangleMesh>),
+}
+
+/// A shape in its own frame, with what the queries need precomputed.
+#[derive(Clone, Debug)]
+pub struct Shape {
+    kind: ShapeKind,
+    /// parry's version of a convex shape (`None` for meshes, which use our own tree).
+    convex: Option<SharedShape>,
+    /// Pose of parry's shape in our shape frame (turns parry's y-axis cylinder onto z).
+    convex_offset: Option<Isometry3<f64>>,
+    local_aabb: Aabb,
+    bounding_radius: f64,
+}
+
+impl Shape {
+    /// Box with half extents [m] (all finite and positive).
+    pub fn cuboid(half_extents: Vector3<f64>) -> Result<Self> {
+        check_positive(half_extents.x, "box half extent x")?;
+        check_positive(half_extents.y, "box half extent y")?;
+        check_positive(half_extents.z, "box half extent z")?;
+        Ok(Self::convex_shape(
+            ShapeKind::Box { half_extents },
+            SharedShape::cuboid(half_extents.x, half_extents.y, half_extents.z),
+            None,
+            Aabb::from_center(Point3::origin(), half_extents),
+            half_extents.norm(),
+        ))
+    }
+
+    /// Sphere of radius [m].
+    pub fn sphere(radius: f64) -> Result<Self> {
+        check_positive(radius, "sphere radius")?;
+        Ok(Self::convex_shape(
+            ShapeKind::Sphere { radius },
+            SharedShape::ball(radius),
+            None,
+            Aabb::from_center(Point3::origin(), Vector3::repeat(radius)),
+            radius,
+        ))
+    }
+
+    /// Capsule along z: `radius` [m] and `length` [m] of the axis segment between the cap
+    /// centres (URDF's `<capsule length>`).
+    pub fn capsule(radius: f64, length: f64) -> Result<Self> {
+        check_positive(radius, "capsule radius")?;
+        check_positive(length, "capsule length")?;
+        let h = length / 2.0;
+        Ok(Self::convex_shape(
+            ShapeKind::Capsule {
+                radius,
+                half_length: h,
+            },
+            SharedShape::capsule_z(h, radius),
+            None,
+            Aabb::from_center(Point3::origin(), Vector3::new(radius, radius, h + radius)),
+            h + radius,
+        ))
+    }
+
+    /// Cylinder along z of `radius` [m] and total `length` [m].
+    pub fn cylinder(radius: f64, length: f64) -> Result<Self> {
+        check_positive(radius, "cylinder radius")?;
+        check_positive(length, "cylinder length")?;
+        let h = length / 2.0;
+        // parry's cylinder is along y: rotate +90° about x to put y onto z.
+        let offset = Isometry3::from_parts(
+            nalgebra::Translation3::identity(),
+            UnitQuaternion::from_axis_angle(&Vector3::x_axis(), std::f64::consts::FRAC_PI_2),
+        );
+        Ok(Self::convex_shape(
+            ShapeKind::Cylinder {
+                radius,
+                half_length: h,
+            },
+            SharedShape::cylinder(h, radius),
+            Some(offset),
+            Aabb::from_center(Point3::origin(), Vector3::new(radius, radius, h)),
+            (radius * radius + h * h).sqrt(),
+        ))
+    }
+
+    /// Convex hull of points [m] (at least 4, not coplanar).
+    pub fn convex_hull(points: &[Point3<f64>]) -> Result<Self> {
+        let degenerate = CollisionError::DegenerateHull {
+            points: points.len(),
+        };
+        if points.len() < 4
+            || !points
+                .iter()
+                .all(|p| p.coords.iter().all(|c| c.is_finite()))
+        {
+            return Err(degenerate);
+        }
+        let pts: Vec<_> = points.iter().map(adapter::to_vector).collect();
+        let hull = SharedShape::convex_hull(&pts).ok_or(degenerate)?;
+        let mut aabb = Aabb::empty();
+        points.iter().for_each(|p| aabb.include(p));
+        let r = points.iter().map(|p| p.coords.norm()).fold(0.0, f64::max);
+        Ok(Self::convex_shape(
+            ShapeKind::ConvexHull {
+                points: points.to_vec(),
+            },
+            hull,
+            None,
+            aabb,
+            r,
+        ))
+    }
+
+    /// Convex hull of a mesh's vertices.
+    pub fn convex_hull_of(mesh: &TriangleMesh) -> Result<Self> {
+        Self::convex_hull(mesh.vertices())
+    }
+
+    /// Triangle mesh.
+    pub fn mesh(mesh: Arc<TriangleMesh>) -> Self {
+        Self {
+            local_aabb: mesh.local_aabb(),
+            bounding_radius: mesh.bounding_radius(),
+            kind: ShapeKind::Mesh(mesh),
+            convex: None,
+            convex_offset: None,
+        }
+    }
+
+    fn convex_shape(
+        kind: ShapeKind,
+        convex: SharedShape,
+        convex_offset: Option<Isometry3<f64>>,
+        local_aabb: Aabb,
+        bounding_radius: f64,
+    ) -> Self {
+        Self {
+            kind,
+            convex: Some(convex),
+            convex_offset,
+            local_aabb,
+            bounding_radius,
+        }
+    }
+
+    /// What the shape is.
+    pub fn kind(&self) -> &ShapeKind {
+        &self.kind
+    }
+
+    /// Bounding box in the shape frame [m].
+    pub fn local_aabb(&self) -> Aabb {
+        self.local_aabb
+    }
+
+    /// Largest distance of a point of the shape from its frame origin [m].
+    pub fn bounding_radius(&self) -> f64 {
+        self.bounding_radius
+    }
+
+    /// Whether the shape is a convex solid (signed distance and penetration depth apply).
+    pub fn is_convex(&self) -> bool {
+        self.convex.is_some()
+    }
+
+    /// The mesh, for mesh shapes.
+    pub(crate) fn as_mesh(&self) -> Option<&TriangleMesh> {
+        match &self.kind {
+            ShapeKind::Mesh(m) => Some(m),
+            _ => None,
+        }
+    }
+
+    /// parry's convex shape and its pose, for a shape at `pose`.
+    #[inline]
+    pub(crate) fn parry(&self, pose: &Isometry3<f64>) -> Option<(&SharedShape, Pose)> {
+        let shape = self.convex.as_ref()?;
+        Some(match &self.convex_offset {
+            Some(off) => (shape, adapter::to_pose(&(pose * off))),
+            None => (shape, adapter::to_pose(pose)),
+        })
+    }
+}

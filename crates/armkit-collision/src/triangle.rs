@@ -1,0 +1,262 @@
+//! Exact triangle–triangle intersection and distance (the leaves of mesh–mesh queries).
+
+use nalgebra::{Point3, Vector3};
+
+type P = Point3<f64>;
+
+/// Closest point to `p` on triangle `abc` (Ericson, Real-Time Collision Detection, 5.1.5).
+pub(crate) fn closest_on_triangle(p: &P, a: &P, b: &P, c: &P) -> P {
+    let ab = b - a;
+    let ac = c - a;
+    let ap = p - a;
+    let d1 = ab.dot(&ap);
+    let d2 = ac.dot(&ap);
+    if d1 <= 0.0 && d2 <= 0.0 {
+        return *a;
+    }
+    let bp = p - b;
+    let d3 = ab.dot(&bp);
+    let d4 = ac.dot(&bp);
+    if d3 >= 0.0 && d4 <= d3 {
+        return *b;
+    }
+    let vc = d1 * d4 - d3 * d2;
+    if vc <= 0.0 && d1 >= 0.0 && d3 <= 0.0 {
+        let v = d1 / (d1 - d3);
+        return a + ab * v;
+    }
+    let cp = p - c;
+    let d5 = ab.dot(&cp);
+    let d6 = ac.dot(&cp);
+    if d6 >= 0.0 && d5 <= d6 {
+        return *c;
+    }
+    let vb = d5 * d2 - d1 * d6;
+    if vb <= 0.0 && d2 >= 0.0 && d6 <= 0.0 {
+        let w = d2 / (d2 - d6);
+        return a + ac * w;
+    }
+    let va = d3 * d6 - d5 * d4;
+    if va <= 0.0 && (d4 - d3) >= 0.0 && (d5 - d6) >= 0.0 {
+        let w = (d4 - d3) / ((d4 - d3) + (d5 - d6));
+        return b + (c - b) * w;
+    }
+    let denom = 1.0 / (va + vb + vc);
+    let v = vb * denom;
+    let w = vc * denom;
+    a + ab * v + ac * w
+}
+
+/// Closest points between segments `p1q1` and `p2q2` (Ericson 5.1.9).
+pub(crate) fn closest_segment_segment(p1: &P, q1: &P, p2: &P, q2: &P) -> (P, P) {
+    let d1 = q1 - p1;
+    let d2 = q2 - p2;
+    let r = p1 - p2;
+    let a = d1.norm_squared();
+    let e = d2.norm_squared();
+    let f = d2.dot(&r);
+    let eps = 1e-300;
+    let (s, t);
+    if a <= eps && e <= eps {
+        return (*p1, *p2);
+    }
+    if a <= eps {
+        s = 0.0;
+        t = (f / e).clamp(0.0, 1.0);
+    } else {
+        let c = d1.dot(&r);
+        if e <= eps {
+            t = 0.0;
+            s = (-c / a).clamp(0.0, 1.0);
+        } else {
+            let b = d1.dot(&d2);
+            let denom = a * e - b * b;
+            let mut s0 = if denom > 0.0 {
+                ((b * f - c * e) / denom).clamp(0.0, 1.0)
+            } else {
+                0.0
+            };
+            let mut t0 = (b * s0 + f) / e;
+            if t0 < 0.0 {
+                t0 = 0.0;
+                s0 = (-c / a).clamp(0.0, 1.0);
+            } else if t0 > 1.0 {
+                t0 = 1.0;
+                s0 = ((b - c) / a).clamp(0.0, 1.0);
+            }
+            s = s0;
+            t = t0;
+        }
+    }
+    (p1 + d1 * s, p2 + d2 * t)
+}
+
+/// Point where segment `pq` crosses triangle `abc`, if it does (both sides count).
+fn segment_triangle(p: &P, q: &P, a: &P, b: &P, c: &P) -> Option<P> {
+    let ab = b - a;
+    let ac = c - a;
+    let qp = p - q;
+    let n = ab.cross(&ac);
+    let mut d = qp.dot(&n);
+    let mut ap = p - a;
+    let mut t = ap.dot(&n);
+    if d.abs() <= f64::MIN_POSITIVE {
+        return None; // parallel: handled by the coplanar path
+    }
+    if d < 0.0 {
+        d = -d;
+        t = -t;
+        ap = -ap;
+        if t < 0.0 || t > d {
+            return None;
+        }
+        let e = (-qp).cross(&ap);
+        let v = ac.dot(&e);
+        if v < 0.0 || v > d {
+            return None;
+        }
+        let w = -ab.dot(&e);
+        if w < 0.0 || v + w > d {
+            return None;
+        }
+    } else {
+        if t < 0.0 || t > d {
+            return None;
+        }
+        let e = qp.cross(&ap);
+        let v = ac.dot(&e);
+        if v < 0.0 || v > d {
+            return None;
+        }
+        let w = -ab.dot(&e);
+        if w < 0.0 || v + w > d {
+            return None;
+        }
+    }
+    Some(p + (q - p) * (t / d))
+}
+
+/// Whether two triangles are (nearly) coplanar and share a plane.
+fn coplanar(ta: &[P; 3], tb: &[P; 3]) -> bool {
+    let n: Vector3<f64> = (ta[1] - ta[0]).cross(&(ta[2] - ta[0]));
+    let nn = n.norm();
+    if nn == 0.0 {
+        return true;
+    }
+    let scale = (ta[1] - ta[0])
+        .norm()
+        .max((tb[1] - tb[0]).norm())
+        .max(1e-300);
+    tb.iter()
+        .all(|p| (n.dot(&(p - ta[0])) / nn).abs() <= 1e-12 * scale)
+}
+
+/// A point where the triangles touch, if they do.
+pub(crate) fn intersection_point(ta: &[P; 3], tb: &[P; 3]) -> Option<P> {
+    for i in 0..3 {
+        let (p, q) = (&ta[i], &ta[(i + 1) % 3]);
+        if let Some(x) = segment_triangle(p, q, &tb[0], &tb[1], &tb[2]) {
+            return Some(x);
+        }
+        let (p, q) = (&tb[i], &tb[(i + 1) % 3]);
+        if let Some(x) = segment_triangle(p, q, &ta[0], &ta[1], &ta[2]) {
+            return Some(x);
+        }
+    }
+    if coplanar(ta, tb) {
+        let (d, pa, _) = separated_distance(ta, tb);
+        if d <= 0.0 {
+            return Some(pa);
+        }
+    }
+    None
+}
+
+/// Distance between two triangles that do not cross, with the closest points: the minimum over
+/// the 6 vertex–triangle and 9 edge–edge pairs.
+fn separated_distance(ta: &[P; 3], tb: &[P; 3]) -> (f64, P, P) {
+    let mut best = (f64::INFINITY, ta[0], tb[0]);
+    let mut consider = |pa: P, pb: P| {
+        let d2 = (pa - pb).norm_squared();
+        if d2 < best.0 {
+            best = (d2, pa, pb);
+        }
+    };
+    for i in 0..3 {
+        consider(ta[i], closest_on_triangle(&ta[i], &tb[0], &tb[1], &tb[2]));
+        consider(closest_on_triangle(&tb[i], &ta[0], &ta[1], &ta[2]), tb[i]);
+        for j in 0..3 {
+            let (pa, pb) =
+                closest_segment_segment(&ta[i], &ta[(i + 1) % 3], &tb[j], &tb[(j + 1) % 3]);
+            consider(pa, pb);
+        }
+    }
+    (best.0.sqrt(), best.1, best.2)
+}
+
+/// Distance between two triangles with the closest points (0 and a shared point when they
+/// touch or cross).
+pub(crate) fn distance(ta: &[P; 3], tb: &[P; 3]) -> (f64, P, P) {
+    if let Some(x) = intersection_point(ta, tb) {
+        return (0.0, x, x);
+    }
+    separated_distance(ta, tb)
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn parallel_triangles_at_known_gap() {
+        let a = [
+            P::new(0.0, 0.0, 0.0),
+            P::new(1.0, 0.0, 0.0),
+            P::new(0.0, 1.0, 0.0),
+        ];
+        let b = [
+            P::new(0.0, 0.0, 0.5),
+            P::new(1.0, 0.0, 0.5),
+            P::new(0.0, 1.0, 0.5),
+        ];
+        assert!((distance(&a, &b).0 - 0.5).abs() < 1e-15);
+        assert!(intersection_point(&a, &b).is_none());
+    }
+
+    #[test]
+    fn crossing_and_coplanar_overlap() {
+        let a = [
+            P::new(0.0, 0.0, 0.0),
+            P::new(1.0, 0.0, 0.0),
+            P::new(0.0, 1.0, 0.0),
+        ];
+        let b = [
+            P::new(0.2, 0.2, -1.0),
+            P::new(0.2, 0.2, 1.0),
+            P::new(2.0, 2.0, 0.0),
+        ];
+        assert!(intersection_point(&a, &b).is_some());
+        let c = [
+            P::new(0.1, 0.1, 0.0),
+            P::new(0.3, 0.1, 0.0),
+            P::new(0.1, 0.3, 0.0),
+        ];
+        assert!(intersection_point(&a, &c).is_some());
+    }
+
+    #[test]
+    fn skew_edges() {
+        // Edge x-axis at z=0 vs edge along y at x=0.5, z=1: distance 1.
+        let a = [
+            P::new(0.0, 0.0, 0.0),
+            P::new(1.0, 0.0, 0.0),
+            P::new(0.5, -1.0, -1.0),
+        ];
+        let b = [
+            P::new(0.5, -1.0, 1.0),
+            P::new(0.5, 1.0, 1.0),
+            P::new(0.5, 0.0, 3.0),
+        ];
+        assert!((distance(&a, &b).0 - 1.0).abs() < 1e-12);
+    }
+}
