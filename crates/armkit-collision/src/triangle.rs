@@ -93,45 +93,32 @@ pub(crate) fn closest_segment_segment(p1: &P, q1: &P, p2: &P, q2: &P) -> (P, P) 
 
 /// Point where segment `pq` crosses triangle `abc`, if it does (both sides count).
 fn segment_triangle(p: &P, q: &P, a: &P, b: &P, c: &P) -> Option<P> {
+    segment_triangle_one_sided(p, q, a, b, c).or_else(|| segment_triangle_one_sided(q, p, a, b, c))
+}
+
+/// Ericson 5.3.6: segment `pq` entering triangle `abc` from its front side.
+fn segment_triangle_one_sided(p: &P, q: &P, a: &P, b: &P, c: &P) -> Option<P> {
     let ab = b - a;
     let ac = c - a;
     let qp = p - q;
     let n = ab.cross(&ac);
-    let mut d = qp.dot(&n);
-    let mut ap = p - a;
-    let mut t = ap.dot(&n);
-    if d.abs() <= f64::MIN_POSITIVE {
-        return None; // parallel: handled by the coplanar path
+    let d = qp.dot(&n);
+    if d <= 0.0 {
+        return None; // parallel (handled by the coplanar path) or entering from the back
     }
-    if d < 0.0 {
-        d = -d;
-        t = -t;
-        ap = -ap;
-        if t < 0.0 || t > d {
-            return None;
-        }
-        let e = (-qp).cross(&ap);
-        let v = ac.dot(&e);
-        if v < 0.0 || v > d {
-            return None;
-        }
-        let w = -ab.dot(&e);
-        if w < 0.0 || v + w > d {
-            return None;
-        }
-    } else {
-        if t < 0.0 || t > d {
-            return None;
-        }
-        let e = qp.cross(&ap);
-        let v = ac.dot(&e);
-        if v < 0.0 || v > d {
-            return None;
-        }
-        let w = -ab.dot(&e);
-        if w < 0.0 || v + w > d {
-            return None;
-        }
+    let ap = p - a;
+    let t = ap.dot(&n);
+    if t < 0.0 || t > d {
+        return None;
+    }
+    let e = qp.cross(&ap);
+    let v = ac.dot(&e);
+    if v < 0.0 || v > d {
+        return None;
+    }
+    let w = -ab.dot(&e);
+    if w < 0.0 || v + w > d {
+        return None;
     }
     Some(p + (q - p) * (t / d))
 }
