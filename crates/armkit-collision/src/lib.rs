@@ -12,6 +12,8 @@ pub mod bvh;
 pub mod error;
 pub mod mesh;
 pub mod query;
+pub mod robot;
+pub mod scene;
 pub mod shape;
 mod triangle;
 
@@ -23,4 +25,6 @@ pub use query::contact::{contacts, Contact};
 pub use query::continuous::{time_of_contact, ContinuousOptions, PoseMotion};
 pub use query::distance::{distance, DistanceResult};
 pub use query::tolerance::within_distance;
+pub use robot::{CollisionElement, GeometrySpec, LinkShape, RobotGeometry};
+pub use scene::{Scene, SceneObject};
 pub use shape::{Shape, ShapeKind};
