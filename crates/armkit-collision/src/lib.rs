@@ -16,6 +16,7 @@ pub mod robot;
 pub mod scene;
 pub mod shape;
 mod triangle;
+pub mod wire;
 
 pub use bvh::Aabb;
 pub use error::{CollisionError, Result};
