@@ -15,6 +15,7 @@ pub mod query;
 pub mod robot;
 pub mod scene;
 pub mod shape;
+pub mod sphere_robot;
 mod triangle;
 pub mod wire;
 
@@ -29,3 +30,4 @@ pub use query::tolerance::within_distance;
 pub use robot::{CollisionElement, GeometrySpec, LinkShape, RobotGeometry};
 pub use scene::{Scene, SceneObject};
 pub use shape::{Shape, ShapeKind};
+pub use sphere_robot::{SphereRobot, SphereScene};

@@ -252,13 +252,32 @@ impl RobotGeometry {
     }
 
     /// Excludes the pairs that never touch over `samples` configurations: `fk(i, poses)` fills
-    /// the link world poses of sample `i` (e.g. a seeded random configuration). Pairs that are
-    /// in contact in every sample are excluded too (always touching, as MoveIt's setup does).
+    /// the link world poses of sample `i` (e.g. a seeded random configuration). Use many
+    /// samples (MoveIt's setup uses 10 000+): a pair that touches rarely may be missed.
     /// Returns the pairs excluded.
     pub fn exclude_never_colliding(
         &mut self,
         samples: usize,
+        fk: impl FnMut(usize, &mut [Isometry3<f64>]),
+    ) -> Result<Vec<(usize, usize)>> {
+        self.exclude_sampled(samples, fk, |hits| hits == 0)
+    }
+
+    /// Excludes the pairs that touch in every one of `samples` configurations (e.g. a sensor
+    /// flange spinning on the axis of the link it sits next to). Returns the pairs excluded.
+    pub fn exclude_always_colliding(
+        &mut self,
+        samples: usize,
+        fk: impl FnMut(usize, &mut [Isometry3<f64>]),
+    ) -> Result<Vec<(usize, usize)>> {
+        self.exclude_sampled(samples, fk, |hits| hits == samples)
+    }
+
+    fn exclude_sampled(
+        &mut self,
+        samples: usize,
         mut fk: impl FnMut(usize, &mut [Isometry3<f64>]),
+        exclude: impl Fn(usize) -> bool,
     ) -> Result<Vec<(usize, usize)>> {
         let n = self.link_count();
         let mut poses = vec![Isometry3::identity(); n];
@@ -277,7 +296,7 @@ impl RobotGeometry {
             .self_pairs
             .iter()
             .zip(&hits)
-            .filter(|(_, &h)| h == 0 || h == samples)
+            .filter(|(_, &h)| exclude(h))
             .map(|(&p, _)| p)
             .collect();
         for &(a, b) in &pairs {
