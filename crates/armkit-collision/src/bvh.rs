@@ -127,7 +127,7 @@ struct Node {
 }
 
 /// Most items per leaf.
-const LEAF_SIZE: usize = 4;
+const LEAF_SIZE: usize = 1;
 /// Capacity of the fixed traversal stacks; the tree is balanced (median split), so its
 /// depth is at most ⌈log2(n)⌉ ≤ 32 and a two-tree traversal needs at most about 2·32 + 2.
 const STACK: usize = 160;
@@ -252,6 +252,8 @@ impl Bvh {
             return false;
         }
         let abs_rot = b_in_a.rotation.to_rotation_matrix().into_inner().abs();
+        let a_in_b = b_in_a.inverse();
+        let abs_rot_t = abs_rot.transpose();
         let mut stack = [(0u32, 0u32); STACK];
         let mut top = 1;
         while top > 0 {
@@ -260,7 +262,7 @@ impl Bvh {
             let na = &a.nodes[ia as usize];
             let nb = &b.nodes[ib as usize];
             let bb = nb.aabb.transformed_with(b_in_a, &abs_rot);
-            if !na.aabb.intersects(&bb) {
+            if !na.aabb.intersects(&bb) || !nb.aabb.intersects(&na.aabb.transformed_with(&a_in_b, &abs_rot_t)) {
                 continue;
             }
             match (na.count > 0, nb.count > 0) {
@@ -313,9 +315,14 @@ impl Bvh {
             return best;
         }
         let abs_rot = b_in_a.rotation.to_rotation_matrix().into_inner().abs();
+        let a_in_b = b_in_a.inverse();
+        let abs_rot_t = abs_rot.transpose();
+        // Lower bound on the distance of two nodes: separation along A's axes and along B's.
         let bound = |ia: u32, ib: u32| -> f64 {
-            let bb = b.nodes[ib as usize].aabb.transformed_with(b_in_a, &abs_rot);
-            a.nodes[ia as usize].aabb.distance(&bb)
+            let (na, nb) = (&a.nodes[ia as usize].aabb, &b.nodes[ib as usize].aabb);
+            let in_a = na.distance(&nb.transformed_with(b_in_a, &abs_rot));
+            let in_b = nb.distance(&na.transformed_with(&a_in_b, &abs_rot_t));
+            in_a.max(in_b)
         };
         let mut stack = [(0u32, 0u32, 0.0f64); STACK];
         stack[0].2 = bound(0, 0);

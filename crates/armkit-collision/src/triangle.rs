@@ -138,8 +138,25 @@ fn coplanar(ta: &[P; 3], tb: &[P; 3]) -> bool {
         .all(|p| (n.dot(&(p - ta[0])) / nn).abs() <= 1e-12 * scale)
 }
 
+/// Signed distances of `tb`'s corners to `ta`'s plane, scaled by |normal| (not normalised).
+#[inline]
+fn plane_sides(ta: &[P; 3], tb: &[P; 3]) -> (Vector3<f64>, [f64; 3]) {
+    let n = (ta[1] - ta[0]).cross(&(ta[2] - ta[0]));
+    (n, [n.dot(&(tb[0] - ta[0])), n.dot(&(tb[1] - ta[0])), n.dot(&(tb[2] - ta[0]))])
+}
+
+/// Whether all three values are strictly on one side of zero.
+#[inline]
+fn one_side(s: &[f64; 3]) -> bool {
+    (s[0] > 0.0 && s[1] > 0.0 && s[2] > 0.0) || (s[0] < 0.0 && s[1] < 0.0 && s[2] < 0.0)
+}
+
 /// A point where the triangles touch, if they do.
 pub(crate) fn intersection_point(ta: &[P; 3], tb: &[P; 3]) -> Option<P> {
+    // Möller's early rejection: one triangle strictly on one side of the other's plane.
+    if one_side(&plane_sides(ta, tb).1) || one_side(&plane_sides(tb, ta).1) {
+        return None;
+    }
     for i in 0..3 {
         let (p, q) = (&ta[i], &ta[(i + 1) % 3]);
         if let Some(x) = segment_triangle(p, q, &tb[0], &tb[1], &tb[2]) {
@@ -182,12 +199,27 @@ fn separated_distance(ta: &[P; 3], tb: &[P; 3]) -> (f64, P, P) {
 }
 
 /// Distance between two triangles with the closest points (0 and a shared point when they
-/// touch or cross).
-pub(crate) fn distance(ta: &[P; 3], tb: &[P; 3]) -> (f64, P, P) {
-    if let Some(x) = intersection_point(ta, tb) {
-        return (0.0, x, x);
+/// touch or cross), or `None` when it is provably at least `best`.
+pub(crate) fn distance_below(ta: &[P; 3], tb: &[P; 3], best: f64) -> Option<(f64, P, P)> {
+    // One triangle on one side of the other's plane: the plane distance of its nearest corner
+    // bounds the distance from below (and rules out crossing).
+    for (x, y) in [(ta, tb), (tb, ta)] {
+        let (n, s) = plane_sides(x, y);
+        if one_side(&s) {
+            let nn = n.norm();
+            let lb = s[0].abs().min(s[1].abs()).min(s[2].abs()) / nn;
+            if lb >= best {
+                return None;
+            }
+            let r = separated_distance(ta, tb);
+            return (r.0 < best).then_some(r);
+        }
     }
-    separated_distance(ta, tb)
+    if let Some(x) = intersection_point(ta, tb) {
+        return Some((0.0, x, x));
+    }
+    let r = separated_distance(ta, tb);
+    (r.0 < best).then_some(r)
 }
 
 #[cfg(test)]
@@ -206,7 +238,8 @@ mod tests {
             P::new(1.0, 0.0, 0.5),
             P::new(0.0, 1.0, 0.5),
         ];
-        assert!((distance(&a, &b).0 - 0.5).abs() < 1e-15);
+        assert!((distance_below(&a, &b, f64::INFINITY).unwrap().0 - 0.5).abs() < 1e-15);
+        assert!(distance_below(&a, &b, 0.4).is_none());
         assert!(intersection_point(&a, &b).is_none());
     }
 
@@ -244,6 +277,6 @@ mod tests {
             P::new(0.5, 1.0, 1.0),
             P::new(0.5, 0.0, 3.0),
         ];
-        assert!((distance(&a, &b).0 - 1.0).abs() < 1e-12);
+        assert!((distance_below(&a, &b, f64::INFINITY).unwrap().0 - 1.0).abs() < 1e-12);
     }
 }

@@ -162,11 +162,13 @@ fn mesh_mesh(
     Bvh::min_pair_distance(ma.bvh(), mb.bvh(), &b_in_a, upper, stop, |i, j, best| {
         let ta = ma.triangle(i);
         let tb = mb.triangle(j).map(|p| b_in_a * p);
-        let (d, p, q) = triangle::distance(&ta, &tb);
-        if d < best {
-            found = Some((d, p, q));
+        match triangle::distance_below(&ta, &tb, best) {
+            Some((d, p, q)) => {
+                found = Some((d, p, q));
+                d
+            }
+            None => best,
         }
-        d
     });
     found.map(|(d, p, q)| DistanceResult {
         distance: d,

@@ -1,0 +1,56 @@
+#!/usr/bin/env python3
+"""Time FCL (python-fcl) and coal mesh-mesh collision and distance on the benchmark cases of
+crates/armkit-collision/benches/collision.rs (same meshes and poses, from collision_cases.json).
+Python call overhead (~2 us) is included; it is negligible next to the mesh queries."""
+import json
+import os
+import sys
+import time
+
+import numpy as np
+
+sys.path.insert(0, os.path.dirname(__file__))
+import collision as ref  # noqa: E402
+
+import coal  # noqa: E402
+import fcl  # noqa: E402
+import trimesh  # noqa: E402
+
+CASES = ["tori_interlocked_free", "tori_interlocked_tilted_free", "tori_interlocked_overlapping",
+         "tori10k_interlocked_free", "tori10k_interlocked_tilted", "tori10k_1k_overlap", "torus10k_box_tilted"]
+
+
+def timeit(f, budget=1.0):
+    f()
+    n, t0 = 0, time.perf_counter()
+    while time.perf_counter() - t0 < budget:
+        f()
+        n += 1
+    return (time.perf_counter() - t0) / n
+
+
+def main():
+    data = json.load(open(os.path.join(ref.FIX, "collision_cases.json")))
+    meshes = {k: trimesh.load(os.path.join(ref.FIX, v["file"]), process=True) for k, v in data["meshes"].items()}
+    out = {}
+    for c in data["discrete"]:
+        if c["name"] not in CASES:
+            continue
+        Ma, Mb = np.array(c["pose_A"]), np.array(c["pose_B"])
+        fa, fb = ref.fcl_bvh(meshes[c["A"]]), ref.fcl_bvh(meshes[c["B"]])
+        oa, ob = ref.fcl_obj(fa, Ma), ref.fcl_obj(fb, Mb)
+        ca, cb = ref.coal_bvh(meshes[c["A"]]), ref.coal_bvh(meshes[c["B"]])
+        ta, tb = ref.coal_tf(Ma), ref.coal_tf(Mb)
+        r = {
+            "fcl_collision_s": timeit(lambda: fcl.collide(oa, ob, fcl.CollisionRequest(), fcl.CollisionResult())),
+            "fcl_distance_s": timeit(lambda: fcl.distance(oa, ob, fcl.DistanceRequest(), fcl.DistanceResult())),
+            "coal_collision_s": timeit(lambda: coal.collide(ca, ta, cb, tb, coal.CollisionRequest(), coal.CollisionResult())),
+            "coal_distance_s": timeit(lambda: coal.distance(ca, ta, cb, tb, coal.DistanceRequest(), coal.DistanceResult())),
+        }
+        out[c["name"]] = r
+        print(f"{c['name']:32s} " + " ".join(f"{k}={v * 1e6:9.1f}us" for k, v in r.items()))
+    json.dump(out, sys.stdout if len(sys.argv) < 2 else open(sys.argv[1], "w"), indent=1)
+
+
+if __name__ == "__main__":
+    main()
