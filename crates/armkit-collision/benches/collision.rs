@@ -52,7 +52,9 @@ fn robot_benches(c: &mut Criterion) {
         // 256 configurations with their link poses precomputed (FK is not what is measured).
         let poses: Vec<Vec<Isometry3<f64>>> = (0..256)
             .map(|_| {
-                let q: Vec<f64> = (0..6).map(|_| rng.random_range(-3.14..3.14)).collect();
+                let q: Vec<f64> = (0..6)
+                    .map(|_| rng.random_range(-std::f64::consts::PI..std::f64::consts::PI))
+                    .collect();
                 let mut out = vec![Isometry3::identity(); robot.link_count()];
                 urdf.fk(&q, &mut out);
                 out

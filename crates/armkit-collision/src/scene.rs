@@ -206,7 +206,7 @@ impl Scene {
 pub(crate) fn pose(position: [f64; 3], xyzw: [f64; 4]) -> Result<Isometry3<f64>> {
     let q = Quaternion::new(xyzw[3], xyzw[0], xyzw[1], xyzw[2]);
     let n = q.norm();
-    if !(n.is_finite() && n > 0.0) || !position.iter().all(|v| v.is_finite()) {
+    if !(n.is_finite() && n > 0.0 && position.iter().all(|v| v.is_finite())) {
         return Err(CollisionError::NonFinitePose {
             what: "scene object pose".to_owned(),
         });

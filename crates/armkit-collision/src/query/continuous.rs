@@ -94,7 +94,9 @@ pub(crate) fn advance(
             None => return Ok(Some(t)),
             Some(dt) => {
                 t += dt;
-                if !(t <= 1.0) {
+                // NaN (0/0 cannot happen: a step is only taken when distance > tolerance) or
+                // past the end: no contact in [0, 1].
+                if t.is_nan() || t > 1.0 {
                     return Ok(None);
                 }
             }

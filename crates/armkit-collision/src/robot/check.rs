@@ -304,3 +304,43 @@ impl RobotState {
         Ok(best)
     }
 }
+
+/// The answer of `armkit check`: {"collision", "min_distance", "pairs": [[link, object], ...]}.
+#[derive(Clone, Debug, PartialEq, serde::Serialize)]
+pub struct CheckReport {
+    /// Whether the robot touches the scene or itself.
+    pub collision: bool,
+    /// Minimum robot–scene / self distance [m] (negative when convex shapes penetrate; `null`
+    /// in JSON when there is nothing to measure).
+    pub min_distance: f64,
+    /// Colliding pairs by name: [link, scene object] or [link, link].
+    pub pairs: Vec<[String; 2]>,
+}
+
+/// Runs the full check of one configuration given its link world poses (allocates; for the
+/// CLI and reports, not for planners).
+pub fn check_report(
+    robot: &RobotGeometry,
+    scene: &Scene,
+    link_poses: &[Isometry3<f64>],
+) -> Result<CheckReport> {
+    let mut state = RobotState::new(robot);
+    state.update(robot, link_poses)?;
+    let mut pairs = Vec::new();
+    let collision = state.colliding_pairs(robot, scene, &mut pairs)?;
+    let names = robot.link_names();
+    Ok(CheckReport {
+        collision,
+        min_distance: state.min_distance(robot, scene)?,
+        pairs: pairs
+            .iter()
+            .map(|p| {
+                let other = match p.other {
+                    PairTarget::Object(o) => scene.objects()[o].name.clone(),
+                    PairTarget::Link(l) => names[l].clone(),
+                };
+                [names[p.link].clone(), other]
+            })
+            .collect(),
+    })
+}

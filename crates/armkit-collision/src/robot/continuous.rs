@@ -164,16 +164,16 @@ impl RobotState {
             return Err(CollisionError::NonFiniteJoint { index: index % nj });
         }
         check_positive(options.tolerance, "continuous tolerance")?;
-        for j in 0..nj {
-            ws.dq[j] = q1[j] - q0[j];
+        for ((d, a), b) in ws.dq.iter_mut().zip(q0).zip(q1) {
+            *d = b - a;
         }
         for k in 0..robot.link_count() {
             ws.speed[k] = bound.link_speed(k, &ws.dq);
         }
         let tol = options.tolerance;
         advance(options, |t| {
-            for j in 0..nj {
-                ws.q[j] = q0[j] + t * ws.dq[j];
+            for ((q, a), d) in ws.q.iter_mut().zip(q0).zip(&ws.dq) {
+                *q = a + t * d;
             }
             fk(&ws.q, &mut ws.poses);
             self.update(robot, &ws.poses)?;

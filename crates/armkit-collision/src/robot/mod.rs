@@ -16,7 +16,7 @@ use crate::error::{check_pose, CollisionError, Result};
 use crate::mesh::TriangleMesh;
 use crate::shape::Shape;
 
-pub use check::{CollisionPair, PairTarget, RobotState};
+pub use check::{check_report, CheckReport, CollisionPair, PairTarget, RobotState};
 pub use continuous::{JointSegmentBound, SegmentWorkspace};
 pub use srdf::{parse_disable_collisions, DisabledPair};
 
