@@ -1,0 +1,100 @@
+//! The planner hot paths (pose update + collision check) do not allocate: a counting global
+//! allocator proves it.
+
+mod common;
+
+use std::alloc::{GlobalAlloc, Layout, System};
+use std::path::PathBuf;
+use std::sync::atomic::{AtomicUsize, Ordering};
+
+use armkit_collision::robot::RobotState;
+use armkit_collision::{Scene, SphereRobot, SphereScene};
+use nalgebra::Isometry3;
+use serde_json::Value;
+
+struct Counting;
+
+static ALLOCS: AtomicUsize = AtomicUsize::new(0);
+
+unsafe impl GlobalAlloc for Counting {
+    unsafe fn alloc(&self, layout: Layout) -> *mut u8 {
+        ALLOCS.fetch_add(1, Ordering::Relaxed);
+        unsafe { System.alloc(layout) }
+    }
+    unsafe fn dealloc(&self, ptr: *mut u8, layout: Layout) {
+        unsafe { System.dealloc(ptr, layout) }
+    }
+}
+
+#[global_allocator]
+static GLOBAL: Counting = Counting;
+
+#[test]
+fn robot_checks_do_not_allocate() {
+    let dir = PathBuf::from(env!("CARGO_MANIFEST_DIR")).join("../../tests/fixtures/mbm");
+    let joints = [
+        "shoulder_pan_joint",
+        "shoulder_lift_joint",
+        "elbow_joint",
+        "wrist_1_joint",
+        "wrist_2_joint",
+        "wrist_3_joint",
+    ];
+    let urdf = common::load(&dir.join("ur5_spherized.urdf"), &joints);
+    let robot = urdf.robot(Some(
+        &std::fs::read_to_string(dir.join("ur5.srdf")).unwrap(),
+    ));
+    let problems: Value =
+        serde_json::from_str(&std::fs::read_to_string(dir.join("ur5_problems.json")).unwrap())
+            .unwrap();
+    let p = &problems["problems"]["bookshelf_small"][0];
+    let scene = Scene::from_mbm_value(p, &dir).unwrap();
+    let soa = SphereScene::from_scene(&scene).unwrap();
+    let mut spheres = SphereRobot::from_robot(&robot).unwrap();
+    let mut state = RobotState::new(&robot);
+    let configs: Vec<Vec<Isometry3<f64>>> = (0..64)
+        .map(|i| {
+            let q: Vec<f64> = (0..6)
+                .map(|j| ((i * 7 + j * 13) % 31) as f64 * 0.2 - 3.0)
+                .collect();
+            let mut poses = vec![Isometry3::identity(); robot.link_count()];
+            urdf.fk(&q, &mut poses);
+            poses
+        })
+        .collect();
+    let before = ALLOCS.load(Ordering::Relaxed);
+    let mut hits = 0;
+    for poses in &configs {
+        spheres.set_link_poses(poses).unwrap();
+        hits += spheres.in_collision(&soa) as usize;
+        state.update(&robot, poses).unwrap();
+        hits += state.in_collision(&robot, &scene).unwrap() as usize;
+        let _ = state.min_distance(&robot, &scene).unwrap();
+    }
+    let after = ALLOCS.load(Ordering::Relaxed);
+    assert_eq!(after - before, 0, "robot checks allocated ({hits} hits)");
+    // Mesh–mesh queries (two-tree traversal with fixed stacks).
+    let meshes = dir.join("../meshes");
+    let torus = std::sync::Arc::new(
+        armkit_collision::TriangleMesh::load(
+            &meshes.join("torus1k.stl"),
+            nalgebra::Vector3::repeat(1.0),
+        )
+        .unwrap(),
+    );
+    let shape = armkit_collision::Shape::mesh(torus);
+    let pa = Isometry3::identity();
+    let pb = Isometry3::from_parts(
+        nalgebra::Translation3::new(0.3, 0.0, 0.0),
+        nalgebra::UnitQuaternion::from_euler_angles(1.5707963, 0.0, 0.0),
+    );
+    let before_mesh = ALLOCS.load(Ordering::Relaxed);
+    hits += armkit_collision::intersects(&shape, &pa, &shape, &pb).unwrap() as usize;
+    let _ = armkit_collision::distance(&shape, &pa, &shape, &pb).unwrap();
+    let _ = armkit_collision::within_distance(&shape, &pa, &shape, &pb, 0.2).unwrap();
+    assert_eq!(
+        ALLOCS.load(Ordering::Relaxed) - before_mesh,
+        0,
+        "mesh queries allocated ({hits} hits)"
+    );
+}
