@@ -69,6 +69,39 @@ fn robot_benches(c: &mut Criterion) {
                 black_box(spheres.in_collision(&soa))
             })
         });
+        if scene_name == "table_pick" {
+            println!(
+                "{} spheres, {} self-collision link pairs",
+                spheres.sphere_count(),
+                robot.self_pairs().len()
+            );
+            c.bench_function("sphere_robot_parts/set_link_poses", |b| {
+                b.iter(|| {
+                    i = (i + 1) & 255;
+                    spheres.set_link_poses(&poses[i]).unwrap()
+                })
+            });
+            let posed: Vec<SphereRobot> = poses
+                .iter()
+                .map(|p| {
+                    let mut s = spheres.clone();
+                    s.set_link_poses(p).unwrap();
+                    s
+                })
+                .collect();
+            c.bench_function("sphere_robot_parts/scene_collision", |b| {
+                b.iter(|| {
+                    i = (i + 1) & 255;
+                    black_box(posed[i].scene_collision(&soa))
+                })
+            });
+            c.bench_function("sphere_robot_parts/self_collision", |b| {
+                b.iter(|| {
+                    i = (i + 1) & 255;
+                    black_box(posed[i].self_collision())
+                })
+            });
+        }
         let mut state = RobotState::new(&robot);
         c.bench_function(&format!("robot_check_parry_spheres/{scene_name}"), |b| {
             b.iter(|| {

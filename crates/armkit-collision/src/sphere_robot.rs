@@ -165,6 +165,12 @@ pub struct SphereRobot {
     wy: Vec<f64>,
     wz: Vec<f64>,
     wlink: Vec<Vector3<f64>>,
+    /// Links that own spheres, and their world bounding-sphere centres and radii (SoA).
+    active: Vec<u32>,
+    alx: Vec<f64>,
+    aly: Vec<f64>,
+    alz: Vec<f64>,
+    alr: Vec<f64>,
 }
 
 impl SphereRobot {
@@ -230,6 +236,9 @@ impl SphereRobot {
                     .fold(0.0, f64::max);
             }
         }
+        let active: Vec<u32> = (0..link_count as u32)
+            .filter(|&l| link_range[l as usize].0 < link_range[l as usize].1)
+            .collect();
         for &(a, b) in self_pairs {
             if a.max(b) >= link_count {
                 return Err(CollisionError::LinkOutOfRange {
@@ -238,6 +247,7 @@ impl SphereRobot {
                 });
             }
         }
+        let alr = active.iter().map(|&l| link_r[l as usize]).collect();
         Ok(Self {
             link_count,
             link: sorted.iter().map(|s| s.0 as u32).collect(),
@@ -256,6 +266,11 @@ impl SphereRobot {
             wy: vec![0.0; n],
             wz: vec![0.0; n],
             wlink: vec![Vector3::zeros(); link_count],
+            alx: vec![0.0; active.len()],
+            aly: vec![0.0; active.len()],
+            alz: vec![0.0; active.len()],
+            alr,
+            active,
         })
     }
 
@@ -289,6 +304,12 @@ impl SphereRobot {
                 self.wz[i] = m[(2, 0)] * x + m[(2, 1)] * y + m[(2, 2)] * z + t.z;
             }
         }
+        for (k, &l) in self.active.iter().enumerate() {
+            let c = self.wlink[l as usize];
+            self.alx[k] = c.x;
+            self.aly[k] = c.y;
+            self.alz[k] = c.z;
+        }
         Ok(())
     }
 
@@ -302,29 +323,36 @@ impl SphereRobot {
     pub fn scene_collision(&self, scene: &SphereScene) -> bool {
         for o in 0..scene.len() {
             let (ox, oy, oz, or) = (scene.bx[o], scene.by[o], scene.bz[o], scene.br[o]);
-            for l in 0..self.link_count {
-                let (s, e) = self.link_range[l];
-                if s == e {
+            // Branch-free (vectorisable) pass: does any link's bounding sphere reach the
+            // obstacle's bounding sphere?
+            let mut any = false;
+            for k in 0..self.alx.len() {
+                let (dx, dy, dz) = (self.alx[k] - ox, self.aly[k] - oy, self.alz[k] - oz);
+                let rr = self.alr[k] + or;
+                any |= dx * dx + dy * dy + dz * dz <= rr * rr;
+            }
+            if !any {
+                continue;
+            }
+            for (k, &l) in self.active.iter().enumerate() {
+                let (dx, dy, dz) = (self.alx[k] - ox, self.aly[k] - oy, self.alz[k] - oz);
+                let rr = self.alr[k] + or;
+                if dx * dx + dy * dy + dz * dz > rr * rr
+                    || !scene.touches(
+                        o,
+                        Vector3::new(self.alx[k], self.aly[k], self.alz[k]),
+                        self.alr[k],
+                    )
+                {
                     continue;
                 }
-                let c = self.wlink[l];
-                let rr = self.link_r[l] + or;
-                let (dx, dy, dz) = (c.x - ox, c.y - oy, c.z - oz);
-                if dx * dx + dy * dy + dz * dz > rr * rr {
-                    continue;
-                }
-                // Cull spheres against the obstacle's bounding sphere, branch-free, then test
-                // the survivors exactly.
+                let (s, e) = self.link_range[l as usize];
                 for i in s as usize..e as usize {
-                    let (dx, dy, dz) = (self.wx[i] - ox, self.wy[i] - oy, self.wz[i] - oz);
-                    let rr = self.r[i] + or;
-                    if dx * dx + dy * dy + dz * dz <= rr * rr
-                        && scene.touches(
-                            o,
-                            Vector3::new(self.wx[i], self.wy[i], self.wz[i]),
-                            self.r[i],
-                        )
-                    {
+                    if scene.touches(
+                        o,
+                        Vector3::new(self.wx[i], self.wy[i], self.wz[i]),
+                        self.r[i],
+                    ) {
                         return true;
                     }
                 }

@@ -86,7 +86,7 @@ fn robot_checks_do_not_allocate() {
     let pa = Isometry3::identity();
     let pb = Isometry3::from_parts(
         nalgebra::Translation3::new(0.3, 0.0, 0.0),
-        nalgebra::UnitQuaternion::from_euler_angles(1.5707963, 0.0, 0.0),
+        nalgebra::UnitQuaternion::from_euler_angles(std::f64::consts::FRAC_PI_2, 0.0, 0.0),
     );
     let before_mesh = ALLOCS.load(Ordering::Relaxed);
     hits += armkit_collision::intersects(&shape, &pa, &shape, &pb).unwrap() as usize;

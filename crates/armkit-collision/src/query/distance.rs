@@ -3,6 +3,7 @@
 
 use nalgebra::{Isometry3, Point3};
 use parry3d_f64::math::Pose;
+use parry3d_f64::query::closest_points::closest_points_support_map_support_map;
 use parry3d_f64::query::{self, ClosestPoints};
 
 use super::{check_poses, convex_in_mesh, parry_triangle};
@@ -10,7 +11,7 @@ use crate::adapter;
 use crate::bvh::Bvh;
 use crate::error::{CollisionError, Result};
 use crate::mesh::TriangleMesh;
-use crate::shape::Shape;
+use crate::shape::{Shape, ShapeKind};
 use crate::triangle;
 
 /// Result of a distance query, in the world frame.
@@ -119,11 +120,27 @@ fn mesh_convex(
     stop: f64,
 ) -> Option<DistanceResult> {
     let c = convex_in_mesh(shape, pose_shape, pose_mesh)?;
+    // parry's dedicated triangle–cuboid closest points can return a far pair for axis-aligned
+    // boxes (seen against FCL on the UR5's ee_link box); polyhedra go through plain GJK.
+    let polyhedral = matches!(
+        shape.kind(),
+        ShapeKind::Box { .. } | ShapeKind::ConvexHull { .. }
+    );
+    let support = c.shape.as_support_map().filter(|_| polyhedral);
     let mut found: Option<(f64, Point3<f64>, Point3<f64>)> = None;
     mesh.bvh().min_distance(&c.aabb, upper, stop, |i, best| {
         let t = parry_triangle(&mesh.triangle(i));
         let margin = if best.is_finite() { best } else { f64::MAX };
-        match query::closest_points(&Pose::IDENTITY, &t, &c.pose, &**c.shape, margin) {
+        let result = match support {
+            Some(sm) => Ok(
+                match closest_points_support_map_support_map(&c.pose, &t, sm, margin) {
+                    ClosestPoints::WithinMargin(p, q) => ClosestPoints::WithinMargin(p, c.pose * q),
+                    other => other,
+                },
+            ),
+            None => query::closest_points(&Pose::IDENTITY, &t, &c.pose, &**c.shape, margin),
+        };
+        match result {
             Ok(ClosestPoints::WithinMargin(p, q)) => {
                 let d = (p - q).length();
                 if d < best {

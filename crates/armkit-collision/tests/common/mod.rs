@@ -172,7 +172,12 @@ pub fn load(path: &Path, actuated: &[&str]) -> Urdf {
 impl Urdf {
     /// Link world poses for joint vector `q` (root at the identity).
     pub fn fk(&self, q: &[f64], poses: &mut [Isometry3<f64>]) {
-        poses[self.root] = Isometry3::identity();
+        self.fk_from(&Isometry3::identity(), q, poses)
+    }
+
+    /// Link world poses for joint vector `q` with the root link at `base`.
+    pub fn fk_from(&self, base: &Isometry3<f64>, q: &[f64], poses: &mut [Isometry3<f64>]) {
+        poses[self.root] = *base;
         for &k in &self.order {
             let j = &self.joints[k];
             let motion = match j.index {
