@@ -3,6 +3,7 @@
 
 mod bench;
 mod calibrate;
+mod collide;
 mod demo;
 mod dynamics;
 mod ik;
@@ -37,6 +38,8 @@ enum Command {
     Fk(kinematics::FkArgs),
     /// The Jacobian of a frame.
     Jacobian(kinematics::JacobianArgs),
+    /// Collision, distance, tolerance, contacts and time of contact between meshes.
+    Collide(collide::CollideArgs),
     /// Inverse kinematics: every analytic solution, or the numeric solver.
     Ik {
         #[command(flatten)]
@@ -74,6 +77,7 @@ fn run(cli: Cli) -> anyhow::Result<serde_json::Value> {
         Command::Robots => Ok(robot::list()),
         Command::Fk(args) => kinematics::fk(&args),
         Command::Jacobian(args) => kinematics::jacobian(&args),
+        Command::Collide(args) => collide::run(&args),
         Command::Ik { robot, args } => ik::run(&robot.load()?, &args),
         Command::Dynamics(args) => dynamics::run(&args),
         Command::Traj(args) => traj::run(&args),
