@@ -1,7 +1,8 @@
 #!/usr/bin/env python3
 """Time FCL (python-fcl) and coal mesh-mesh collision and distance on the benchmark cases of
 crates/armkit-collision/benches/collision.rs (same meshes and poses, from collision_cases.json).
-Python call overhead (~2 us) is included; it is negligible next to the mesh queries."""
+Thread CPU time (time.thread_time), so a loaded machine does not inflate it; Python call
+overhead (~1-2 us) is included, negligible next to the mesh distance queries."""
 import json
 import os
 import sys
@@ -22,11 +23,11 @@ CASES = ["tori_interlocked_free", "tori_interlocked_tilted_free", "tori_interloc
 
 def timeit(f, budget=1.0):
     f()
-    n, t0 = 0, time.perf_counter()
-    while time.perf_counter() - t0 < budget:
+    n, t0 = 0, time.thread_time()
+    while time.thread_time() - t0 < budget:
         f()
         n += 1
-    return (time.perf_counter() - t0) / n
+    return (time.thread_time() - t0) / n
 
 
 def main():

@@ -113,6 +113,45 @@ fn robot_benches(c: &mut Criterion) {
     }
 }
 
+/// The mesh UR5 (example-robot-data collision STLs) in the table_pick scene, base at the MBM
+/// offset.
+fn mesh_robot_bench(c: &mut Criterion) {
+    let fix = root();
+    let urdf = common::load(&fix.join("ur5/ur5_robot.urdf"), &JOINTS);
+    let mut robot =
+        armkit_collision::RobotGeometry::from_elements(urdf.links.clone(), &urdf.elements).unwrap();
+    robot.exclude_adjacent(&urdf.parent_of).unwrap();
+    let problems: Value =
+        serde_json::from_str(&std::fs::read_to_string(fix.join("mbm/ur5_problems.json")).unwrap())
+            .unwrap();
+    let scene =
+        Scene::from_mbm_value(&problems["problems"]["table_pick"][0], &fix.join("mbm")).unwrap();
+    let base = Isometry3::from_parts(
+        nalgebra::Translation3::new(0.0, 0.0, 0.9144),
+        nalgebra::UnitQuaternion::from_euler_angles(0.0, 0.0, 1.57),
+    );
+    let mut rng = rand_chacha::ChaCha8Rng::seed_from_u64(2);
+    let poses: Vec<Vec<Isometry3<f64>>> = (0..256)
+        .map(|_| {
+            let q: Vec<f64> = (0..6)
+                .map(|_| rng.random_range(-std::f64::consts::PI..std::f64::consts::PI))
+                .collect();
+            let mut out = vec![Isometry3::identity(); robot.link_count()];
+            urdf.fk_from(&base, &q, &mut out);
+            out
+        })
+        .collect();
+    let mut state = RobotState::new(&robot);
+    let mut i = 0;
+    c.bench_function("robot_check_mesh_ur5/table_pick", |b| {
+        b.iter(|| {
+            i = (i + 1) & 255;
+            state.update(&robot, &poses[i]).unwrap();
+            black_box(state.in_collision(&robot, &scene).unwrap())
+        })
+    });
+}
+
 fn mesh_benches(c: &mut Criterion) {
     let fix = root();
     let cases: Value =
@@ -186,5 +225,5 @@ fn mesh_benches(c: &mut Criterion) {
     }
 }
 
-criterion_group!(benches, robot_benches, mesh_benches);
+criterion_group!(benches, robot_benches, mesh_robot_bench, mesh_benches);
 criterion_main!(benches);
