@@ -157,39 +157,48 @@ fn joint_segment_never_misses_a_contact() {
             continue;
         }
         let scene = Scene::from_mbm_value(p, &dir()).unwrap();
-        let (q0, q1) = (q(&p["start"]), q(&p["goals"][0]));
-        let toc = state
-            .segment_time_of_contact(
-                &robot,
-                &scene,
-                &bound,
-                &q0,
-                &q1,
-                |q, out| urdf.fk(q, out),
-                &mut ws,
-                &options,
-            )
-            .unwrap();
-        // Dense reference: first sampled collision time.
-        let mut first = None;
-        for k in 0..=2000 {
-            let t = k as f64 / 2000.0;
-            let qt: Vec<f64> = q0.iter().zip(&q1).map(|(a, b)| a + t * (b - a)).collect();
-            urdf.fk(&qt, &mut poses);
-            state.update(&robot, &poses).unwrap();
-            if state.in_collision(&robot, &scene).unwrap() {
-                first = Some(t);
-                break;
+        let start = q(&p["start"]);
+        let goal = q(&p["goals"][0]);
+        // The straight segment to the goal, and a short one from the start (usually free).
+        let short: Vec<f64> = start
+            .iter()
+            .zip(&goal)
+            .map(|(a, b)| a + 0.05 * (b - a))
+            .collect();
+        for (q0, q1) in [(start.clone(), goal), (start, short)] {
+            let toc = state
+                .segment_time_of_contact(
+                    &robot,
+                    &scene,
+                    &bound,
+                    &q0,
+                    &q1,
+                    |q, out| urdf.fk(q, out),
+                    &mut ws,
+                    &options,
+                )
+                .unwrap();
+            // Dense reference: first sampled collision time.
+            let mut first = None;
+            for k in 0..=2000 {
+                let t = k as f64 / 2000.0;
+                let qt: Vec<f64> = q0.iter().zip(&q1).map(|(a, b)| a + t * (b - a)).collect();
+                urdf.fk(&qt, &mut poses);
+                state.update(&robot, &poses).unwrap();
+                if state.in_collision(&robot, &scene).unwrap() {
+                    first = Some(t);
+                    break;
+                }
             }
-        }
-        match (toc, first) {
-            (Some(t), Some(f)) => {
-                assert!(t <= f + 1e-12, "contact at {f} but CCD said {t}");
-                hits += 1;
+            match (toc, first) {
+                (Some(t), Some(f)) => {
+                    assert!(t <= f + 1e-12, "contact at {f} but CCD said {t}");
+                    hits += 1;
+                }
+                (Some(_), None) => hits += 1, // contact between samples, or a near miss within tolerance
+                (None, Some(f)) => panic!("CCD missed the contact at t = {f}"),
+                (None, None) => free += 1,
             }
-            (Some(_), None) => hits += 1, // contact between samples, or a near miss within tolerance
-            (None, Some(f)) => panic!("CCD missed the contact at t = {f}"),
-            (None, None) => free += 1,
         }
     }
     println!("segment CCD: {hits} segments with contact, {free} free");
