@@ -262,7 +262,11 @@ impl Bvh {
             let na = &a.nodes[ia as usize];
             let nb = &b.nodes[ib as usize];
             let bb = nb.aabb.transformed_with(b_in_a, &abs_rot);
-            if !na.aabb.intersects(&bb) || !nb.aabb.intersects(&na.aabb.transformed_with(&a_in_b, &abs_rot_t)) {
+            if !na.aabb.intersects(&bb)
+                || !nb
+                    .aabb
+                    .intersects(&na.aabb.transformed_with(&a_in_b, &abs_rot_t))
+            {
                 continue;
             }
             match (na.count > 0, nb.count > 0) {

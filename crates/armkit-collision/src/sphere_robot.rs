@@ -275,21 +275,36 @@ impl SphereRobot {
             });
         }
         for (l, pose) in link_poses.iter().enumerate() {
-            let (s, e) = self.link_range[l];
-            if s == e {
-                continue;
-            }
             let m = pose.rotation.to_rotation_matrix().into_inner();
-            let t = pose.translation.vector;
-            self.wlink[l] = m * self.link_c[l] + t;
-            for i in s as usize..e as usize {
-                let (x, y, z) = (self.lx[i], self.ly[i], self.lz[i]);
-                self.wx[i] = m[(0, 0)] * x + m[(0, 1)] * y + m[(0, 2)] * z + t.x;
-                self.wy[i] = m[(1, 0)] * x + m[(1, 1)] * y + m[(1, 2)] * z + t.y;
-                self.wz[i] = m[(2, 0)] * x + m[(2, 1)] * y + m[(2, 2)] * z + t.z;
-            }
+            self.set_link_transform(l, &m, &pose.translation.vector);
         }
         Ok(())
+    }
+
+    /// Poses the spheres of one link from its world rotation matrix and translation [m]
+    /// (`world_t_link`), without a quaternion round trip; planners call it straight from forward
+    /// kinematics. `link` must be below the link count and the transform finite (inner loop:
+    /// validate upstream); an out-of-range link is ignored.
+    #[inline]
+    pub fn set_link_transform(
+        &mut self,
+        link: usize,
+        m: &nalgebra::Matrix3<f64>,
+        t: &Vector3<f64>,
+    ) {
+        let Some(&(s, e)) = self.link_range.get(link) else {
+            return;
+        };
+        if s == e {
+            return;
+        }
+        self.wlink[link] = m * self.link_c[link] + t;
+        for i in s as usize..e as usize {
+            let (x, y, z) = (self.lx[i], self.ly[i], self.lz[i]);
+            self.wx[i] = m[(0, 0)] * x + m[(0, 1)] * y + m[(0, 2)] * z + t.x;
+            self.wy[i] = m[(1, 0)] * x + m[(1, 1)] * y + m[(1, 2)] * z + t.y;
+            self.wz[i] = m[(2, 0)] * x + m[(2, 1)] * y + m[(2, 2)] * z + t.z;
+        }
     }
 
     /// Whether the posed robot touches the scene or itself.

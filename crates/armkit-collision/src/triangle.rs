@@ -142,7 +142,14 @@ fn coplanar(ta: &[P; 3], tb: &[P; 3]) -> bool {
 #[inline]
 fn plane_sides(ta: &[P; 3], tb: &[P; 3]) -> (Vector3<f64>, [f64; 3]) {
     let n = (ta[1] - ta[0]).cross(&(ta[2] - ta[0]));
-    (n, [n.dot(&(tb[0] - ta[0])), n.dot(&(tb[1] - ta[0])), n.dot(&(tb[2] - ta[0]))])
+    (
+        n,
+        [
+            n.dot(&(tb[0] - ta[0])),
+            n.dot(&(tb[1] - ta[0])),
+            n.dot(&(tb[2] - ta[0])),
+        ],
+    )
 }
 
 /// Whether all three values are strictly on one side of zero.

@@ -1,0 +1,97 @@
+//! Goals: one or several joint configurations (reaching any one solves the problem), or a
+//! Cartesian pose turned into goal configurations by an inverse-kinematics solver.
+
+use nalgebra::Isometry3;
+
+use crate::error::{PlanningError, Result};
+use crate::motion::MotionValidator;
+use crate::solution::Status;
+
+/// An inverse-kinematics solver: every joint configuration that places the tool at a pose.
+/// Closures `Fn(&Isometry3<f64>) -> Vec<Vec<f64>>` implement it, so armkit's analytic IK plugs
+/// in as `&|pose| ik.solve_all(pose)`.
+pub trait InverseKinematics {
+    /// All configurations [rad] with `world_t_tool == pose`; empty when unreachable.
+    fn solutions(&self, world_t_tool: &Isometry3<f64>) -> Vec<Vec<f64>>;
+}
+
+impl<F: Fn(&Isometry3<f64>) -> Vec<Vec<f64>>> InverseKinematics for F {
+    fn solutions(&self, world_t_tool: &Isometry3<f64>) -> Vec<Vec<f64>> {
+        self(world_t_tool)
+    }
+}
+
+/// A set of goal configurations.
+#[derive(Clone, Debug, PartialEq)]
+pub struct Goal {
+    configurations: Vec<Vec<f64>>,
+}
+
+impl Goal {
+    /// A single goal configuration [rad].
+    pub fn configuration(q: Vec<f64>) -> Self {
+        Self {
+            configurations: vec![q],
+        }
+    }
+
+    /// Several goal configurations; reaching any one solves the problem.
+    pub fn any_of(configurations: Vec<Vec<f64>>) -> Result<Self> {
+        if configurations.is_empty() {
+            return Err(PlanningError::EmptyGoal);
+        }
+        Ok(Self { configurations })
+    }
+
+    /// The configurations that `ik` returns for the pose `world_t_tool`.
+    pub fn from_pose(world_t_tool: &Isometry3<f64>, ik: &dyn InverseKinematics) -> Result<Self> {
+        let finite = world_t_tool
+            .translation
+            .vector
+            .iter()
+            .chain(world_t_tool.rotation.coords.iter())
+            .all(|v| v.is_finite());
+        if !finite {
+            return Err(PlanningError::NonFinitePose);
+        }
+        let configurations = ik.solutions(world_t_tool);
+        if configurations.is_empty() {
+            return Err(PlanningError::UnreachablePose);
+        }
+        Ok(Self { configurations })
+    }
+
+    /// The goal configurations.
+    pub fn configurations(&self) -> &[Vec<f64>] {
+        &self.configurations
+    }
+}
+
+/// Validates a problem before planning: wrong lengths and non-finite values are errors; a start
+/// out of limits or in collision gives `Err(Status::InvalidStart)` inside `Ok`, as does a goal
+/// set without any valid configuration (`InvalidGoal`). Otherwise returns the indices of the
+/// valid goal configurations.
+pub(crate) fn prepare(
+    mv: &mut impl MotionValidator,
+    start: &[f64],
+    goal: &Goal,
+) -> Result<std::result::Result<Vec<usize>, Status>> {
+    let dim = mv.space().dim();
+    crate::error::check_vector("start", start, dim)?;
+    if goal.configurations.is_empty() {
+        return Err(PlanningError::EmptyGoal);
+    }
+    for g in &goal.configurations {
+        crate::error::check_vector("goal", g, dim)?;
+    }
+    if !mv.is_valid(start) {
+        return Ok(Err(Status::InvalidStart));
+    }
+    let valid: Vec<usize> = (0..goal.configurations.len())
+        .filter(|&i| mv.is_valid(&goal.configurations[i]))
+        .collect();
+    if valid.is_empty() {
+        return Ok(Err(Status::InvalidGoal));
+    }
+    Ok(Ok(valid))
+}

@@ -1,0 +1,30 @@
+//! Collision-free motion planning for armkit, in OMPL's spirit: every planner sees only a
+//! [`JointSpace`] (limits, weights, interpolation, wrapping), a [`MotionValidator`] (state
+//! validity and edges checked at 1/32 rad) and a seeded [`Sampler`], so one collision checker
+//! serves every planner and one conformance suite runs them all.
+//!
+//! Planners: [`Rrt`] (LaValle 1998), [`RrtStar`] (Karaman & Frazzoli 2011), [`RrtConnect`]
+//! (Kuffner & LaValle 2000); [`simplify`] shortens their paths. [`plan_path`] is the one-call
+//! entry: a model, its collision geometry and a scene in, a simplified path out.
+
+pub mod error;
+pub mod goal;
+pub mod motion;
+pub mod nearest;
+pub mod rrt_connect;
+pub mod solution;
+pub mod state_space;
+pub mod termination;
+pub mod validity;
+
+pub use error::{PlanningError, Result};
+pub use goal::{Goal, InverseKinematics};
+pub use motion::{
+    first_violation, path_length, DiscreteMotionValidator, MotionValidator, PathViolation,
+    DEFAULT_RESOLUTION,
+};
+pub use rrt_connect::RrtConnect;
+pub use solution::{CostSample, Solution, Status};
+pub use state_space::{JointSpace, Sampler};
+pub use termination::Termination;
+pub use validity::{ArmChecker, ArmGeometry, GeometryChecker, SphereChecker, StateValidityChecker};

@@ -1,0 +1,116 @@
+//! Search trees in flat arrays and their nearest-neighbour queries by linear scan.
+//!
+//! Trees in these problems hold tens to a few thousand nodes of dimension ≤ 7; at that size a
+//! scan over one contiguous `Vec<f64>` (with early exit once the partial distance exceeds the
+//! best) beats tree structures, whose branching and pointer chasing cost more than the
+//! distance arithmetic saved, and it handles continuous (wrapping) joints without special cases.
+
+use crate::state_space::JointSpace;
+
+/// Marker for "no parent" (a root).
+pub const NO_PARENT: u32 = u32::MAX;
+
+/// A tree of configurations: states in one flat array (`dim` values per node) and parent
+/// indices. Pushing does not allocate until the preallocated capacity is exceeded.
+#[derive(Clone, Debug)]
+pub struct Tree {
+    dim: usize,
+    states: Vec<f64>,
+    parents: Vec<u32>,
+}
+
+impl Tree {
+    /// An empty tree with room for `capacity` nodes.
+    pub fn with_capacity(dim: usize, capacity: usize) -> Self {
+        Self {
+            dim,
+            states: Vec::with_capacity(dim * capacity),
+            parents: Vec::with_capacity(capacity),
+        }
+    }
+
+    /// Removes every node, keeping the storage.
+    pub fn clear(&mut self) {
+        self.states.clear();
+        self.parents.clear();
+    }
+
+    /// Number of nodes.
+    #[inline]
+    pub fn len(&self) -> usize {
+        self.parents.len()
+    }
+
+    /// Whether the tree has no node.
+    #[inline]
+    pub fn is_empty(&self) -> bool {
+        self.parents.is_empty()
+    }
+
+    /// Adds a node; returns its index.
+    #[inline]
+    pub fn push(&mut self, q: &[f64], parent: u32) -> u32 {
+        self.states.extend_from_slice(&q[..self.dim]);
+        self.parents.push(parent);
+        (self.parents.len() - 1) as u32
+    }
+
+    /// The state of node `i`.
+    #[inline]
+    pub fn state(&self, i: u32) -> &[f64] {
+        let s = i as usize * self.dim;
+        &self.states[s..s + self.dim]
+    }
+
+    /// The parent of node `i` ([`NO_PARENT`] for a root).
+    #[inline]
+    pub fn parent(&self, i: u32) -> u32 {
+        self.parents[i as usize]
+    }
+
+    /// Re-parents node `i`.
+    #[inline]
+    pub fn set_parent(&mut self, i: u32, parent: u32) {
+        self.parents[i as usize] = parent;
+    }
+
+    /// The node nearest to `q` (weighted distance) and its squared distance; `None` when empty.
+    #[inline]
+    pub fn nearest(&self, space: &JointSpace, q: &[f64]) -> Option<(u32, f64)> {
+        let d = self.dim;
+        let w = space.weights();
+        let mut best = (0u32, f64::INFINITY);
+        for (i, s) in self.states.chunks_exact(d).enumerate() {
+            let mut acc = 0.0;
+            for j in 0..d {
+                let x = space.joint_difference(j, s[j], q[j]);
+                acc += w[j] * x * x;
+            }
+            if acc < best.1 {
+                best = (i as u32, acc);
+            }
+        }
+        (best.1.is_finite()).then_some(best)
+    }
+
+    /// Pushes into `out` the nodes within squared distance `radius_squared` of `q`.
+    pub fn near(&self, space: &JointSpace, q: &[f64], radius_squared: f64, out: &mut Vec<u32>) {
+        out.clear();
+        for (i, s) in self.states.chunks_exact(self.dim).enumerate() {
+            if space.distance_squared(s, q) <= radius_squared {
+                out.push(i as u32);
+            }
+        }
+    }
+
+    /// Appends the states from the root to node `i` to `out`.
+    pub fn path_from_root(&self, i: u32, out: &mut Vec<Vec<f64>>) {
+        let start = out.len();
+        let mut n = i;
+        while n != NO_PARENT {
+            out.push(self.state(n).to_vec());
+            n = self.parent(n);
+        }
+        out[start..].reverse();
+    }
+}

@@ -1,0 +1,198 @@
+//! RRT-Connect: two trees, one from the start and one from the goals, grown towards random
+//! samples in turn; after each extension the other tree greedily connects to the new node
+//! (J. J. Kuffner and S. M. LaValle, "RRT-Connect: An efficient approach to single-query path
+//! planning", ICRA 2000).
+//!
+//! Before any sampling the direct start → goal edges are tried. Both trees live in flat arrays
+//! sized once per call, so the extend/connect loop does not allocate until they outgrow it.
+
+use crate::error::{PlanningError, Result};
+use crate::goal::{prepare, Goal};
+use crate::motion::{path_length, MotionValidator};
+use crate::nearest::{Tree, NO_PARENT};
+use crate::solution::{CostSample, Solution, Status};
+use crate::state_space::Sampler;
+use crate::termination::{Clock, Termination};
+
+/// Nodes preallocated per tree.
+const TREE_CAPACITY: usize = 4096;
+
+/// RRT-Connect parameters.
+#[derive(Clone, Debug, PartialEq)]
+pub struct RrtConnect {
+    range: f64,
+    seed: u64,
+}
+
+impl RrtConnect {
+    /// Default extension range [rad].
+    pub const DEFAULT_RANGE: f64 = 2.0;
+
+    /// RRT-Connect with the default range and the given seed.
+    pub fn new(seed: u64) -> Self {
+        Self {
+            range: Self::DEFAULT_RANGE,
+            seed,
+        }
+    }
+
+    /// Sets the extension range [rad]: the longest edge added in one extension (finite, > 0).
+    pub fn with_range(mut self, range: f64) -> Result<Self> {
+        if !(range.is_finite() && range > 0.0) {
+            return Err(PlanningError::InvalidParameter {
+                name: "range",
+                value: range,
+                expected: "finite and > 0",
+            });
+        }
+        self.range = range;
+        Ok(self)
+    }
+
+    /// Plans from `start` to any configuration of `goal`.
+    pub fn solve(
+        &self,
+        mv: &mut impl MotionValidator,
+        start: &[f64],
+        goal: &Goal,
+        termination: &Termination,
+    ) -> Result<Solution> {
+        let clock = termination.start();
+        let checks0 = mv.collision_checks();
+        let goals = match prepare(mv, start, goal)? {
+            Ok(g) => g,
+            Err(status) => {
+                let mut s = Solution::failed(status);
+                s.collision_checks = mv.collision_checks() - checks0;
+                s.planning_time = clock.elapsed();
+                return Ok(s);
+            }
+        };
+        let configs = goal.configurations();
+        for &g in &goals {
+            if mv.check_motion(start, &configs[g]) {
+                let path = vec![start.to_vec(), configs[g].clone()];
+                return Ok(finish(mv, &clock, checks0, path, Some(g), 0));
+            }
+        }
+
+        let space = mv.space().clone();
+        let dim = space.dim();
+        let mut a = Tree::with_capacity(dim, TREE_CAPACITY);
+        let mut b = Tree::with_capacity(dim, TREE_CAPACITY);
+        a.push(start, NO_PARENT);
+        for &g in &goals {
+            b.push(&configs[g], NO_PARENT);
+        }
+        let goal_roots = goals.len() as u32;
+        let mut a_is_start = true;
+        let mut sampler = Sampler::new(self.seed);
+        let mut q_rand = vec![0.0; dim];
+        let mut q_new = vec![0.0; dim];
+        let range2 = self.range * self.range;
+        let mut iteration = 0u64;
+        loop {
+            if clock.expired(iteration) {
+                return Ok(finish(mv, &clock, checks0, Vec::new(), None, iteration));
+            }
+            iteration += 1;
+            sampler.sample(&space, &mut q_rand);
+            // Extend tree `a` one step towards the sample.
+            let Some((near, d2)) = a.nearest(&space, &q_rand) else {
+                continue;
+            };
+            if d2 > range2 {
+                let t = self.range / d2.sqrt();
+                space.interpolate(a.state(near), &q_rand, t, &mut q_new);
+            } else {
+                q_new.copy_from_slice(&q_rand);
+            }
+            if mv.check_motion(a.state(near), &q_new) {
+                let added = a.push(&q_new, near);
+                // Greedy connect of tree `b` to the new node.
+                if let Some(joint) =
+                    connect(mv, &space, &mut b, &q_new, &mut q_rand, range2, self.range)
+                {
+                    let (start_tree, start_node, goal_tree, goal_node) = if a_is_start {
+                        (&a, added, &b, joint)
+                    } else {
+                        (&b, joint, &a, added)
+                    };
+                    let mut path = Vec::new();
+                    start_tree.path_from_root(start_node, &mut path);
+                    let mut tail = Vec::new();
+                    goal_tree.path_from_root(goal_node, &mut tail);
+                    let mut root = goal_node;
+                    while goal_tree.parent(root) != NO_PARENT {
+                        root = goal_tree.parent(root);
+                    }
+                    debug_assert!(root < goal_roots);
+                    path.extend(tail.into_iter().rev());
+                    let g = goals[root as usize];
+                    return Ok(finish(mv, &clock, checks0, path, Some(g), iteration));
+                }
+            }
+            std::mem::swap(&mut a, &mut b);
+            a_is_start = !a_is_start;
+        }
+    }
+}
+
+/// Greedy connect (Kuffner & LaValle's CONNECT): extends `tree` from its node nearest to
+/// `target` in steps of at most `range` (`q` is scratch space) until it reaches `target` (returns the tree node joined
+/// to it by a valid edge) or is trapped (`None`).
+fn connect(
+    mv: &mut impl MotionValidator,
+    space: &crate::state_space::JointSpace,
+    tree: &mut Tree,
+    target: &[f64],
+    q: &mut [f64],
+    range2: f64,
+    range: f64,
+) -> Option<u32> {
+    let (mut node, mut d2) = tree.nearest(space, target)?;
+    loop {
+        if d2 <= range2 {
+            return mv.check_motion(tree.state(node), target).then_some(node);
+        }
+        space.interpolate(tree.state(node), target, range / d2.sqrt(), q);
+        if !mv.check_motion(tree.state(node), q) {
+            return None;
+        }
+        node = tree.push(q, node);
+        d2 = space.distance_squared(tree.state(node), target);
+    }
+}
+
+fn finish(
+    mv: &impl MotionValidator,
+    clock: &Clock,
+    checks0: u64,
+    path: Vec<Vec<f64>>,
+    goal_index: Option<usize>,
+    iterations: u64,
+) -> Solution {
+    let planning_time = clock.elapsed();
+    let (status, cost_history) = if path.is_empty() {
+        (Status::Timeout, Vec::new())
+    } else {
+        let cost = path_length(mv.space(), &path);
+        (
+            Status::Exact,
+            vec![CostSample {
+                time: planning_time,
+                iteration: iterations,
+                cost,
+            }],
+        )
+    };
+    Solution {
+        status,
+        path,
+        goal_index,
+        iterations,
+        collision_checks: mv.collision_checks() - checks0,
+        planning_time,
+        cost_history,
+    }
+}

@@ -1,0 +1,237 @@
+//! The joint-space state space: position limits, per-joint distance weights, straight-line
+//! interpolation, continuous joints that wrap at ±π, and a seeded uniform sampler.
+//!
+//! Distances are weighted Euclidean, `sqrt(Σ wᵢ·Δqᵢ²)` [rad], with `Δqᵢ` the shortest signed
+//! angle for continuous joints. Every planner sees only this space, a validity checker and a
+//! motion validator (the OMPL design).
+
+use std::f64::consts::PI;
+
+use armkit::model::JointKind;
+use armkit::Model;
+use rand::{Rng, SeedableRng};
+use rand_chacha::ChaCha8Rng;
+
+use crate::error::{check_vector, PlanningError, Result};
+
+const TWO_PI: f64 = 2.0 * PI;
+
+/// Wraps an angle difference into [-π, π].
+#[inline(always)]
+fn wrap(d: f64) -> f64 {
+    d - TWO_PI * (d / TWO_PI).round()
+}
+
+/// A joint space of dimension `dim`.
+#[derive(Clone, Debug, PartialEq)]
+pub struct JointSpace {
+    lower: Vec<f64>,
+    upper: Vec<f64>,
+    weights: Vec<f64>,
+    continuous: Vec<bool>,
+    any_continuous: bool,
+}
+
+impl JointSpace {
+    /// A space of bounded joints with limits `[lower[i], upper[i]]` [rad or m] and unit weights.
+    pub fn new(lower: &[f64], upper: &[f64]) -> Result<Self> {
+        Self::with_continuous(lower, upper, &vec![false; lower.len()])
+    }
+
+    /// A space where `continuous[i]` marks joints without limits: they are sampled in
+    /// [-π, π) and interpolated along the shorter way round; their limits are ignored.
+    pub fn with_continuous(lower: &[f64], upper: &[f64], continuous: &[bool]) -> Result<Self> {
+        let n = lower.len();
+        for (what, len) in [
+            ("upper limits", upper.len()),
+            ("continuous", continuous.len()),
+        ] {
+            if len != n {
+                return Err(PlanningError::DimensionMismatch {
+                    what,
+                    expected: n,
+                    got: len,
+                });
+            }
+        }
+        if n == 0 {
+            return Err(PlanningError::DimensionMismatch {
+                what: "lower limits",
+                expected: 1,
+                got: 0,
+            });
+        }
+        let mut l = lower.to_vec();
+        let mut u = upper.to_vec();
+        for i in 0..n {
+            if continuous[i] {
+                (l[i], u[i]) = (-PI, PI);
+            } else if !(l[i].is_finite() && u[i].is_finite() && l[i] < u[i]) {
+                return Err(PlanningError::InvalidLimits {
+                    joint: i,
+                    lower: l[i],
+                    upper: u[i],
+                });
+            }
+        }
+        Ok(Self {
+            lower: l,
+            upper: u,
+            weights: vec![1.0; n],
+            continuous: continuous.to_vec(),
+            any_continuous: continuous.iter().any(|&c| c),
+        })
+    }
+
+    /// The space of a model's joints: revolute and prismatic joints keep their position limits,
+    /// continuous joints wrap. Fails on a revolute joint without finite limits.
+    pub fn from_model(model: &Model) -> Result<Self> {
+        let lower: Vec<f64> = model.joints.iter().map(|j| j.limits.lower).collect();
+        let upper: Vec<f64> = model.joints.iter().map(|j| j.limits.upper).collect();
+        let continuous: Vec<bool> = model
+            .joints
+            .iter()
+            .map(|j| j.kind == JointKind::Continuous)
+            .collect();
+        Self::with_continuous(&lower, &upper, &continuous)
+    }
+
+    /// Sets per-joint distance weights (finite, > 0).
+    pub fn with_weights(mut self, weights: &[f64]) -> Result<Self> {
+        check_vector("weights", weights, self.dim())?;
+        if let Some(&w) = weights.iter().find(|&&w| w <= 0.0) {
+            return Err(PlanningError::InvalidParameter {
+                name: "weight",
+                value: w,
+                expected: "> 0",
+            });
+        }
+        self.weights = weights.to_vec();
+        Ok(self)
+    }
+
+    /// Number of joints.
+    #[inline]
+    pub fn dim(&self) -> usize {
+        self.lower.len()
+    }
+
+    /// Lower limits [rad or m] (−π for continuous joints).
+    pub fn lower(&self) -> &[f64] {
+        &self.lower
+    }
+
+    /// Upper limits [rad or m] (π for continuous joints).
+    pub fn upper(&self) -> &[f64] {
+        &self.upper
+    }
+
+    /// Distance weights.
+    pub fn weights(&self) -> &[f64] {
+        &self.weights
+    }
+
+    /// Whether joint `i` is continuous.
+    pub fn is_continuous(&self, i: usize) -> bool {
+        self.continuous.get(i).copied().unwrap_or(false)
+    }
+
+    /// Signed difference `b − a` of joint `i` (shortest way round for continuous joints).
+    #[inline(always)]
+    pub fn joint_difference(&self, i: usize, a: f64, b: f64) -> f64 {
+        let d = b - a;
+        if self.any_continuous && self.continuous[i] {
+            wrap(d)
+        } else {
+            d
+        }
+    }
+
+    /// Squared weighted distance.
+    #[inline]
+    pub fn distance_squared(&self, a: &[f64], b: &[f64]) -> f64 {
+        let mut s = 0.0;
+        for i in 0..a.len().min(b.len()) {
+            let d = self.joint_difference(i, a[i], b[i]);
+            s += self.weights[i] * d * d;
+        }
+        s
+    }
+
+    /// Weighted distance [rad].
+    #[inline]
+    pub fn distance(&self, a: &[f64], b: &[f64]) -> f64 {
+        self.distance_squared(a, b).sqrt()
+    }
+
+    /// `out = a + t·(b − a)` for `t` in [0, 1]; continuous joints move the shorter way and are
+    /// wrapped back into [-π, π).
+    #[inline]
+    pub fn interpolate(&self, a: &[f64], b: &[f64], t: f64, out: &mut [f64]) {
+        for i in 0..out.len().min(a.len()).min(b.len()) {
+            let v = a[i] + t * self.joint_difference(i, a[i], b[i]);
+            out[i] = if self.any_continuous && self.continuous[i] {
+                wrap(v)
+            } else {
+                v
+            };
+        }
+    }
+
+    /// Whether `q` has the right length, is finite and lies within the limits (continuous
+    /// joints: any finite value).
+    pub fn contains(&self, q: &[f64]) -> bool {
+        q.len() == self.dim()
+            && q.iter().enumerate().all(|(i, &v)| {
+                v.is_finite() && (self.continuous[i] || (v >= self.lower[i] && v <= self.upper[i]))
+            })
+    }
+
+    /// Checks length and finiteness (errors), not the limits (see [`JointSpace::contains`]).
+    pub fn check(&self, what: &'static str, q: &[f64]) -> Result<()> {
+        check_vector(what, q, self.dim())
+    }
+
+    /// Lebesgue measure of the weighted space, `Π (upperᵢ − lowerᵢ)·√wᵢ` (for RRT*'s radius).
+    pub fn measure(&self) -> f64 {
+        (0..self.dim())
+            .map(|i| (self.upper[i] - self.lower[i]) * self.weights[i].sqrt())
+            .product()
+    }
+}
+
+/// A seeded uniform sampler (ChaCha8): the same seed gives the same sequence on every platform.
+#[derive(Clone, Debug)]
+pub struct Sampler {
+    rng: ChaCha8Rng,
+}
+
+impl Sampler {
+    /// A sampler from a seed.
+    pub fn new(seed: u64) -> Self {
+        Self {
+            rng: ChaCha8Rng::seed_from_u64(seed),
+        }
+    }
+
+    /// Writes a uniform sample of the space into `out`.
+    #[inline]
+    pub fn sample(&mut self, space: &JointSpace, out: &mut [f64]) {
+        for (i, o) in out.iter_mut().enumerate().take(space.dim()) {
+            let u: f64 = self.rng.random();
+            *o = space.lower[i] + u * (space.upper[i] - space.lower[i]);
+        }
+    }
+
+    /// A uniform number in [0, 1).
+    #[inline]
+    pub fn unit(&mut self) -> f64 {
+        self.rng.random()
+    }
+
+    /// A uniform index in `0..n` (`n > 0`).
+    #[inline]
+    pub fn index(&mut self, n: usize) -> usize {
+        self.rng.random_range(0..n.max(1))
+    }
+}

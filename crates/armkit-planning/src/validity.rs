@@ -1,0 +1,298 @@
+//! State validity: the [`StateValidityChecker`] trait every planner goes through, and the
+//! robot–scene plus self-collision checkers built on armkit-collision with forward kinematics
+//! from armkit: link pose = `world_t_joint · joint_t_link`.
+//!
+//! * [`SphereChecker`]: robots whose collision geometry is all spheres (e.g. the spherized
+//!   UR5 of MotionBenchMaker) against boxes, cylinders, capsules and spheres, with the
+//!   structure-of-arrays [`SphereRobot`]; a few hundred nanoseconds per configuration.
+//! * [`GeometryChecker`]: any geometry (meshes included) with parry-based narrow phase; slower,
+//!   and independent of the sphere checker, so tests use it to re-check planned paths.
+
+use armkit::kinematics::forward_kinematics;
+use armkit::model::{FrameKind, Shape};
+use armkit::spatial::Se3;
+use armkit::{Data, Model};
+use armkit_collision::robot::RobotState;
+use armkit_collision::{
+    CollisionElement, GeometrySpec, RobotGeometry, Scene, SphereRobot, SphereScene,
+};
+use nalgebra::{Isometry3, Vector3};
+
+use crate::error::{PlanningError, Result};
+use crate::state_space::{JointSpace, Sampler};
+
+/// Decides whether one configuration is collision-free. Joint limits are checked by the
+/// [`crate::MotionValidator`], not here.
+pub trait StateValidityChecker {
+    /// Whether configuration `q` (of the space's dimension, finite) is free.
+    fn is_valid(&mut self, q: &[f64]) -> bool;
+}
+
+impl<F: FnMut(&[f64]) -> bool> StateValidityChecker for F {
+    #[inline]
+    fn is_valid(&mut self, q: &[f64]) -> bool {
+        self(q)
+    }
+}
+
+/// Number of random configurations used to find link pairs that always touch.
+const ALWAYS_COLLIDING_SAMPLES: usize = 500;
+
+/// A model's collision geometry arranged for checking: one geometry link per URDF link (the
+/// model's [`FrameKind::Link`] frames), elements expressed in the frame of the joint the link
+/// moves with, and the self-collision exclusions (links rigidly attached to the same joint, the
+/// SRDF's `disable_collisions` pairs, and pairs touching in every one of 500 seeded random
+/// configurations, as MoveIt's setup assistant marks them).
+#[derive(Clone, Debug)]
+pub struct ArmGeometry {
+    geometry: RobotGeometry,
+    /// Per geometry link: the joint whose frame it moves with (`None`: the base).
+    link_joint: Vec<Option<usize>>,
+}
+
+impl ArmGeometry {
+    /// Builds the geometry of `model.collisions`; `srdf` is the text of an SRDF file.
+    pub fn from_model(model: &Model, srdf: Option<&str>) -> Result<Self> {
+        let links: Vec<&armkit::model::Frame> = model
+            .frames
+            .iter()
+            .filter(|f| f.kind == FrameKind::Link)
+            .collect();
+        let names: Vec<String> = links.iter().map(|f| f.name.clone()).collect();
+        let link_joint: Vec<Option<usize>> = links.iter().map(|f| f.parent).collect();
+        let mut elements = Vec::with_capacity(model.collisions.len());
+        for g in &model.collisions {
+            let link =
+                names
+                    .iter()
+                    .position(|n| *n == g.link)
+                    .ok_or_else(|| PlanningError::Geometry {
+                        reason: format!("collision element on unknown link {:?}", g.link),
+                    })?;
+            if link_joint[link] != g.parent {
+                return Err(PlanningError::Geometry {
+                    reason: format!(
+                        "link {:?} and its collision element move with different joints",
+                        g.link
+                    ),
+                });
+            }
+            let geometry = match &g.shape {
+                Shape::Box { size } => GeometrySpec::Box {
+                    half_extents: size / 2.0,
+                },
+                Shape::Cylinder { radius, length } => GeometrySpec::Cylinder {
+                    radius: *radius,
+                    length: *length,
+                },
+                Shape::Capsule { radius, length } => GeometrySpec::Capsule {
+                    radius: *radius,
+                    length: *length,
+                },
+                Shape::Sphere { radius } => GeometrySpec::Sphere { radius: *radius },
+                Shape::Mesh { path, scale } => GeometrySpec::Mesh {
+                    path: path.into(),
+                    scale: *scale,
+                },
+            };
+            elements.push(CollisionElement {
+                link,
+                origin: g.placement.to_isometry(),
+                geometry,
+            });
+        }
+        let mut geometry = RobotGeometry::from_elements(names, &elements)?;
+        for a in 0..link_joint.len() {
+            for b in a + 1..link_joint.len() {
+                if link_joint[a] == link_joint[b] {
+                    geometry.exclude_pair(a, b)?;
+                }
+            }
+        }
+        if let Some(srdf) = srdf {
+            geometry.exclude_srdf(srdf)?;
+        }
+        let space = JointSpace::from_model(model)?;
+        let mut data = Data::new(model);
+        let mut sampler = Sampler::new(0x5eed);
+        let mut q = vec![0.0; space.dim()];
+        let mut fk_error = None;
+        geometry.exclude_always_colliding(ALWAYS_COLLIDING_SAMPLES, |_, poses| {
+            sampler.sample(&space, &mut q);
+            match forward_kinematics(model, &mut data, &q) {
+                Ok(placements) => {
+                    for (pose, joint) in poses.iter_mut().zip(&link_joint) {
+                        *pose =
+                            joint.map_or(Isometry3::identity(), |j| placements[j].to_isometry());
+                    }
+                }
+                Err(e) => fk_error = Some(e),
+            }
+        })?;
+        if let Some(e) = fk_error {
+            return Err(e.into());
+        }
+        Ok(Self {
+            geometry,
+            link_joint,
+        })
+    }
+
+    /// The collision geometry (links in joint frames, exclusions applied).
+    pub fn geometry(&self) -> &RobotGeometry {
+        &self.geometry
+    }
+
+    /// Mutable access, e.g. to attach a grasped object or exclude more pairs.
+    pub fn geometry_mut(&mut self) -> &mut RobotGeometry {
+        &mut self.geometry
+    }
+
+    /// Per geometry link, the model joint it moves with (`None`: fixed to the base).
+    pub fn link_joints(&self) -> &[Option<usize>] {
+        &self.link_joint
+    }
+
+    /// Whether every element is a sphere (then [`SphereChecker`] applies).
+    pub fn is_spherized(&self) -> bool {
+        self.geometry
+            .elements()
+            .iter()
+            .all(|e| matches!(e.shape.kind(), armkit_collision::ShapeKind::Sphere { .. }))
+    }
+}
+
+/// Robot–scene and self-collision checking for sphere robots (structure-of-arrays layout).
+/// Allocation-free per configuration.
+#[derive(Clone, Debug)]
+pub struct SphereChecker {
+    model: Model,
+    data: Data,
+    robot: SphereRobot,
+    scene: SphereScene,
+    /// (geometry link, joint) of every link with spheres that moves.
+    moving: Vec<(usize, usize)>,
+}
+
+impl SphereChecker {
+    /// A checker for `arm` (all spheres) of `model` in `scene` (boxes, cylinders, capsules,
+    /// spheres).
+    pub fn new(model: &Model, arm: &ArmGeometry, scene: &Scene) -> Result<Self> {
+        let mut robot = SphereRobot::from_robot(&arm.geometry)?;
+        let scene = SphereScene::from_scene(scene)?;
+        let mut moving = Vec::new();
+        for (link, joint) in arm.link_joint.iter().enumerate() {
+            match joint {
+                Some(j) => moving.push((link, *j)),
+                None => robot.set_link_transform(
+                    link,
+                    &nalgebra::Matrix3::identity(),
+                    &Vector3::zeros(),
+                ),
+            }
+        }
+        Ok(Self {
+            model: model.clone(),
+            data: Data::new(model),
+            robot,
+            scene,
+            moving,
+        })
+    }
+
+    /// The posed sphere robot (after the last check).
+    pub fn robot(&self) -> &SphereRobot {
+        &self.robot
+    }
+}
+
+impl StateValidityChecker for SphereChecker {
+    #[inline]
+    fn is_valid(&mut self, q: &[f64]) -> bool {
+        let Ok(placements) = forward_kinematics(&self.model, &mut self.data, q) else {
+            return false;
+        };
+        for &(link, joint) in &self.moving {
+            let p: &Se3 = &placements[joint];
+            self.robot
+                .set_link_transform(link, &p.rotation, &p.translation);
+        }
+        !self.robot.in_collision(&self.scene)
+    }
+}
+
+/// Robot–scene and self-collision checking for any geometry (parry narrow phase).
+#[derive(Clone, Debug)]
+pub struct GeometryChecker {
+    model: Model,
+    data: Data,
+    geometry: RobotGeometry,
+    link_joint: Vec<Option<usize>>,
+    state: RobotState,
+    scene: Scene,
+    poses: Vec<Isometry3<f64>>,
+}
+
+impl GeometryChecker {
+    /// A checker for `arm` of `model` in `scene`.
+    pub fn new(model: &Model, arm: &ArmGeometry, scene: &Scene) -> Self {
+        Self {
+            model: model.clone(),
+            data: Data::new(model),
+            geometry: arm.geometry.clone(),
+            link_joint: arm.link_joint.clone(),
+            state: RobotState::new(&arm.geometry),
+            scene: scene.clone(),
+            poses: vec![Isometry3::identity(); arm.link_joint.len()],
+        }
+    }
+}
+
+impl StateValidityChecker for GeometryChecker {
+    fn is_valid(&mut self, q: &[f64]) -> bool {
+        let Ok(placements) = forward_kinematics(&self.model, &mut self.data, q) else {
+            return false;
+        };
+        for (pose, joint) in self.poses.iter_mut().zip(&self.link_joint) {
+            *pose = joint.map_or(Isometry3::identity(), |j| placements[j].to_isometry());
+        }
+        self.state.update(&self.geometry, &self.poses).is_ok()
+            && matches!(
+                self.state.in_collision(&self.geometry, &self.scene),
+                Ok(false)
+            )
+    }
+}
+
+/// The fastest checker for the geometry: [`SphereChecker`] when the robot is all spheres and the
+/// scene all primitives, else [`GeometryChecker`].
+#[derive(Clone, Debug)]
+#[non_exhaustive]
+pub enum ArmChecker {
+    /// Sphere robot, primitive scene.
+    Spheres(Box<SphereChecker>),
+    /// General geometry.
+    General(Box<GeometryChecker>),
+}
+
+impl ArmChecker {
+    /// Picks the checker for `arm` in `scene`.
+    pub fn new(model: &Model, arm: &ArmGeometry, scene: &Scene) -> Self {
+        if arm.is_spherized() {
+            if let Ok(c) = SphereChecker::new(model, arm, scene) {
+                return Self::Spheres(Box::new(c));
+            }
+        }
+        Self::General(Box::new(GeometryChecker::new(model, arm, scene)))
+    }
+}
+
+impl StateValidityChecker for ArmChecker {
+    #[inline]
+    fn is_valid(&mut self, q: &[f64]) -> bool {
+        match self {
+            Self::Spheres(c) => c.is_valid(q),
+            Self::General(c) => c.is_valid(q),
+        }
+    }
+}
