@@ -49,6 +49,12 @@ pub enum PlanningError {
         /// What it must satisfy.
         expected: &'static str,
     },
+    /// A planner name that is not `rrt`, `rrtstar` or `rrtconnect`.
+    #[error("unknown planner {name:?} (expected rrt, rrtstar or rrtconnect)")]
+    UnknownPlanner {
+        /// The name given.
+        name: String,
+    },
     /// No goal configuration was given.
     #[error("no goal configuration given")]
     EmptyGoal,

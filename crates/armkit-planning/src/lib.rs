@@ -11,7 +11,11 @@ pub mod error;
 pub mod goal;
 pub mod motion;
 pub mod nearest;
+pub mod planner;
+pub mod rrt;
 pub mod rrt_connect;
+pub mod rrt_star;
+pub mod simplify;
 pub mod solution;
 pub mod state_space;
 pub mod termination;
@@ -23,7 +27,13 @@ pub use motion::{
     first_violation, path_length, DiscreteMotionValidator, MotionValidator, PathViolation,
     DEFAULT_RESOLUTION,
 };
+pub use planner::{
+    plan_path, verify_path, PlanOptions, PlannedPath, PlannerKind, VERIFY_RESOLUTION,
+};
+pub use rrt::Rrt;
 pub use rrt_connect::RrtConnect;
+pub use rrt_star::RrtStar;
+pub use simplify::Simplifier;
 pub use solution::{CostSample, Solution, Status};
 pub use state_space::{JointSpace, Sampler};
 pub use termination::Termination;

@@ -47,6 +47,13 @@ impl<C: StateValidityChecker> DiscreteMotionValidator<C> {
 
     /// Sets the resolution [rad] (finite, > 0).
     pub fn with_resolution(mut self, resolution: f64) -> Result<Self> {
+        self.set_resolution(resolution)?;
+        Ok(self)
+    }
+
+    /// Changes the resolution [rad] (finite, > 0), e.g. to verify a path more densely than it
+    /// was planned.
+    pub fn set_resolution(&mut self, resolution: f64) -> Result<()> {
         if !(resolution.is_finite() && resolution > 0.0) {
             return Err(PlanningError::InvalidParameter {
                 name: "resolution",
@@ -55,7 +62,7 @@ impl<C: StateValidityChecker> DiscreteMotionValidator<C> {
             });
         }
         self.resolution = resolution;
-        Ok(self)
+        Ok(())
     }
 
     /// The resolution [rad].

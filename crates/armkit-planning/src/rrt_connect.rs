@@ -6,7 +6,7 @@
 //! Before any sampling the direct start → goal edges are tried. Both trees live in flat arrays
 //! sized once per call, so the extend/connect loop does not allocate until they outgrow it.
 
-use crate::error::{PlanningError, Result};
+use crate::error::Result;
 use crate::goal::{prepare, Goal};
 use crate::motion::{path_length, MotionValidator};
 use crate::nearest::{Tree, NO_PARENT};
@@ -38,14 +38,7 @@ impl RrtConnect {
 
     /// Sets the extension range [rad]: the longest edge added in one extension (finite, > 0).
     pub fn with_range(mut self, range: f64) -> Result<Self> {
-        if !(range.is_finite() && range > 0.0) {
-            return Err(PlanningError::InvalidParameter {
-                name: "range",
-                value: range,
-                expected: "finite and > 0",
-            });
-        }
-        self.range = range;
+        self.range = crate::rrt::check_range(range)?;
         Ok(self)
     }
 

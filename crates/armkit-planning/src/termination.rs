@@ -7,6 +7,7 @@ use std::time::{Duration, Instant};
 pub struct Termination {
     time_budget: Option<Duration>,
     max_iterations: Option<u64>,
+    first_solution: bool,
 }
 
 impl Default for Termination {
@@ -22,6 +23,7 @@ impl Termination {
         Self {
             time_budget: Some(budget),
             max_iterations: None,
+            first_solution: false,
         }
     }
 
@@ -30,6 +32,7 @@ impl Termination {
         Self {
             time_budget: None,
             max_iterations: Some(n),
+            first_solution: false,
         }
     }
 
@@ -43,6 +46,18 @@ impl Termination {
     pub fn with_time(mut self, budget: Duration) -> Self {
         self.time_budget = Some(budget);
         self
+    }
+
+    /// Also stop at the first exact solution (makes the anytime RRT* stop early; the other
+    /// planners always do).
+    pub fn with_first_solution(mut self) -> Self {
+        self.first_solution = true;
+        self
+    }
+
+    /// Whether planners stop at the first exact solution.
+    pub fn stops_at_first_solution(&self) -> bool {
+        self.first_solution
     }
 
     /// The time budget.

@@ -1,0 +1,214 @@
+//! Planner selection and the one-call entry [`plan_path`]: a model, its collision geometry and a
+//! scene in, a (simplified) collision-free path out.
+
+use std::str::FromStr;
+use std::time::{Duration, Instant};
+
+use armkit::Model;
+use armkit_collision::Scene;
+
+use crate::error::{PlanningError, Result};
+use crate::goal::Goal;
+use crate::motion::{DiscreteMotionValidator, MotionValidator, DEFAULT_RESOLUTION};
+use crate::simplify::Simplifier;
+use crate::solution::Solution;
+use crate::state_space::JointSpace;
+use crate::termination::Termination;
+use crate::validity::{ArmChecker, ArmGeometry};
+use crate::{Rrt, RrtConnect, RrtStar};
+
+/// Which planner.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Hash)]
+#[non_exhaustive]
+pub enum PlannerKind {
+    /// [`Rrt`].
+    Rrt,
+    /// [`RrtStar`].
+    RrtStar,
+    /// [`RrtConnect`].
+    RrtConnect,
+}
+
+impl PlannerKind {
+    /// Every planner, for conformance tests.
+    pub const ALL: [PlannerKind; 3] = [Self::Rrt, Self::RrtStar, Self::RrtConnect];
+
+    /// Name as accepted by [`FromStr`]: `rrt`, `rrtstar`, `rrtconnect`.
+    pub fn name(&self) -> &'static str {
+        match self {
+            Self::Rrt => "rrt",
+            Self::RrtStar => "rrtstar",
+            Self::RrtConnect => "rrtconnect",
+        }
+    }
+
+    /// Runs the planner with its default parameters.
+    pub fn solve(
+        &self,
+        seed: u64,
+        mv: &mut impl MotionValidator,
+        start: &[f64],
+        goal: &Goal,
+        termination: &Termination,
+    ) -> Result<Solution> {
+        match self {
+            Self::Rrt => Rrt::new(seed).solve(mv, start, goal, termination),
+            Self::RrtStar => RrtStar::new(seed).solve(mv, start, goal, termination),
+            Self::RrtConnect => RrtConnect::new(seed).solve(mv, start, goal, termination),
+        }
+    }
+}
+
+impl FromStr for PlannerKind {
+    type Err = PlanningError;
+
+    fn from_str(s: &str) -> Result<Self> {
+        match s.to_ascii_lowercase().replace(['-', '_', '*'], "").as_str() {
+            "rrt" => Ok(Self::Rrt),
+            "rrtstar" => Ok(Self::RrtStar),
+            "rrtconnect" => Ok(Self::RrtConnect),
+            _ => Err(PlanningError::UnknownPlanner { name: s.to_owned() }),
+        }
+    }
+}
+
+/// Options of [`plan_path`].
+#[derive(Clone, Debug, PartialEq)]
+pub struct PlanOptions {
+    /// Planner.
+    pub planner: PlannerKind,
+    /// When to stop.
+    pub termination: Termination,
+    /// Seed of the planner and the simplifier.
+    pub seed: u64,
+    /// Whether to simplify the path.
+    pub simplify: bool,
+    /// Edge resolution of planning and simplification [rad].
+    pub resolution: f64,
+    /// Resolution at which the final path is verified and, where it fails, repaired [rad]
+    /// (`None`: no verification). Discrete checking can clip an obstacle between two samples;
+    /// the verification re-checks every segment at this finer resolution (the same sample
+    /// points as [`crate::first_violation`] at that resolution) and re-plans failing segments.
+    pub verify_resolution: Option<f64>,
+}
+
+impl Default for PlanOptions {
+    /// RRT-Connect, 1 s, seed 0, simplified, 1/32 rad.
+    fn default() -> Self {
+        Self {
+            planner: PlannerKind::RrtConnect,
+            termination: Termination::time(Duration::from_secs(1)),
+            seed: 0,
+            simplify: true,
+            resolution: DEFAULT_RESOLUTION,
+            verify_resolution: Some(VERIFY_RESOLUTION),
+        }
+    }
+}
+
+/// A planned path.
+#[derive(Clone, Debug, PartialEq)]
+pub struct PlannedPath {
+    /// The planner's answer (its path before simplification).
+    pub solution: Solution,
+    /// The path handed on: simplified when asked (and exact), else the planner's.
+    pub path: Vec<Vec<f64>>,
+    /// Time spent simplifying (and verifying).
+    pub simplify_time: Duration,
+    /// Segments that failed verification and were re-planned.
+    pub repaired_segments: usize,
+    /// Collision checks of planning and simplification.
+    pub collision_checks: u64,
+}
+
+/// Plans from `start` to `goal` for `model` with geometry `arm` in `scene` (sphere checker when
+/// the robot is spherized, parry otherwise), then simplifies an exact path.
+pub fn plan_path(
+    model: &Model,
+    arm: &ArmGeometry,
+    scene: &Scene,
+    start: &[f64],
+    goal: &Goal,
+    options: &PlanOptions,
+) -> Result<PlannedPath> {
+    let space = JointSpace::from_model(model)?;
+    let checker = ArmChecker::new(model, arm, scene);
+    let mut mv =
+        DiscreteMotionValidator::new(space, checker).with_resolution(options.resolution)?;
+    let solution =
+        options
+            .planner
+            .solve(options.seed, &mut mv, start, goal, &options.termination)?;
+    let t = Instant::now();
+    let mut path = if options.simplify && solution.is_exact() {
+        Simplifier::new(options.seed).simplify(&mut mv, &solution.path)
+    } else {
+        solution.path.clone()
+    };
+    let mut repaired_segments = 0;
+    if let (Some(fine), true) = (options.verify_resolution, solution.is_exact()) {
+        mv.set_resolution(fine)?;
+        match verify_path(&mut mv, &path, options.seed, &options.termination)? {
+            Some((verified, repaired)) => {
+                path = verified;
+                repaired_segments = repaired;
+            }
+            None => {
+                let mut failed = solution.clone();
+                failed.status = crate::Status::Timeout;
+                failed.path.clear();
+                return Ok(PlannedPath {
+                    simplify_time: t.elapsed(),
+                    repaired_segments: 0,
+                    collision_checks: mv.collision_checks(),
+                    solution: failed,
+                    path: Vec::new(),
+                });
+            }
+        }
+    }
+    Ok(PlannedPath {
+        simplify_time: t.elapsed(),
+        repaired_segments,
+        collision_checks: mv.collision_checks(),
+        solution,
+        path,
+    })
+}
+
+/// Default verification resolution [rad].
+pub const VERIFY_RESOLUTION: f64 = 1.0 / 128.0;
+
+/// Checks every segment of `path` with `mv` (at its current resolution); each failing segment
+/// is re-planned with RRT-Connect under `mv` and spliced in. Returns the verified path and the
+/// number of repaired segments, or `None` when a repair did not succeed within `termination`.
+pub fn verify_path(
+    mv: &mut impl MotionValidator,
+    path: &[Vec<f64>],
+    seed: u64,
+    termination: &Termination,
+) -> Result<Option<(Vec<Vec<f64>>, usize)>> {
+    let Some(first) = path.first() else {
+        return Ok(Some((Vec::new(), 0)));
+    };
+    let mut out = vec![first.clone()];
+    let mut repaired = 0;
+    for w in path.windows(2) {
+        if mv.check_motion(&w[0], &w[1]) {
+            out.push(w[1].clone());
+            continue;
+        }
+        let s = RrtConnect::new(seed).solve(
+            mv,
+            &w[0],
+            &Goal::configuration(w[1].clone()),
+            termination,
+        )?;
+        if !s.is_exact() {
+            return Ok(None);
+        }
+        out.extend(s.path.into_iter().skip(1));
+        repaired += 1;
+    }
+    Ok(Some((out, repaired)))
+}
