@@ -10,8 +10,6 @@ mod ik;
 mod input;
 mod kinematics;
 mod output;
-// Used by `armkit demo --report DIR` (wired by the lead); until then only by its tests.
-#[cfg_attr(not(test), allow(dead_code))]
 mod report;
 mod robot;
 mod sim;

@@ -575,6 +575,9 @@ pub struct TrackReport {
     pub max_tool_error: f64,
     /// Wall-clock time per simulated second [s].
     pub wall_per_sim_second: f64,
+    /// Per period: time [s], measured joint positions [rad] and tool position error [m].
+    #[serde(skip)]
+    pub trace: Vec<(f64, Vec<f64>, f64)>,
 }
 
 /// Executes `trajectory` in the simulator (no contact) with a computed-torque controller at
@@ -620,6 +623,7 @@ pub fn track_trajectory(
     let dt = simu.period();
     let steps = (trajectory.duration() / dt).round() as usize + 1;
     let (mut sum, mut count, mut max_error, mut max_tool) = (0.0, 0usize, 0.0_f64, 0.0_f64);
+    let mut trace = Vec::with_capacity(steps);
     simu.read(&mut state)?;
     for _ in 0..steps {
         let t = t0 + state.time;
@@ -642,6 +646,7 @@ pub fn track_trajectory(
         let err = frame_placement(&plant, &ref_data, tool).translation
             - frame_placement(&plant, &data, tool).translation;
         max_tool = max_tool.max(err.norm());
+        trace.push((state.time, state.q.clone(), err.norm()));
         tau.copy_from_slice(rnea(&plant, &mut data, &state.q, &state.dq, &a)?.as_slice());
         simu.write(JointCommand {
             mode: CommandMode::Torque,
@@ -655,5 +660,6 @@ pub fn track_trajectory(
         max_error,
         max_tool_error: max_tool,
         wall_per_sim_second: start_wall.elapsed().as_secs_f64() / (steps as f64 * dt),
+        trace,
     })
 }

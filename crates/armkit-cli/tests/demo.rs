@@ -1,0 +1,97 @@
+//! `armkit demo --json` end to end: every stage meets the thresholds of its capability issue,
+//! and `--report` writes a complete report directory.
+
+use std::process::Command;
+
+use serde_json::Value;
+
+fn armkit(args: &[&str]) -> std::process::Output {
+    Command::new(env!("CARGO_BIN_EXE_armkit"))
+        .args(args)
+        .output()
+        .expect("armkit runs")
+}
+
+fn stage<'a>(doc: &'a Value, name: &str) -> &'a Value {
+    doc["stages"]
+        .as_array()
+        .unwrap()
+        .iter()
+        .find(|s| s["stage"] == name)
+        .unwrap_or_else(|| panic!("no stage {name}"))
+}
+
+#[test]
+fn demo_json_meets_every_stage_threshold() {
+    let dir = std::env::temp_dir().join(format!("armkit-demo-test-{}", std::process::id()));
+    let out = armkit(&["demo", "--json", "--report", dir.to_str().unwrap()]);
+    assert!(
+        out.status.success(),
+        "{}",
+        String::from_utf8_lossy(&out.stderr)
+    );
+    let doc: Value = serde_json::from_slice(&out.stdout).unwrap();
+    assert_eq!(doc["summary"]["all_ok"], true);
+
+    let ik = stage(&doc, "ik");
+    assert!(ik["pick_solutions"].as_array().unwrap().len() >= 2);
+    assert!(ik["place_solutions"].as_array().unwrap().len() >= 2);
+
+    let plan = stage(&doc, "plan");
+    assert_eq!(plan["status"], "exact");
+    assert_eq!(plan["collision_free"], true);
+    assert!(plan["path"].as_array().unwrap().len() >= 2);
+
+    let timing = stage(&doc, "timing");
+    assert!(timing["max_velocity_ratio"].as_f64().unwrap() <= 1.0 + 1e-9);
+    assert!(timing["max_acceleration_ratio"].as_f64().unwrap() <= 1.0 + 1e-9);
+    assert_eq!(timing["collision_free"], true);
+
+    let execute = stage(&doc, "execute");
+    assert!(execute["max_tool_error"].as_f64().unwrap() < 5e-3);
+
+    let wipe = stage(&doc, "wipe");
+    assert!(wipe["force_rms_error"].as_f64().unwrap() <= 0.2);
+    assert!(wipe["path_max_error"].as_f64().unwrap() <= 5e-4);
+
+    let guide = stage(&doc, "handguide");
+    assert!(guide["max_deviation"].as_f64().unwrap() < 2e-3);
+
+    // Synthetic data with 0.05° / 0.5 mm noise: well below a tenth of a degree and 2 mm.
+    let he = stage(&doc, "hand-eye");
+    assert!(he["rotation_error_deg"].as_f64().unwrap() < 0.2);
+    assert!(he["translation_error_mm"].as_f64().unwrap() < 2.0);
+
+    for file in [
+        "index.html",
+        "viewer.html",
+        "positions.png",
+        "force.png",
+        "admittance.png",
+    ] {
+        assert!(dir.join(file).is_file(), "{file} missing");
+    }
+    let index = std::fs::read_to_string(dir.join("index.html")).unwrap();
+    assert!(index.contains("hand-eye") && index.contains("viewer.html"));
+    std::fs::remove_dir_all(&dir).unwrap();
+}
+
+#[test]
+fn new_user_paths_give_clear_answers() {
+    let help = armkit(&["--help"]);
+    assert!(help.status.success());
+    let text = String::from_utf8_lossy(&help.stdout);
+    for command in [
+        "fk", "ik", "dynamics", "plan", "traj", "sim", "demo", "view",
+    ] {
+        assert!(text.contains(command), "--help lacks {command}");
+    }
+    let wrong = armkit(&["demo", "--no-such-flag"]);
+    assert_eq!(wrong.status.code(), Some(2));
+    assert!(String::from_utf8_lossy(&wrong.stderr).contains("--no-such-flag"));
+    let bad_q = armkit(&["fk", "--robot", "ur5e", "--q", "1,2,x"]);
+    assert_eq!(bad_q.status.code(), Some(2));
+    let short_q = armkit(&["fk", "--robot", "ur5e", "--q", "1,2"]);
+    assert_eq!(short_q.status.code(), Some(1));
+    assert!(String::from_utf8_lossy(&short_q.stderr).contains("expected 6"));
+}
