@@ -15,8 +15,8 @@
 //! Levenberg–Marquardt on `SO(3) × R³` for `X` and `Y` (left perturbations, exact SO(3)
 //! Jacobians). Unless a [`NoiseModel`] is given, the scales are estimated from the residuals
 //! (maximum likelihood over the two variance components, robot and camera assumed equally
-//! noisy) and the problem is re-solved, three
-//! rounds in all. The covariance of `X` is the inverse Gauss–Newton Hessian at the optimum.
+//! noisy) and the problem is re-solved, at most three rounds in all (fewer once the ratio of
+//! the two scales changes by less than 1 % between rounds). The covariance of `X` is the inverse Gauss–Newton Hessian at the optimum.
 //!
 //! This is the "AX = YB" formulation of Zhuang, Roth & Sudhakar (IEEE T-RA 10(4), 1994) with the
 //! Mahalanobis weighting of Strobl & Hirzinger ("Optimal hand-eye calibration", IROS 2006).
@@ -62,21 +62,43 @@ pub struct Refinement {
 
 const ROUNDS: usize = 3;
 const MAX_ITERATIONS: usize = 50;
+/// Levenberg–Marquardt stops when the predicted cost decrease falls below this fraction of the
+/// cost (see [`Problem::solve`]).
+const STOP_RATIO: f64 = 1e-12;
+
+/// Residual of pose pair `(h, c)` (rad, m) and the lever `ℓ` of the noise model.
+fn residual(
+    h: &Isometry3<f64>,
+    c: &Isometry3<f64>,
+    x: &Isometry3<f64>,
+    y: &Isometry3<f64>,
+    setup: Setup,
+) -> (Vector6<f64>, Vector3<f64>) {
+    let t = h * x * c;
+    let r_rot = log(&(t.rotation * y.rotation.inverse()));
+    let r_trans = t.translation.vector - y.translation.vector;
+    let lever = match setup {
+        Setup::EyeInHand => t.translation.vector - h.translation.vector,
+        Setup::EyeToHand => t.translation.vector,
+    };
+    let mut r = Vector6::zeros();
+    r.fixed_rows_mut::<3>(0).copy_from(&r_rot);
+    r.fixed_rows_mut::<3>(3).copy_from(&r_trans);
+    (r, lever)
+}
 
 /// Residual of pose pair `(h, c)` and its Jacobian with respect to
-/// `(δφ_X, δp_X, δφ_Y, δp_Y)`, plus the lever `ℓ` of the noise model.
+/// `(δφ_X, δp_X, δφ_Y, δp_Y)`.
 fn linearise(
     h: &Isometry3<f64>,
     c: &Isometry3<f64>,
     x: &Isometry3<f64>,
     y: &Isometry3<f64>,
     setup: Setup,
-) -> (Vector6<f64>, SMatrix<f64, 6, 12>, Vector3<f64>) {
-    let t = h * x * c;
-    let r_rot = log(&(t.rotation * y.rotation.inverse()));
-    let r_trans = t.translation.vector - y.translation.vector;
+) -> (Vector6<f64>, SMatrix<f64, 6, 12>) {
+    let (r, _) = residual(h, c, x, y, setup);
     let rh = h.rotation.to_rotation_matrix().into_inner();
-    let jl = left_jacobian_inv(&r_rot);
+    let jl = left_jacobian_inv(&r.fixed_rows::<3>(0).into_owned());
     let mut jac = SMatrix::<f64, 6, 12>::zeros();
     jac.fixed_view_mut::<3, 3>(0, 0).copy_from(&(jl * rh));
     jac.fixed_view_mut::<3, 3>(0, 6)
@@ -86,30 +108,40 @@ fn linearise(
     jac.fixed_view_mut::<3, 3>(3, 3).copy_from(&rh);
     jac.fixed_view_mut::<3, 3>(3, 9)
         .copy_from(&(-Matrix3::identity()));
-    let lever = match setup {
-        Setup::EyeInHand => t.translation.vector - h.translation.vector,
-        Setup::EyeToHand => t.translation.vector,
-    };
-    let mut r = Vector6::zeros();
-    r.fixed_rows_mut::<3>(0).copy_from(&r_rot);
-    r.fixed_rows_mut::<3>(3).copy_from(&r_trans);
-    (r, jac, lever)
+    (r, jac)
+}
+
+/// Closed-form inverse of the residual covariance `[[a·I, b·L], [b·Lᵀ, b·LLᵀ + s·I]]`
+/// (`L = [ℓ]×`, `a = σ_rR² + σ_rC²`, `b = σ_rR²`, `s` the summed translation variance), by the
+/// Schur complement `S = s·I + κ·(|ℓ|²·I − ℓℓᵀ)`, `κ = b·(a − b)/a`, whose inverse is
+/// `α·I + β·ℓℓᵀ` with `α = 1/(s + κ|ℓ|²)`, `β = κ·α/s`. `None` unless `a, s > 0`.
+fn covariance_inverse(a: f64, b: f64, s: f64, lever: &Vector3<f64>) -> Option<Matrix6<f64>> {
+    if !(a > 0.0 && s > 0.0 && a.is_finite() && s.is_finite()) {
+        return None;
+    }
+    let l2 = lever.norm_squared();
+    let kappa = b * (a - b) / a;
+    let alpha = 1.0 / (s + kappa * l2);
+    let beta = kappa * alpha / s;
+    let ll = lever * lever.transpose();
+    let l = skew(lever);
+    let g = b * alpha / a;
+    let mut inv = Matrix6::zeros();
+    inv.fixed_view_mut::<3, 3>(0, 0).copy_from(
+        &(Matrix3::identity() * (1.0 / a) + (Matrix3::identity() * l2 - ll) * (b * g / a)),
+    );
+    inv.fixed_view_mut::<3, 3>(0, 3).copy_from(&(l * -g));
+    inv.fixed_view_mut::<3, 3>(3, 0).copy_from(&(l * g));
+    inv.fixed_view_mut::<3, 3>(3, 3)
+        .copy_from(&(Matrix3::identity() * alpha + ll * beta));
+    Some(inv)
 }
 
 /// Information matrix `Σ⁻¹` of one residual under `noise` (see the module doc).
 fn information(noise: &NoiseModel, lever: &Vector3<f64>) -> Option<Matrix6<f64>> {
     let (srr, src) = (noise.robot_rot_std.powi(2), noise.camera_rot_std.powi(2));
     let st = noise.robot_trans_std.powi(2) + noise.camera_trans_std.powi(2);
-    let l = skew(lever);
-    let mut cov = Matrix6::zeros();
-    cov.fixed_view_mut::<3, 3>(0, 0)
-        .copy_from(&(Matrix3::identity() * (srr + src)));
-    cov.fixed_view_mut::<3, 3>(0, 3).copy_from(&(l * srr));
-    cov.fixed_view_mut::<3, 3>(3, 0)
-        .copy_from(&(l.transpose() * srr));
-    cov.fixed_view_mut::<3, 3>(3, 3)
-        .copy_from(&(l * l.transpose() * srr + Matrix3::identity() * st));
-    cov.cholesky().map(|c| c.inverse())
+    covariance_inverse(srr + src, srr, st, lever)
 }
 
 /// Residual covariance blocks for unit rotation / translation variance: `Σ = σ_r²·Q_r + σ_t²·Q_t`
@@ -134,7 +166,13 @@ fn unit_covariances(lever: &Vector3<f64>) -> (Matrix6<f64>, Matrix6<f64>) {
 /// likelihood equations, `θ_k ← θ_k · Σ rᵀΣ⁻¹Q_kΣ⁻¹r / Σ tr(Σ⁻¹Q_k)`, corrected for the 12
 /// fitted parameters. It uses the rotation–translation correlation through the lever, which
 /// separates robot rotation noise from translation noise far better than matching norms.
-fn estimate_noise(residuals: &[(Vector6<f64>, Vector3<f64>, f64)]) -> NoiseModel {
+///
+/// `start` is the raw `(σ_r², σ_t²)` of a previous round (the second value returned), from which
+/// the fixed point converges in a step or two; `None` starts from moment estimates.
+fn estimate_noise(
+    residuals: &[(Vector6<f64>, Vector3<f64>, f64)],
+    start: Option<(f64, f64)>,
+) -> (NoiseModel, (f64, f64)) {
     let (mut wsum, mut rot2, mut trans2) = (0.0, 0.0, 0.0);
     for (r, _, w) in residuals {
         wsum += w;
@@ -144,24 +182,27 @@ fn estimate_noise(residuals: &[(Vector6<f64>, Vector3<f64>, f64)]) -> NoiseModel
     let wsum = wsum.max(f64::MIN_POSITIVE);
     let dof = ((6.0 * wsum - 12.0) / (6.0 * wsum)).max(1.0 / (6.0 * wsum));
     // Start: moment estimates, all translation residual attributed to translation noise.
-    let mut sr2 = (rot2 / wsum / 6.0).max(1e-30);
-    let mut st2 = (trans2 / wsum / 6.0).max(1e-30);
+    let (mut sr2, mut st2) = start.unwrap_or((
+        (rot2 / wsum / 6.0).max(1e-30),
+        (trans2 / wsum / 6.0).max(1e-30),
+    ));
     let blocks: Vec<_> = residuals
         .iter()
         .filter(|(_, _, w)| *w > 0.0)
-        .map(|(r, l, w)| (r, unit_covariances(l), *w))
+        .map(|(r, l, w)| (r, l, unit_covariances(l), *w))
         .collect();
     for _ in 0..20 {
         let (mut num_r, mut den_r, mut num_t, mut den_t) = (0.0, 0.0, 0.0, 0.0);
-        for (r, (qr, qt), w) in &blocks {
-            let Some(inv) = (qr * sr2 + qt * st2).cholesky().map(|c| c.inverse()) else {
+        for (r, l, (qr, qt), w) in &blocks {
+            let Some(inv) = covariance_inverse(2.0 * sr2, sr2, 2.0 * st2, l) else {
                 continue;
             };
             let u = inv * *r;
             num_r += w * (u.transpose() * qr * u)[0];
             num_t += w * (u.transpose() * qt * u)[0];
-            den_r += w * (inv * qr).trace();
-            den_t += w * (inv * qt).trace();
+            // tr(Σ⁻¹·Q) = Σ_jk Σ⁻¹_jk·Q_jk for symmetric Q.
+            den_r += w * inv.component_mul(qr).sum();
+            den_t += w * inv.component_mul(qt).sum();
         }
         if !(den_r > 0.0 && den_t > 0.0) {
             break;
@@ -176,15 +217,17 @@ fn estimate_noise(residuals: &[(Vector6<f64>, Vector3<f64>, f64)]) -> NoiseModel
             break;
         }
     }
+    let raw = (sr2, st2);
     let (sr2, st2) = (sr2 / dof, st2 / dof);
     // Keep both weights finite relative to each other (1 m reference lever).
     let (sr2, st2) = (sr2.max(1e-8 * st2), st2.max(1e-8 * sr2));
-    NoiseModel {
+    let model = NoiseModel {
         robot_rot_std: sr2.sqrt(),
         robot_trans_std: st2.sqrt(),
         camera_rot_std: sr2.sqrt(),
         camera_trans_std: st2.sqrt(),
-    }
+    };
+    (model, raw)
 }
 
 fn retract(
@@ -216,7 +259,7 @@ impl Problem<'_> {
         let mut cost = 0.0;
         for (i, inf) in info.iter().enumerate() {
             if self.weights[i] > 0.0 {
-                let (r, _, _) = linearise(&self.robot[i], &self.camera[i], x, y, self.setup);
+                let (r, _) = residual(&self.robot[i], &self.camera[i], x, y, self.setup);
                 cost += self.weights[i] * (r.transpose() * inf * r)[0];
             }
         }
@@ -224,6 +267,10 @@ impl Problem<'_> {
     }
 
     /// Levenberg–Marquardt with fixed information matrices; returns the final Hessian.
+    ///
+    /// Stops once the Gauss–Newton model predicts a decrease below [`STOP_RATIO`] of the
+    /// cost: the step is then a negligible fraction of the parameters' standard deviations
+    /// (`δᵀ·H·δ` is the predicted decrease), so it is taken without re-evaluating the cost.
     fn solve(
         &self,
         x: &mut Isometry3<f64>,
@@ -232,16 +279,19 @@ impl Problem<'_> {
     ) -> SMatrix<f64, 12, 12> {
         let mut lambda = 1e-6;
         let mut hess = SMatrix::<f64, 12, 12>::zeros();
-        let mut cost = self.cost(x, y, info);
         for _ in 0..MAX_ITERATIONS {
             hess.fill(0.0);
             let mut grad = SVector::<f64, 12>::zeros();
+            let mut cost = 0.0;
             for (i, inf) in info.iter().enumerate() {
                 if self.weights[i] > 0.0 {
-                    let (r, j, _) = linearise(&self.robot[i], &self.camera[i], x, y, self.setup);
-                    let jtw = j.transpose() * inf * self.weights[i];
+                    let (r, j) = linearise(&self.robot[i], &self.camera[i], x, y, self.setup);
+                    let w_inf = inf * self.weights[i];
+                    let w_r = w_inf * r;
+                    let jtw = j.transpose() * w_inf;
                     hess += jtw * j;
-                    grad += jtw * r;
+                    grad += j.transpose() * w_r;
+                    cost += r.dot(&w_r);
                 }
             }
             let mut improved = false;
@@ -255,12 +305,14 @@ impl Problem<'_> {
                     continue;
                 };
                 let (x2, y2) = retract(x, y, &step);
-                let cost2 = self.cost(&x2, &y2, info);
-                if cost2 <= cost {
-                    let converged = cost - cost2 <= 1e-14 * cost || step.amax() < 1e-15;
-                    (*x, *y, cost) = (x2, y2, cost2);
+                if -grad.dot(&step) <= STOP_RATIO * cost {
+                    (*x, *y) = (x2, y2);
+                    break;
+                }
+                if self.cost(&x2, &y2, info) <= cost {
+                    (*x, *y) = (x2, y2);
                     lambda = (lambda / 10.0).max(1e-12);
-                    improved = !converged;
+                    improved = true;
                     break;
                 }
                 lambda *= 10.0;
@@ -332,15 +384,22 @@ pub fn refine(
     });
     let mut hess = SMatrix::<f64, 12, 12>::zeros();
     let mut info = vec![Matrix6::identity(); n];
+    let mut raw_noise = None;
     for _ in 0..ROUNDS {
         let lin: Vec<_> = (0..n)
             .map(|i| {
-                let (r, _, l) = linearise(&robot[i], &camera[i], &x, &y, setup);
+                let (r, l) = residual(&robot[i], &camera[i], &x, &y, setup);
                 (r, l, weights[i])
             })
             .collect();
         if noise.is_none() {
-            model = estimate_noise(&lin);
+            let (estimate, raw) = estimate_noise(&lin, raw_noise);
+            // Only the ratio of the two variances moves the optimum: once it has settled,
+            // another round would not change `X`.
+            if raw_noise.is_some_and(|(r0, t0)| ((raw.0 * t0) / (raw.1 * r0) - 1.0).abs() < 1e-2) {
+                break;
+            }
+            (model, raw_noise) = (estimate, Some(raw));
         }
         for (inf, (_, l, _)) in info.iter_mut().zip(&lin) {
             *inf = information(&model, l).ok_or(failed.clone())?;
@@ -353,7 +412,7 @@ pub fn refine(
     let cov = hess.cholesky().ok_or(failed)?.inverse();
     let mahalanobis = (0..n)
         .map(|i| {
-            let (r, _, l) = linearise(&robot[i], &camera[i], &x, &y, setup);
+            let (r, l) = residual(&robot[i], &camera[i], &x, &y, setup);
             let inf = information(&model, &l).unwrap_or(info[i]);
             (r.transpose() * inf * r)[0].max(0.0).sqrt()
         })
@@ -374,6 +433,24 @@ mod tests {
     use super::*;
 
     #[test]
+    fn closed_form_information_inverts_the_covariance() {
+        let lever = Vector3::new(0.3, -0.5, 0.2);
+        let (srr, src, st) = (2e-6, 5e-6, 3e-6);
+        let l = skew(&lever);
+        let mut cov = Matrix6::zeros();
+        cov.fixed_view_mut::<3, 3>(0, 0)
+            .copy_from(&(Matrix3::identity() * (srr + src)));
+        cov.fixed_view_mut::<3, 3>(0, 3).copy_from(&(l * srr));
+        cov.fixed_view_mut::<3, 3>(3, 0)
+            .copy_from(&(l.transpose() * srr));
+        cov.fixed_view_mut::<3, 3>(3, 3)
+            .copy_from(&(l * l.transpose() * srr + Matrix3::identity() * st));
+        let inv = covariance_inverse(srr + src, srr, st, &lever).unwrap();
+        assert!((inv * cov - Matrix6::identity()).amax() < 1e-10);
+        assert!(covariance_inverse(0.0, 0.0, st, &lever).is_none());
+    }
+
+    #[test]
     fn jacobian_matches_finite_differences() {
         let h = Isometry3::new(Vector3::new(0.3, -0.2, 0.5), Vector3::new(0.4, 0.1, -0.7));
         let c = Isometry3::new(Vector3::new(0.05, 0.02, 0.4), Vector3::new(-0.3, 0.8, 0.2));
@@ -387,12 +464,12 @@ mod tests {
             Vector3::zeros(),
         ) * Isometry3::rotation(Vector3::new(0.05, 0.1, -0.02))
             * Isometry3::from_parts(Translation3::identity(), y0.rotation);
-        let (r0, jac, _) = linearise(&h, &c, &x, &y, Setup::EyeInHand);
+        let (r0, jac) = linearise(&h, &c, &x, &y, Setup::EyeInHand);
         for k in 0..12 {
             let mut d = SVector::<f64, 12>::zeros();
             d[k] = 1e-7;
             let (x2, y2) = retract(&x, &y, &d);
-            let (r1, _, _) = linearise(&h, &c, &x2, &y2, Setup::EyeInHand);
+            let (r1, _) = linearise(&h, &c, &x2, &y2, Setup::EyeInHand);
             let fd = (r1 - r0) / 1e-7;
             assert!(
                 (fd - jac.column(k)).norm() < 1e-5,
