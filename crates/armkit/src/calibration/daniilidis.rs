@@ -7,7 +7,10 @@
 //! space of the stacked blocks (here via the 8×8 normal matrix) and the unit / orthogonality
 //! constraints `|q| = 1`, `q·q′ = 0`.
 
-use nalgebra::{Isometry3, Quaternion, SMatrix, SVector, SymmetricEigen, UnitQuaternion, Vector4};
+use nalgebra::{
+    Isometry3, Matrix4, Quaternion, SMatrix, SVector, SymmetricEigen, UnitQuaternion, Vector3,
+    Vector4,
+};
 
 use super::lie::skew;
 use super::{CalibrationError, Method, Motion};
@@ -25,20 +28,32 @@ fn dual_quaternion(
 
 /// Solves `A·X = X·B` by Daniilidis' dual-quaternion method.
 pub fn daniilidis(motions: &[Motion]) -> Result<Isometry3<f64>, CalibrationError> {
-    let mut normal = SMatrix::<f64, 8, 8>::zeros();
+    // With `S₁ = [a − b, [a + b]×]` and `S₂ = [a′ − b′, [a′ + b′]×]` (3×4) a block is
+    // `[[S₁, 0], [S₂, S₁]]`, so its normal matrix is `[[S₁ᵀS₁ + S₂ᵀS₂, S₂ᵀS₁], [S₁ᵀS₂, S₁ᵀS₁]]`:
+    // three 4×4 sums suffice.
+    let (mut s11, mut s22, mut s21) = (Matrix4::zeros(), Matrix4::zeros(), Matrix4::zeros());
     for m in motions {
         let (qa, da) = dual_quaternion(&m.q_a, &m.a);
         let (qb, db) = dual_quaternion(&m.q_b, &m.b);
         let (a, b, a_, b_) = (qa.imag(), qb.imag(), da.imag(), db.imag());
-        let mut s = SMatrix::<f64, 6, 8>::zeros();
-        s.fixed_view_mut::<3, 1>(0, 0).copy_from(&(a - b));
-        s.fixed_view_mut::<3, 3>(0, 1).copy_from(&skew(&(a + b)));
-        s.fixed_view_mut::<3, 1>(3, 0).copy_from(&(a_ - b_));
-        s.fixed_view_mut::<3, 3>(3, 1).copy_from(&skew(&(a_ + b_)));
-        s.fixed_view_mut::<3, 1>(3, 4).copy_from(&(a - b));
-        s.fixed_view_mut::<3, 3>(3, 5).copy_from(&skew(&(a + b)));
-        normal += s.transpose() * s;
+        let block = |d: Vector3<f64>, s: Vector3<f64>| {
+            let mut out = SMatrix::<f64, 3, 4>::zeros();
+            out.set_column(0, &d);
+            out.fixed_view_mut::<3, 3>(0, 1).copy_from(&skew(&s));
+            out
+        };
+        let (s1, s2) = (block(a - b, a + b), block(a_ - b_, a_ + b_));
+        s11 += s1.transpose() * s1;
+        s22 += s2.transpose() * s2;
+        s21 += s2.transpose() * s1;
     }
+    let mut normal = SMatrix::<f64, 8, 8>::zeros();
+    normal.fixed_view_mut::<4, 4>(0, 0).copy_from(&(s11 + s22));
+    normal.fixed_view_mut::<4, 4>(0, 4).copy_from(&s21);
+    normal
+        .fixed_view_mut::<4, 4>(4, 0)
+        .copy_from(&s21.transpose());
+    normal.fixed_view_mut::<4, 4>(4, 4).copy_from(&s11);
     let eig = SymmetricEigen::new(normal);
     let mut idx: [usize; 8] = [0, 1, 2, 3, 4, 5, 6, 7];
     idx.sort_by(|&i, &j| eig.eigenvalues[i].total_cmp(&eig.eigenvalues[j]));
@@ -54,7 +69,8 @@ pub fn daniilidis(motions: &[Motion]) -> Result<Isometry3<f64>, CalibrationError
     );
     // Both roots of the orthogonality constraint give a candidate; with noise the textbook
     // rule (larger real-part norm) can pick the spurious one, so keep the one that fits the
-    // motions best (Frobenius norm of A·X − X·B: metres and unitless rotation entries).
+    // motions best (Frobenius norm of A·X − X·B: metres and unitless rotation entries; for
+    // rotations `‖R₁ − R₂‖² = 8·(1 − (q₁·q₂)²)`).
     let mut best: Option<(f64, Isometry3<f64>)> = None;
     for (l1, l2) in null_space_weights(&u1, &w1, &u2, &w2).into_iter().flatten() {
         let Some(x) = candidate(&(u1 * l1 + u2 * l2), &(w1 * l1 + w2 * l2)) else {
@@ -62,7 +78,12 @@ pub fn daniilidis(motions: &[Motion]) -> Result<Isometry3<f64>, CalibrationError
         };
         let misfit: f64 = motions
             .iter()
-            .map(|m| ((m.a * x).to_homogeneous() - (x * m.b).to_homogeneous()).norm_squared())
+            .map(|m| {
+                let (ax, xb) = (m.a * x, x * m.b);
+                let cos = ax.rotation.coords.dot(&xb.rotation.coords);
+                8.0 * (1.0 - cos * cos)
+                    + (ax.translation.vector - xb.translation.vector).norm_squared()
+            })
             .sum();
         if best.as_ref().is_none_or(|(b, _)| misfit < *b) {
             best = Some((misfit, x));

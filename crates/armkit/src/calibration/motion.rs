@@ -114,7 +114,9 @@ pub fn all_pair_motions(robot: &[Isometry3<f64>], camera: &[Isometry3<f64>]) -> 
 }
 
 /// Translation of `X` given its rotation: least squares over the stacked systems
-/// `(R_A − I)·p_X = R_X·p_B − p_A` (normal equations, 3×3).
+/// `(R_A − I)·p_X = R_X·p_B − p_A` (normal equations, 3×3). With `v` the vector part of the
+/// quaternion of `R_A`, `(R_A − I)ᵀ(R_A − I) = 2·I − R_A − R_Aᵀ = 4·(|v|²·I − v·vᵀ)`, so no
+/// rotation matrix is formed.
 pub(crate) fn translation_least_squares(
     motions: &[Motion],
     r_x: &UnitQuaternion<f64>,
@@ -123,10 +125,10 @@ pub(crate) fn translation_least_squares(
     let mut lhs = Matrix3::zeros();
     let mut rhs = Vector3::zeros();
     for m in motions {
-        let c = m.a.rotation.to_rotation_matrix().into_inner() - Matrix3::identity();
+        let v = m.q_a.imag();
         let d = r_x * m.b.translation.vector - m.a.translation.vector;
-        lhs += c.transpose() * c;
-        rhs += c.transpose() * d;
+        lhs += (Matrix3::identity() * v.norm_squared() - v * v.transpose()) * 4.0;
+        rhs += m.a.rotation.inverse_transform_vector(&d) - d;
     }
     lhs.cholesky()
         .map(|ch| ch.solve(&rhs))
