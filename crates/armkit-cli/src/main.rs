@@ -3,6 +3,7 @@
 
 mod bench;
 mod calibrate;
+mod check;
 mod collide;
 mod demo;
 mod dynamics;
@@ -36,6 +37,8 @@ enum Command {
     Fk(kinematics::FkArgs),
     /// The Jacobian of a frame.
     Jacobian(kinematics::JacobianArgs),
+    /// Check one configuration of a robot against a scene (robot–scene and self collision).
+    Check(check::CheckArgs),
     /// Collision, distance, tolerance, contacts and time of contact between meshes.
     Collide(collide::CollideArgs),
     /// Inverse kinematics: every analytic solution, or the numeric solver.
@@ -75,6 +78,7 @@ fn run(cli: Cli) -> anyhow::Result<serde_json::Value> {
         Command::Robots => Ok(robot::list()),
         Command::Fk(args) => kinematics::fk(&args),
         Command::Jacobian(args) => kinematics::jacobian(&args),
+        Command::Check(args) => check::run(&args),
         Command::Collide(args) => collide::run(&args),
         Command::Ik { robot, args } => ik::run(&robot.load()?, &args),
         Command::Dynamics(args) => dynamics::run(&args),
