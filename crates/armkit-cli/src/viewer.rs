@@ -761,7 +761,8 @@ pub(crate) mod tests {
 
     #[test]
     fn preset_viewer_embeds_poses_geometry_and_scene() {
-        let model = armkit::model::presets::preset("ur5e").unwrap();
+        // The UR5 preset has no collision geometry: the viewer draws its DH chain.
+        let model = armkit::model::presets::preset("ur5").unwrap();
         let frames = interpolate(&[vec![0.0; 6], vec![0.5, -1.0, 1.0, 0.0, 0.5, 0.0]], 10);
         let mut data = ViewerData::new(&model, &frames, 1.0 / 30.0).unwrap();
         let scene = r#"{"box": [{"name": "table", "half_extents": [0.4, 0.4, 0.02],
