@@ -8,6 +8,7 @@ mod dynamics;
 mod input;
 mod kinematics;
 mod output;
+mod plan;
 mod robot;
 mod traj;
 
@@ -42,6 +43,11 @@ enum Command {
     },
     /// Time armkit's algorithms in-process.
     Bench(bench::BenchArgs),
+    /// Plan a collision-free joint path in a scene.
+    Plan(plan::PlanArgs),
+    /// Benchmark a planner on a MotionBenchMaker problems file (to become `bench plan`).
+    #[command(name = "bench-plan")]
+    BenchPlan(plan::BenchPlanArgs),
     /// Run the whole job on the built-in default robot and scene.
     Demo(demo::DemoArgs),
 }
@@ -64,6 +70,8 @@ fn run(cli: Cli) -> anyhow::Result<serde_json::Value> {
         } => calibrate::run(&args),
         Command::Bench(args) => bench::run(&args),
         Command::Demo(args) => demo::run(&args),
+        Command::Plan(args) => plan::run(&args),
+        Command::BenchPlan(args) => plan::bench_plan(&args),
     }
 }
 

@@ -1,0 +1,373 @@
+//! `armkit plan` (one query) and `armkit bench plan` (every valid problem of a
+//! MotionBenchMaker file in one process).
+
+use std::path::{Path, PathBuf};
+use std::time::{Duration, Instant};
+
+use anyhow::Context;
+use armkit::Model;
+use armkit_collision::Scene;
+use armkit_planning::{
+    first_violation, path_length, plan_path, verify_path, ArmGeometry, DiscreteMotionValidator,
+    GeometryChecker, Goal, InverseKinematics, JointSpace, PlanOptions, PlannerKind, Simplifier,
+    SphereChecker, Termination, VERIFY_RESOLUTION,
+};
+use nalgebra::{Isometry3, Quaternion, Translation3, UnitQuaternion};
+use serde_json::{json, Map, Value};
+
+use crate::input::{numbers_n, UsageError};
+use crate::output::write_atomic;
+use crate::robot::RobotArgs;
+
+/// Arguments of `armkit plan`.
+#[derive(clap::Args)]
+pub struct PlanArgs {
+    #[command(flatten)]
+    pub robot: RobotArgs,
+    /// SRDF whose `disable_collisions` pairs are excluded from self-collision checking.
+    #[arg(long)]
+    pub srdf: Option<PathBuf>,
+    /// Scene in MotionBenchMaker JSON (box, cylinder, sphere, mesh arrays); mesh files resolve
+    /// against its directory.
+    #[arg(long)]
+    pub scene: PathBuf,
+    /// Start configuration [rad], comma-separated.
+    #[arg(long, allow_hyphen_values = true)]
+    pub start: String,
+    /// Goal configuration(s) [rad], comma-separated; several goals separated by ';'.
+    #[arg(
+        long,
+        allow_hyphen_values = true,
+        conflicts_with = "goal_pose",
+        required_unless_present = "goal_pose"
+    )]
+    pub goal: Option<String>,
+    /// Goal tool pose "x,y,z,qw,qx,qy,qz" [m] in the base frame (goal configurations from IK).
+    #[arg(long, allow_hyphen_values = true)]
+    pub goal_pose: Option<String>,
+    /// Planner: rrt, rrtstar or rrtconnect.
+    #[arg(long, default_value = "rrtconnect")]
+    pub planner: String,
+    /// Time budget [s].
+    #[arg(long, default_value_t = 1.0)]
+    pub time_limit: f64,
+    /// Seed of the sampler and the simplifier.
+    #[arg(long, default_value_t = 0)]
+    pub seed: u64,
+    /// Shorten the path (shortcutting and vertex reduction).
+    #[arg(long)]
+    pub simplify: bool,
+    /// Also write the result to this JSON file (atomically).
+    #[arg(short = 'o', long = "output")]
+    pub output: Option<PathBuf>,
+}
+
+fn time_limit(seconds: f64) -> Result<Duration, UsageError> {
+    Duration::try_from_secs_f64(seconds)
+        .ok()
+        .filter(|d| !d.is_zero())
+        .ok_or_else(|| {
+            UsageError(format!(
+                "--time-limit {seconds}: expected a positive number of seconds"
+            ))
+        })
+}
+
+fn planner(name: &str) -> Result<PlannerKind, UsageError> {
+    name.parse()
+        .map_err(|e: armkit_planning::PlanningError| UsageError(format!("--planner: {e}")))
+}
+
+fn load_arm(model: &Model, srdf: Option<&Path>) -> anyhow::Result<ArmGeometry> {
+    let text = match srdf {
+        Some(p) => Some(
+            std::fs::read_to_string(p)
+                .with_context(|| format!("cannot read SRDF {}", p.display()))?,
+        ),
+        None => None,
+    };
+    ArmGeometry::from_model(model, text.as_deref())
+        .context("building the robot's collision geometry")
+}
+
+fn load_scene(path: &Path) -> anyhow::Result<Scene> {
+    let text = std::fs::read_to_string(path)
+        .with_context(|| format!("cannot read scene {}", path.display()))?;
+    let dir = path.parent().unwrap_or(Path::new("."));
+    Scene::from_mbm_json(&text, dir).with_context(|| format!("scene {}", path.display()))
+}
+
+/// Pose from "x,y,z,qw,qx,qy,qz".
+fn pose(text: &str) -> Result<Isometry3<f64>, UsageError> {
+    let v = numbers_n("goal-pose", text, 7)?;
+    let q = Quaternion::new(v[3], v[4], v[5], v[6]);
+    let n = q.norm();
+    if !(n.is_finite() && n > 1e-9) || v.iter().any(|x| !x.is_finite()) {
+        return Err(UsageError(
+            "--goal-pose: non-finite values or a zero quaternion".into(),
+        ));
+    }
+    Ok(Isometry3::from_parts(
+        Translation3::new(v[0], v[1], v[2]),
+        UnitQuaternion::from_quaternion(q),
+    ))
+}
+
+/// `armkit plan`; `--goal-pose` needs an IK solver, which this entry does not have yet (see
+/// [`run_with_ik`]).
+pub fn run(args: &PlanArgs) -> anyhow::Result<Value> {
+    run_with_ik(args, None)
+}
+
+/// `armkit plan` with an inverse-kinematics solver for `--goal-pose`.
+pub fn run_with_ik(args: &PlanArgs, ik: Option<&dyn InverseKinematics>) -> anyhow::Result<Value> {
+    let kind = planner(&args.planner)?;
+    let budget = time_limit(args.time_limit)?;
+    let model = args.robot.load()?;
+    let n = model.nv();
+    let start = numbers_n("start", &args.start, n)?;
+    let goal = match (&args.goal, &args.goal_pose) {
+        (Some(g), _) => {
+            let goals = g
+                .split(';')
+                .filter(|s| !s.trim().is_empty())
+                .map(|s| numbers_n("goal", s, n))
+                .collect::<Result<Vec<_>, _>>()?;
+            Goal::any_of(goals).map_err(|e| UsageError(format!("--goal: {e}")))?
+        }
+        (None, Some(p)) => {
+            let pose = pose(p)?;
+            let ik = ik.ok_or_else(|| {
+                UsageError("--goal-pose needs an inverse-kinematics solver, not wired into this build; give --goal".into())
+            })?;
+            Goal::from_pose(&pose, ik).context("goal pose")?
+        }
+        (None, None) => return Err(UsageError("give --goal or --goal-pose".into()).into()),
+    };
+    let arm = load_arm(&model, args.srdf.as_deref())?;
+    let scene = load_scene(&args.scene)?;
+    let options = PlanOptions {
+        planner: kind,
+        termination: Termination::time(budget),
+        seed: args.seed,
+        simplify: args.simplify,
+        ..PlanOptions::default()
+    };
+    let planned = plan_path(&model, &arm, &scene, &start, &goal, &options)?;
+    let space = JointSpace::from_model(&model)?;
+    let value = json!({
+        "status": planned.solution.status.as_str(),
+        "planner": kind.name(),
+        "path": planned.path,
+        "goal_index": planned.solution.goal_index,
+        "planning_time_us": planned.solution.planning_time.as_secs_f64() * 1e6,
+        "simplify_time_us": planned.simplify_time.as_secs_f64() * 1e6,
+        "path_length": path_length(&space, &planned.path),
+        "path_length_initial": path_length(&space, &planned.solution.path),
+        "collision_checks": planned.collision_checks,
+        "repaired_segments": planned.repaired_segments,
+    });
+    if let Some(out) = &args.output {
+        write_atomic(out, serde_json::to_string_pretty(&value)?.as_bytes())?;
+    }
+    Ok(value)
+}
+
+/// Arguments of `armkit bench plan`.
+#[derive(clap::Args)]
+pub struct BenchPlanArgs {
+    #[command(flatten)]
+    pub robot: RobotArgs,
+    /// SRDF of the robot.
+    #[arg(long)]
+    pub srdf: Option<PathBuf>,
+    /// MotionBenchMaker problems file (`{"joints", "problems": {scene: [...]}}`).
+    #[arg(long)]
+    pub problems: PathBuf,
+    /// Planner: rrt, rrtstar or rrtconnect.
+    #[arg(long, default_value = "rrtconnect")]
+    pub planner: String,
+    /// Simplify every path (timed separately).
+    #[arg(long)]
+    pub simplify: bool,
+    /// Time budget per problem [s].
+    #[arg(long, default_value_t = 10.0)]
+    pub time_limit: f64,
+    /// Seed.
+    #[arg(long, default_value_t = 0)]
+    pub seed: u64,
+    /// Print one JSON line per problem.
+    #[arg(long)]
+    pub json: bool,
+}
+
+fn config(v: &Value, what: &str) -> anyhow::Result<Vec<f64>> {
+    v.as_array()
+        .with_context(|| format!("{what} is not an array"))?
+        .iter()
+        .map(|x| {
+            x.as_f64()
+                .with_context(|| format!("{what} holds a non-number"))
+        })
+        .collect()
+}
+
+fn percentile(sorted: &[f64], p: f64) -> f64 {
+    if sorted.is_empty() {
+        return f64::NAN;
+    }
+    let i = ((sorted.len() - 1) as f64 * p).round() as usize;
+    sorted[i]
+}
+
+#[derive(Default)]
+struct SceneStats {
+    total: usize,
+    solved: usize,
+    verified: usize,
+    plan_us: Vec<f64>,
+    simplify_us: Vec<f64>,
+    length_initial: Vec<f64>,
+    length_final: Vec<f64>,
+}
+
+impl SceneStats {
+    fn summary(&mut self) -> Value {
+        for v in [
+            &mut self.plan_us,
+            &mut self.simplify_us,
+            &mut self.length_initial,
+            &mut self.length_final,
+        ] {
+            v.sort_by(f64::total_cmp);
+        }
+        json!({
+            "problems": self.total,
+            "solved": self.solved,
+            "solved_percent": 100.0 * self.solved as f64 / self.total.max(1) as f64,
+            "paths_verified": self.verified,
+            "planning_time_us_median": percentile(&self.plan_us, 0.5),
+            "planning_time_us_p95": percentile(&self.plan_us, 0.95),
+            "simplify_time_us_median": percentile(&self.simplify_us, 0.5),
+            "path_length_initial_median": percentile(&self.length_initial, 0.5),
+            "path_length_simplified_median": percentile(&self.length_final, 0.5),
+        })
+    }
+}
+
+/// `armkit bench plan`: plans every valid problem of the file (single thread, sphere checker,
+/// 1/32 rad edges), simplifies when asked, verifies the final path at 1/128 rad (repairing
+/// failing segments) and re-checks it with the independent parry checker. Prints one JSON line
+/// per problem with `--json`; returns the per-scene summary.
+pub fn bench_plan(args: &BenchPlanArgs) -> anyhow::Result<Value> {
+    let kind = planner(&args.planner)?;
+    let budget = time_limit(args.time_limit)?;
+    let model = args.robot.load()?;
+    let arm = load_arm(&model, args.srdf.as_deref())?;
+    let space = JointSpace::from_model(&model)?;
+    let text = std::fs::read_to_string(&args.problems)
+        .with_context(|| format!("cannot read problems {}", args.problems.display()))?;
+    let file: Value = serde_json::from_str(&text).context("problems file is not JSON")?;
+    let dir = args.problems.parent().unwrap_or(Path::new("."));
+    if let Some(joints) = file["joints"].as_array() {
+        let names: Vec<&str> = joints.iter().filter_map(Value::as_str).collect();
+        let model_names: Vec<&str> = model.joints.iter().map(|j| j.name.as_str()).collect();
+        if names != model_names {
+            anyhow::bail!("problem joints {names:?} differ from the robot's {model_names:?}");
+        }
+    }
+    let scenes = file["problems"]
+        .as_object()
+        .context("no \"problems\" object")?;
+    let termination = Termination::time(budget);
+    let mut summary = Map::new();
+    let mut all = SceneStats::default();
+    for (scene_name, list) in scenes {
+        let mut stats = SceneStats::default();
+        for (i, p) in list
+            .as_array()
+            .context("scene is not an array")?
+            .iter()
+            .enumerate()
+        {
+            if p["valid"].as_bool() == Some(false) {
+                continue;
+            }
+            let index = p["index"].as_u64().unwrap_or(i as u64);
+            let scene =
+                Scene::from_mbm_value(p, dir).with_context(|| format!("{scene_name} {index}"))?;
+            let start = config(&p["start"], "start")?;
+            let goals = p["goals"]
+                .as_array()
+                .context("goals is not an array")?
+                .iter()
+                .map(|g| config(g, "goal"))
+                .collect::<anyhow::Result<Vec<_>>>()?;
+            let goal = Goal::any_of(goals)?;
+            let checker = SphereChecker::new(&model, &arm, &scene)?;
+            let mut mv = DiscreteMotionValidator::new(space.clone(), checker);
+            let t = Instant::now();
+            let s = kind.solve(
+                args.seed,
+                &mut mv,
+                &start,
+                &goal,
+                &termination.with_first_solution(),
+            )?;
+            let plan_us = t.elapsed().as_secs_f64() * 1e6;
+            let plan_checks = s.collision_checks;
+            let t = Instant::now();
+            let short = if args.simplify && s.is_exact() {
+                Simplifier::new(args.seed).simplify(&mut mv, &s.path)
+            } else {
+                s.path.clone()
+            };
+            let simplify_us = t.elapsed().as_secs_f64() * 1e6;
+            let t = Instant::now();
+            mv.set_resolution(VERIFY_RESOLUTION)?;
+            let verified = if s.is_exact() {
+                verify_path(&mut mv, &short, args.seed, &termination)?
+            } else {
+                None
+            };
+            let verify_us = t.elapsed().as_secs_f64() * 1e6;
+            let solved = verified.is_some();
+            let (final_path, repaired) = verified.unwrap_or_default();
+            let mut independent = GeometryChecker::new(&model, &arm, &scene);
+            let path_valid = solved
+                && first_violation(&space, &mut independent, &final_path, VERIFY_RESOLUTION)
+                    .is_none();
+            let (l0, l1) = (
+                path_length(&space, &s.path),
+                path_length(&space, &final_path),
+            );
+            if args.json {
+                println!(
+                    "{}",
+                    json!({
+                        "scene": scene_name, "index": index, "solved": solved,
+                        "status": s.status.as_str(),
+                        "planning_time_us": plan_us, "simplify_time_us": simplify_us,
+                        "verify_time_us": verify_us, "repaired_segments": repaired,
+                        "path_length_initial": l0, "path_length_simplified": l1,
+                        "collision_checks": plan_checks, "path_valid": path_valid,
+                    })
+                );
+            }
+            for st in [&mut stats, &mut all] {
+                st.total += 1;
+                st.plan_us.push(plan_us);
+                if solved {
+                    st.solved += 1;
+                    st.verified += path_valid as usize;
+                    st.simplify_us.push(simplify_us);
+                    st.length_initial.push(l0);
+                    st.length_final.push(l1);
+                }
+            }
+        }
+        summary.insert(scene_name.clone(), stats.summary());
+    }
+    summary.insert("all".into(), all.summary());
+    Ok(json!({ "planner": kind.name(), "simplify": args.simplify, "scenes": summary }))
+}
