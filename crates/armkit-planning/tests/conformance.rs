@@ -263,8 +263,7 @@ fn rrt_star_cost_decreases_and_approaches_the_optimum() {
             let cost = s
                 .cost_history
                 .iter()
-                .filter(|h| h.iteration <= c)
-                .last()
+                .rfind(|h| h.iteration <= c)
                 .map_or(f64::INFINITY, |h| h.cost);
             mean[k] += cost / seeds as f64;
         }
