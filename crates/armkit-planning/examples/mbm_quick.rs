@@ -26,6 +26,26 @@ fn main() {
     let v: serde_json::Value =
         serde_json::from_str(&std::fs::read_to_string(dir.join("ur5_problems.json")).unwrap())
             .unwrap();
+    {
+        let p = &v["problems"]["table_pick"][0];
+        let scene = Scene::from_mbm_value(p, &dir).unwrap();
+        let mut checker = SphereChecker::new(&model, &arm, &scene).unwrap();
+        let space = JointSpace::from_model(&model).unwrap();
+        let mut s = Sampler::new(3);
+        let qs: Vec<Vec<f64>> = (0..10000).map(|_| { let mut q = vec![0.0; 6]; s.sample(&space, &mut q); q }).collect();
+        let t = Instant::now();
+        let mut free = 0;
+        for _ in 0..10 { for q in &qs { free += checker.is_valid(q) as usize; } }
+        println!("check: {:.0} ns/config ({} free of 100000)", t.elapsed().as_secs_f64() * 1e9 / 1e5, free);
+        let mut tot = 0u128; let mut hits = 0;
+        for q in &qs { checker.is_valid(q); let t = Instant::now(); hits += std::hint::black_box(checker.robot().self_collision()) as usize; tot += t.elapsed().as_nanos(); }
+        println!("self: {} ns/config, {} self-colliding", tot / 10000, hits);
+        let mut data = armkit::Data::new(&model);
+        let t = Instant::now();
+        for _ in 0..10 { for q in &qs { std::hint::black_box(armkit::kinematics::forward_kinematics(&model, &mut data, q).unwrap()); } }
+        println!("fk: {:.0} ns", t.elapsed().as_secs_f64() * 1e9 / 1e5);
+        println!("obstacles {}", scene.objects().len());
+    }
     let range: f64 = std::env::args()
         .nth(1)
         .map(|s| s.parse().unwrap())

@@ -71,7 +71,9 @@ impl Simplifier {
             if space.distance(&a, &b) >= detour - 1e-9 {
                 continue;
             }
-            if mv.check_motion(&a, &b) {
+            // `a` and `b` lie on validated edges but between their checked samples: check
+            // both as states (`check_motion` checks `b`).
+            if mv.is_valid(&a) && mv.check_motion(&a, &b) {
                 let tail = path.split_off(j + 1);
                 path.truncate(i + 1);
                 path.push(a.clone());
