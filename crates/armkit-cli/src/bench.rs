@@ -17,23 +17,30 @@ use armkit_bench::random_inputs;
 use crate::robot::RobotArgs;
 
 /// What to time.
-#[derive(clap::ValueEnum, Clone, Copy, Debug)]
+#[derive(clap::Subcommand)]
 pub enum Suite {
     /// Forward kinematics (all joints + tool frame) and the tool-frame Jacobian.
-    Kinematics,
+    Kinematics(RobotBench),
     /// RNEA, CRBA, ABA and generalised gravity.
-    Dynamics,
+    Dynamics(RobotBench),
     /// Inverse kinematics (the solver `armkit ik` picks for the robot).
-    Ik,
+    Ik(RobotBench),
     /// Admittance and hybrid controller steps and the simulator's real-time factor.
-    Control,
+    Control(RobotBench),
+    /// A planner on every valid problem of a MotionBenchMaker file.
+    Plan(crate::plan::BenchPlanArgs),
 }
 
 /// Arguments of `armkit bench`.
 #[derive(clap::Args)]
 pub struct BenchArgs {
-    /// Which functions to time.
+    #[command(subcommand)]
     suite: Suite,
+}
+
+/// The robot and output format of a timing suite.
+#[derive(clap::Args)]
+pub struct RobotBench {
     #[command(flatten)]
     robot: RobotArgs,
     /// Print JSON (the default output is a table).
@@ -127,10 +134,17 @@ fn dynamics(model: &Model) -> Map<String, Value> {
 
 /// Runs `armkit bench`.
 pub fn run(args: &BenchArgs) -> anyhow::Result<Value> {
-    let model = args.robot.load()?;
-    let timings = match args.suite {
-        Suite::Kinematics => kinematics(&model),
-        Suite::Dynamics => {
+    let (robot_bench, suite) = match &args.suite {
+        Suite::Plan(plan) => return crate::plan::bench_plan(plan),
+        Suite::Kinematics(r) => (r, "kinematics"),
+        Suite::Dynamics(r) => (r, "dynamics"),
+        Suite::Ik(r) => (r, "ik"),
+        Suite::Control(r) => (r, "control"),
+    };
+    let model = robot_bench.robot.load()?;
+    let timings = match suite {
+        "kinematics" => kinematics(&model),
+        "dynamics" => {
             if !model.has_inertias {
                 anyhow::bail!(
                     "robot '{}' has no inertial data to time dynamics on",
@@ -139,16 +153,16 @@ pub fn run(args: &BenchArgs) -> anyhow::Result<Value> {
             }
             dynamics(&model)
         }
-        Suite::Control => match armkit_sim::bench() {
+        "control" => match armkit_sim::bench() {
             Value::Object(map) => map,
             other => Map::from_iter([("control".to_string(), other)]),
         },
-        Suite::Ik => match crate::ik::bench(&model)? {
+        _ => match crate::ik::bench(&model)? {
             Value::Object(map) => map,
             other => Map::from_iter([("ik".to_string(), other)]),
         },
     };
-    if args.json {
+    if robot_bench.json {
         return Ok(Value::Object(timings));
     }
     println!("{} ({} DOF), median ns per call:", model.name, model.nv());

@@ -11,6 +11,7 @@ mod ik;
 mod input;
 mod kinematics;
 mod output;
+mod plan;
 mod report;
 mod robot;
 mod sim;
@@ -57,6 +58,8 @@ enum Command {
         #[command(subcommand)]
         what: Calibrate,
     },
+    /// Plan a collision-free joint path in a scene (RRT, RRT*, RRT-Connect).
+    Plan(plan::PlanArgs),
     /// Time armkit's algorithms in-process.
     Bench(bench::BenchArgs),
     /// Force control in closed loop against the built-in simulator.
@@ -86,6 +89,7 @@ fn run(cli: Cli) -> anyhow::Result<serde_json::Value> {
         Command::Calibrate {
             what: Calibrate::HandEye(args),
         } => calibrate::run(&args),
+        Command::Plan(args) => plan::run(&args),
         Command::Bench(args) => bench::run(&args),
         Command::Demo(args) => demo::run(&args),
         Command::View(args) => viewer::run(&args),
