@@ -319,7 +319,14 @@ impl SphereRobot {
         if s == e {
             return;
         }
-        self.wlink[link] = m * self.link_c[link] + t;
+        let centre = m * self.link_c[link] + t;
+        self.wlink[link] = centre;
+        // Keep the bounding-sphere cull of `scene_collision` in step with the link.
+        if let Ok(k) = self.active.binary_search(&(link as u32)) {
+            self.alx[k] = centre.x;
+            self.aly[k] = centre.y;
+            self.alz[k] = centre.z;
+        }
         for i in s as usize..e as usize {
             let (x, y, z) = (self.lx[i], self.ly[i], self.lz[i]);
             self.wx[i] = m[(0, 0)] * x + m[(0, 1)] * y + m[(0, 2)] * z + t.x;
