@@ -32,17 +32,43 @@ fn main() {
         let mut checker = SphereChecker::new(&model, &arm, &scene).unwrap();
         let space = JointSpace::from_model(&model).unwrap();
         let mut s = Sampler::new(3);
-        let qs: Vec<Vec<f64>> = (0..10000).map(|_| { let mut q = vec![0.0; 6]; s.sample(&space, &mut q); q }).collect();
+        let qs: Vec<Vec<f64>> = (0..10000)
+            .map(|_| {
+                let mut q = vec![0.0; 6];
+                s.sample(&space, &mut q);
+                q
+            })
+            .collect();
         let t = Instant::now();
         let mut free = 0;
-        for _ in 0..10 { for q in &qs { free += checker.is_valid(q) as usize; } }
-        println!("check: {:.0} ns/config ({} free of 100000)", t.elapsed().as_secs_f64() * 1e9 / 1e5, free);
-        let mut tot = 0u128; let mut hits = 0;
-        for q in &qs { checker.is_valid(q); let t = Instant::now(); hits += std::hint::black_box(checker.robot().self_collision()) as usize; tot += t.elapsed().as_nanos(); }
+        for _ in 0..10 {
+            for q in &qs {
+                free += checker.is_valid(q) as usize;
+            }
+        }
+        println!(
+            "check: {:.0} ns/config ({} free of 100000)",
+            t.elapsed().as_secs_f64() * 1e9 / 1e5,
+            free
+        );
+        let mut tot = 0u128;
+        let mut hits = 0;
+        for q in &qs {
+            checker.is_valid(q);
+            let t = Instant::now();
+            hits += std::hint::black_box(checker.robot().self_collision()) as usize;
+            tot += t.elapsed().as_nanos();
+        }
         println!("self: {} ns/config, {} self-colliding", tot / 10000, hits);
         let mut data = armkit::Data::new(&model);
         let t = Instant::now();
-        for _ in 0..10 { for q in &qs { std::hint::black_box(armkit::kinematics::forward_kinematics(&model, &mut data, q).unwrap()); } }
+        for _ in 0..10 {
+            for q in &qs {
+                std::hint::black_box(
+                    armkit::kinematics::forward_kinematics(&model, &mut data, q).unwrap(),
+                );
+            }
+        }
         println!("fk: {:.0} ns", t.elapsed().as_secs_f64() * 1e9 / 1e5);
         println!("obstacles {}", scene.objects().len());
     }

@@ -632,3 +632,39 @@ fn empty_and_bad_scene_files() {
     assert_eq!(planned.solution.status, Status::Exact);
     assert_eq!(planned.path.len(), 2, "free space: the direct edge");
 }
+
+#[test]
+fn planned_path_times_with_the_scurve_and_stays_free() {
+    use armkit::trajectory::{JointLimits, JointSample, ScurveTrajectory, Trajectory};
+    let m = mbm();
+    let p = &m.problems["problems"]["table_pick"][0];
+    let scene = Scene::from_mbm_value(p, &mbm_dir()).unwrap();
+    let goal = Goal::any_of(p["goals"].as_array().unwrap().iter().map(q).collect()).unwrap();
+    let planned = plan_path(
+        &m.model,
+        &m.arm,
+        &scene,
+        &q(&p["start"]),
+        &goal,
+        &PlanOptions::default(),
+    )
+    .unwrap();
+    assert_eq!(planned.solution.status, Status::Exact);
+    let limits = JointLimits::new(vec![3.0; 6], vec![6.0; 6])
+        .unwrap()
+        .with_jerk(vec![40.0; 6])
+        .unwrap();
+    // Rest at every waypoint: the motion stays on the checked straight segments.
+    let traj = ScurveTrajectory::through_waypoints(&planned.path, &limits).unwrap();
+    let mut sample = JointSample::new(6);
+    let mut independent = GeometryChecker::new(&m.model, &m.arm, &scene);
+    let n = 400;
+    for k in 0..=n {
+        let t = traj.start_time() + traj.duration() * k as f64 / n as f64;
+        traj.sample_into(t, &mut sample).unwrap();
+        assert!(
+            independent.is_valid(&sample.position),
+            "trajectory state at t = {t} collides"
+        );
+    }
+}
