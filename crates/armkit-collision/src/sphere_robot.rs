@@ -325,7 +325,9 @@ impl SphereRobot {
                 let c = self.wlink[l];
                 let rr = self.link_r[l] + or;
                 let (dx, dy, dz) = (c.x - ox, c.y - oy, c.z - oz);
-                if dx * dx + dy * dy + dz * dz > rr * rr {
+                // The link's bounding sphere holds all its spheres: if it misses the obstacle
+                // itself (not only its bounding sphere: large tables and shelves), so do they.
+                if dx * dx + dy * dy + dz * dz > rr * rr || !scene.touches(o, c, self.link_r[l]) {
                     continue;
                 }
                 // Cull spheres against the obstacle's bounding sphere, branch-free, then test
