@@ -1,0 +1,160 @@
+//! `armkit plan` and `armkit bench-plan` end to end on a MotionBenchMaker UR5 problem, and their
+//! bad-input exits.
+
+use std::process::Command;
+
+use serde_json::Value;
+
+fn fixtures() -> String {
+    format!("{}/../../tests/fixtures/mbm", env!("CARGO_MANIFEST_DIR"))
+}
+
+fn armkit(args: &[&str]) -> (i32, String, String) {
+    let out = Command::new(env!("CARGO_BIN_EXE_armkit"))
+        .args(args)
+        .output()
+        .unwrap();
+    (
+        out.status.code().unwrap_or(-1),
+        String::from_utf8_lossy(&out.stdout).into_owned(),
+        String::from_utf8_lossy(&out.stderr).into_owned(),
+    )
+}
+
+/// Writes problem `index` of `scene` as a scene file; returns its path, start and first goal.
+fn problem(scene: &str, index: usize, dir: &std::path::Path) -> (String, String, String) {
+    let all: Value = serde_json::from_str(
+        &std::fs::read_to_string(format!("{}/ur5_problems.json", fixtures())).unwrap(),
+    )
+    .unwrap();
+    let p = &all["problems"][scene][index];
+    let path = dir.join(format!("{scene}_{index}.json"));
+    std::fs::write(&path, p.to_string()).unwrap();
+    let q = |v: &Value| {
+        v.as_array()
+            .unwrap()
+            .iter()
+            .map(|x| x.to_string())
+            .collect::<Vec<_>>()
+            .join(",")
+    };
+    (
+        path.to_string_lossy().into_owned(),
+        q(&p["start"]),
+        q(&p["goals"][0]),
+    )
+}
+
+#[test]
+fn plan_writes_a_path_and_rejects_bad_input() {
+    let dir = std::env::temp_dir().join(format!("armkit-plan-test-{}", std::process::id()));
+    std::fs::create_dir_all(&dir).unwrap();
+    let (scene, start, goal) = problem("table_pick", 0, &dir);
+    let robot = format!("{}/ur5_spherized.urdf", fixtures());
+    let srdf = format!("{}/ur5.srdf", fixtures());
+    let out = dir.join("path.json");
+    let base = [
+        "plan", "--robot", &robot, "--srdf", &srdf, "--scene", &scene, "--start", &start,
+    ];
+    let mut args = base.to_vec();
+    args.extend(["--goal", &goal, "--simplify", "--seed", "3", "-o"]);
+    let out_s = out.to_string_lossy().into_owned();
+    args.push(&out_s);
+    let (code, stdout, stderr) = armkit(&args);
+    assert_eq!(code, 0, "{stderr}");
+    let v: Value = serde_json::from_str(&stdout).unwrap();
+    assert_eq!(v["status"], "exact");
+    assert!(v["path"].as_array().unwrap().len() >= 2);
+    assert!(
+        v["path_length"].as_f64().unwrap() <= v["path_length_initial"].as_f64().unwrap() + 1e-9
+    );
+    for key in ["planning_time_us", "collision_checks"] {
+        assert!(v[key].is_number(), "{key}");
+    }
+    let written: Value = serde_json::from_str(&std::fs::read_to_string(&out).unwrap()).unwrap();
+    assert_eq!(written, v);
+    // Same seed, same path.
+    let (_, again, _) = armkit(&args);
+    let again: Value = serde_json::from_str(&again).unwrap();
+    assert_eq!(again["path"], v["path"]);
+
+    // Bad input: wrong length (usage, 2), NaN (1), unknown
+    // planner (2), empty scene file (1), goal pose without IK (2). Start or goal in collision
+    // give a status (the planning crate's conformance suite).
+    let mut a = base.to_vec();
+    a.extend(["--goal", "0,0,0"]);
+    assert_eq!(armkit(&a).0, 2);
+    let mut a = base.to_vec();
+    a.extend(["--goal", "nan,0,0,0,0,0"]);
+    let (code, _, stderr) = armkit(&a);
+    assert_eq!(code, 1);
+    assert!(stderr.contains("not finite"), "{stderr}");
+    let mut a = base.to_vec();
+    a.extend(["--goal", &goal, "--planner", "prm"]);
+    assert_eq!(armkit(&a).0, 2);
+    let mut a = base.to_vec();
+    a.extend(["--goal-pose", "0.5,0,0.5,1,0,0,0"]);
+    assert_eq!(armkit(&a).0, 2);
+    let empty = dir.join("empty.json");
+    std::fs::write(&empty, "").unwrap();
+    let empty_s = empty.to_string_lossy().into_owned();
+    let (code, _, stderr) = armkit(&[
+        "plan", "--robot", &robot, "--scene", &empty_s, "--start", &start, "--goal", &goal,
+    ]);
+    assert_eq!(code, 1);
+    assert!(stderr.contains("scene"), "{stderr}");
+    std::fs::remove_dir_all(&dir).ok();
+}
+
+#[test]
+fn bench_plan_prints_one_line_per_problem_and_a_summary() {
+    let dir = std::env::temp_dir().join(format!("armkit-bench-plan-test-{}", std::process::id()));
+    std::fs::create_dir_all(&dir).unwrap();
+    let mut all: Value = serde_json::from_str(
+        &std::fs::read_to_string(format!("{}/ur5_problems.json", fixtures())).unwrap(),
+    )
+    .unwrap();
+    let few: Vec<Value> = all["problems"]["box"].as_array().unwrap()[..3].to_vec();
+    all["problems"] = serde_json::json!({ "box": few });
+    let file = dir.join("few.json");
+    std::fs::write(&file, all.to_string()).unwrap();
+    let robot = format!("{}/ur5_spherized.urdf", fixtures());
+    let srdf = format!("{}/ur5.srdf", fixtures());
+    let (code, stdout, stderr) = armkit(&[
+        "bench-plan",
+        "--robot",
+        &robot,
+        "--srdf",
+        &srdf,
+        "--problems",
+        &file.to_string_lossy(),
+        "--simplify",
+        "--json",
+    ]);
+    assert_eq!(code, 0, "{stderr}");
+    let (lines, summary) = stdout.split_at(stdout.find("\n{\n").unwrap());
+    let rows: Vec<Value> = lines
+        .lines()
+        .map(|l| serde_json::from_str(l).unwrap())
+        .collect();
+    assert_eq!(rows.len(), 3);
+    for r in &rows {
+        assert_eq!(r["solved"], true, "{r}");
+        assert_eq!(r["path_valid"], true, "{r}");
+        for key in [
+            "scene",
+            "index",
+            "planning_time_us",
+            "simplify_time_us",
+            "path_length_initial",
+            "path_length_simplified",
+            "collision_checks",
+        ] {
+            assert!(!r[key].is_null(), "{key}");
+        }
+    }
+    let summary: Value = serde_json::from_str(summary).unwrap();
+    assert_eq!(summary["scenes"]["box"]["solved"], 3);
+    assert!(summary["scenes"]["all"]["planning_time_us_p95"].is_number());
+    std::fs::remove_dir_all(&dir).ok();
+}
