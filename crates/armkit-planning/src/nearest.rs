@@ -1,9 +1,10 @@
 //! Search trees in flat arrays and their nearest-neighbour queries by linear scan.
 //!
 //! Trees in these problems hold tens to a few thousand nodes of dimension ≤ 7; at that size a
-//! scan over one contiguous `Vec<f64>` (with early exit once the partial distance exceeds the
-//! best) beats tree structures, whose branching and pointer chasing cost more than the
-//! distance arithmetic saved, and it handles continuous (wrapping) joints without special cases.
+//! linear scan is cheap and handles continuous (wrapping) joints without special cases. States
+//! are kept twice: node-major for reading one state, and joint-major (one column per joint) so
+//! that the scan computes the distances of 8 nodes at once in independent lanes, which the
+//! compiler turns into SIMD code.
 
 use crate::state_space::JointSpace;
 
@@ -16,8 +17,13 @@ pub const NO_PARENT: u32 = u32::MAX;
 pub struct Tree {
     dim: usize,
     states: Vec<f64>,
+    /// `columns[j][i]`: joint `j` of node `i`.
+    columns: Vec<Vec<f64>>,
     parents: Vec<u32>,
 }
+
+/// Nodes per block of the vectorised scan.
+const LANES: usize = 8;
 
 impl Tree {
     /// An empty tree with room for `capacity` nodes.
@@ -25,6 +31,7 @@ impl Tree {
         Self {
             dim,
             states: Vec::with_capacity(dim * capacity),
+            columns: (0..dim).map(|_| Vec::with_capacity(capacity)).collect(),
             parents: Vec::with_capacity(capacity),
         }
     }
@@ -32,6 +39,7 @@ impl Tree {
     /// Removes every node, keeping the storage.
     pub fn clear(&mut self) {
         self.states.clear();
+        self.columns.iter_mut().for_each(Vec::clear);
         self.parents.clear();
     }
 
@@ -51,6 +59,9 @@ impl Tree {
     #[inline]
     pub fn push(&mut self, q: &[f64], parent: u32) -> u32 {
         self.states.extend_from_slice(&q[..self.dim]);
+        for (c, &v) in self.columns.iter_mut().zip(q) {
+            c.push(v);
+        }
         self.parents.push(parent);
         (self.parents.len() - 1) as u32
     }
@@ -79,15 +90,51 @@ impl Tree {
     pub fn nearest(&self, space: &JointSpace, q: &[f64]) -> Option<(u32, f64)> {
         let d = self.dim;
         let w = space.weights();
+        let q = &q[..d];
         let mut best = (0u32, f64::INFINITY);
-        for (i, s) in self.states.chunks_exact(d).enumerate() {
-            let mut acc = 0.0;
-            for j in 0..d {
-                let x = space.joint_difference(j, s[j], q[j]);
-                acc += w[j] * x * x;
+        if space.has_continuous() {
+            for (i, s) in self.states.chunks_exact(d).enumerate() {
+                let mut acc = 0.0;
+                for j in 0..d {
+                    let x = space.joint_difference(j, s[j], q[j]);
+                    acc += w[j] * x * x;
+                }
+                if acc < best.1 {
+                    best = (i as u32, acc);
+                }
             }
-            if acc < best.1 {
-                best = (i as u32, acc);
+        } else {
+            // Blocks of LANES nodes, joint by joint: independent lanes, vectorised.
+            let n = self.len();
+            let blocks = n / LANES;
+            for b in 0..blocks {
+                let base = b * LANES;
+                let mut acc = [0.0f64; LANES];
+                for (j, col) in self.columns.iter().enumerate() {
+                    let col = &col[base..base + LANES];
+                    let (qj, wj) = (q[j], w[j]);
+                    for k in 0..LANES {
+                        let x = col[k] - qj;
+                        acc[k] += wj * x * x;
+                    }
+                }
+                for (k, &a) in acc.iter().enumerate() {
+                    if a < best.1 {
+                        best = ((base + k) as u32, a);
+                    }
+                }
+            }
+            for i in blocks * LANES..n {
+                let s = &self.states[i * d..(i + 1) * d];
+                let acc: f64 = s
+                    .iter()
+                    .zip(q)
+                    .zip(w)
+                    .map(|((a, b), w)| w * (a - b) * (a - b))
+                    .sum();
+                if acc < best.1 {
+                    best = (i as u32, acc);
+                }
             }
         }
         (best.1.is_finite()).then_some(best)

@@ -131,6 +131,12 @@ impl JointSpace {
         &self.weights
     }
 
+    /// Whether any joint is continuous.
+    #[inline]
+    pub fn has_continuous(&self) -> bool {
+        self.any_continuous
+    }
+
     /// Whether joint `i` is continuous.
     pub fn is_continuous(&self, i: usize) -> bool {
         self.continuous.get(i).copied().unwrap_or(false)
