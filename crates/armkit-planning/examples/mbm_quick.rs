@@ -1,3 +1,7 @@
+//! Quick MotionBenchMaker probe: cost of one sphere-checker configuration, of FK and of the
+//! self-collision part, then RRT-Connect on every valid problem (range from the first argument,
+//! default 2 rad). `cargo run --release -p armkit-planning --example mbm_quick -- 2.0`.
+
 use std::path::PathBuf;
 use std::time::{Duration, Instant};
 
