@@ -102,10 +102,10 @@ fn main() -> ExitCode {
     match run(cli) {
         Ok(serde_json::Value::Null) => ExitCode::SUCCESS,
         Ok(value) => {
-            println!(
-                "{}",
-                serde_json::to_string_pretty(&value).expect("JSON values serialise")
-            );
+            use std::io::Write;
+            let text = serde_json::to_string_pretty(&value).expect("JSON values serialise");
+            // A closed pipe (`armkit ... | head`) is not an error of ours.
+            let _ = writeln!(std::io::stdout().lock(), "{text}");
             ExitCode::SUCCESS
         }
         Err(err) => {
