@@ -177,13 +177,13 @@ impl CubicSpline {
         let mut coeffs = Vec::with_capacity(4 * nseg * dof);
         for i in 0..nseg {
             let h = knots[i + 1] - knots[i];
-            let (inv_h, inv_6h) = (1.0 / h, 1.0 / (6.0 * h));
+            let (inv_h, inv_6h, h_6) = (1.0 / h, 1.0 / (6.0 * h), h / 6.0);
             for k in 0..dof {
                 let (y0, y1) = (y[i * dof + k], y[(i + 1) * dof + k]);
                 let (m0, m1) = (m[i * dof + k], m[(i + 1) * dof + k]);
                 coeffs.extend_from_slice(&[
                     y0,
-                    (y1 - y0) * inv_h - h * (2.0 * m0 + m1) / 6.0,
+                    (y1 - y0) * inv_h - h_6 * (2.0 * m0 + m1),
                     0.5 * m0,
                     (m1 - m0) * inv_6h,
                 ]);
@@ -425,7 +425,8 @@ fn solve(
     }
     for i in 1..n - 1 {
         let (hp, hn) = (h[i - 1], h[i]);
-        let (alpha, beta, gamma) = (6.0 / hp, -6.0 * (1.0 / hp + 1.0 / hn), 6.0 / hn);
+        let (alpha, gamma) = (6.0 / hp, 6.0 / hn);
+        let beta = -(alpha + gamma);
         sub[i] = hp - alpha * d[i - 1];
         diag[i] = 2.0 * (hp + hn) - beta * d[i];
         sup[i] = hn - gamma * d[i + 1];
