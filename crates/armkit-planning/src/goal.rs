@@ -68,10 +68,26 @@ impl Goal {
 }
 
 /// Validates a problem before planning: wrong lengths and non-finite values are errors; a start
-/// out of limits or in collision gives `Err(Status::InvalidStart)` inside `Ok`, as does a goal
-/// set without any valid configuration (`InvalidGoal`). Otherwise returns the indices of the
-/// valid goal configurations.
+/// out of limits or in collision gives, inside `Ok`, the finished `Err(solution)` with status
+/// `InvalidStart`, and a goal set without any valid configuration one with `InvalidGoal` (its
+/// checks and time counted from `clock`). Otherwise returns the indices of the valid goals.
 pub(crate) fn prepare(
+    mv: &mut impl MotionValidator,
+    start: &[f64],
+    goal: &Goal,
+    clock: &crate::termination::Clock,
+) -> Result<std::result::Result<Vec<usize>, crate::Solution>> {
+    let checks0 = mv.collision_checks();
+    Ok(validate(mv, start, goal)?.map_err(|status| {
+        let mut s = crate::Solution::failed(status);
+        s.collision_checks = mv.collision_checks() - checks0;
+        s.planning_time = clock.elapsed();
+        s
+    }))
+}
+
+/// Checks lengths and finiteness, then the validity of the start and of each goal.
+fn validate(
     mv: &mut impl MotionValidator,
     start: &[f64],
     goal: &Goal,

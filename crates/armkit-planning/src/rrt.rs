@@ -59,14 +59,9 @@ impl Rrt {
     ) -> Result<Solution> {
         let clock = termination.start();
         let checks0 = mv.collision_checks();
-        let goals = match prepare(mv, start, goal)? {
+        let goals = match prepare(mv, start, goal, &clock)? {
             Ok(g) => g,
-            Err(status) => {
-                let mut s = Solution::failed(status);
-                s.collision_checks = mv.collision_checks() - checks0;
-                s.planning_time = clock.elapsed();
-                return Ok(s);
-            }
+            Err(failed) => return Ok(failed),
         };
         let configs = goal.configurations();
         let space = mv.space().clone();
