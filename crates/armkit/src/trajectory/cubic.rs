@@ -172,6 +172,7 @@ impl CubicSpline {
     /// Assembles the spline and its segment coefficients from knot values and second derivatives:
     /// `c_0 = y_i`, `c_1 = (y_{i+1} - y_i)/h - h(2m_i + m_{i+1})/6`, `c_2 = m_i/2`,
     /// `c_3 = (m_{i+1} - m_i)/(6h)`.
+    #[inline(always)]
     fn from_knots(dof: usize, knots: Vec<f64>, y: Vec<f64>, m: Vec<f64>) -> Self {
         let nseg = knots.len() - 1;
         let mut coeffs = Vec::with_capacity(4 * nseg * dof);
@@ -365,6 +366,24 @@ struct ControlPointData<'a> {
 /// control points: `y_1 = y_0 + h_0 v_0 + h_0² a_0/3 + h_0² m_1/6` from the start-velocity
 /// condition, symmetrically at the end); substituting keeps the system tridiagonal.
 fn solve(
+    dof: usize,
+    knots: Vec<f64>,
+    y: Vec<f64>,
+    control: Option<ControlPointData<'_>>,
+    start: End<'_>,
+    end: End<'_>,
+) -> Result<CubicSpline, TrajectoryError> {
+    // The common arm sizes get their own copy with the joint count a constant, so that the
+    // per-joint inner loops unroll and vectorise.
+    match dof {
+        6 => solve_for(6, knots, y, control, start, end),
+        7 => solve_for(7, knots, y, control, start, end),
+        _ => solve_for(dof, knots, y, control, start, end),
+    }
+}
+
+#[inline(always)]
+fn solve_for(
     dof: usize,
     knots: Vec<f64>,
     mut y: Vec<f64>,
