@@ -209,6 +209,24 @@ pub enum IkError {
 }
 
 /// Checks that a target pose is finite.
+/// Refuses a request made with another model than the one a solver was built for (compared by
+/// the geometry fingerprint of `frame`'s chain), or with a non-finite target.
+pub(crate) fn check_request(
+    model: &Model,
+    frame: usize,
+    expected_fingerprint: u64,
+    expected_model: &str,
+    target: &Se3,
+) -> Result<(), IkError> {
+    if detect::fingerprint(model, frame) != expected_fingerprint {
+        return Err(IkError::ModelMismatch {
+            expected: expected_model.to_string(),
+            actual: model.name.clone(),
+        });
+    }
+    check_target(target)
+}
+
 pub(crate) fn check_target(target: &Se3) -> Result<(), IkError> {
     if target
         .rotation

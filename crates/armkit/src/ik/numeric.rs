@@ -201,13 +201,13 @@ impl NumericIk {
         seed: Option<&[f64]>,
         q_out: &mut [f64],
     ) -> Result<NumericReport, IkError> {
-        if fingerprint(model, self.frame) != self.fingerprint {
-            return Err(IkError::ModelMismatch {
-                expected: self.model_name.clone(),
-                actual: model.name.clone(),
-            });
-        }
-        super::check_target(target)?;
+        super::check_request(
+            model,
+            self.frame,
+            self.fingerprint,
+            &self.model_name,
+            target,
+        )?;
         let n = self.q.len();
         if q_out.len() != n {
             return Err(IkError::Input(crate::Error::DimensionMismatch {

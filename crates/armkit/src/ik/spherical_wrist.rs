@@ -23,7 +23,7 @@ use nalgebra::Vector3;
 use super::detect::{fingerprint, spherical_pattern, Ideal, DEFAULT_TOLERANCE, POLISH_ABOVE};
 use super::poe::Chain6;
 use super::subproblem::{rotate, rotate_sc, sp1, sp2, sp3, sp4, Sp2};
-use super::{check_target, roots, Collector, IkError, JointBounds, Singularity, Solutions};
+use super::{roots, Collector, IkError, JointBounds, Singularity, Solutions};
 use crate::spatial::Se3;
 use crate::Model;
 
@@ -108,13 +108,13 @@ impl SphericalWristSolver {
         seed: Option<&[f64; 6]>,
         out: &mut Solutions,
     ) -> Result<(), IkError> {
-        if fingerprint(model, self.frame) != self.fingerprint {
-            return Err(IkError::ModelMismatch {
-                expected: self.model_name.clone(),
-                actual: model.name.clone(),
-            });
-        }
-        check_target(target)?;
+        super::check_request(
+            model,
+            self.frame,
+            self.fingerprint,
+            &self.model_name,
+            target,
+        )?;
         out.clear();
         let free = seed.copied().unwrap_or([0.0; 6]);
         let tol = self.singular_tolerance;
