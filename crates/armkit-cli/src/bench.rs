@@ -27,6 +27,8 @@ pub enum Suite {
     Ik(RobotBench),
     /// Admittance and hybrid controller steps and the simulator's real-time factor.
     Control(RobotBench),
+    /// Collision checks per configuration (sphere and general checkers) in a MotionBenchMaker scene.
+    Collision(crate::bench_collision::BenchCollisionArgs),
     /// A planner on every valid problem of a MotionBenchMaker file.
     Plan(crate::plan::BenchPlanArgs),
 }
@@ -136,6 +138,7 @@ fn dynamics(model: &Model) -> Map<String, Value> {
 pub fn run(args: &BenchArgs) -> anyhow::Result<Value> {
     let (robot_bench, suite) = match &args.suite {
         Suite::Plan(plan) => return crate::plan::bench_plan(plan),
+        Suite::Collision(c) => return crate::bench_collision::run(c),
         Suite::Kinematics(r) => (r, "kinematics"),
         Suite::Dynamics(r) => (r, "dynamics"),
         Suite::Ik(r) => (r, "ik"),

@@ -2,6 +2,7 @@
 //! JSON results on stdout; errors on stderr with exit status 1 (2 for usage errors).
 
 mod bench;
+mod bench_collision;
 mod calibrate;
 mod check;
 mod collide;

@@ -159,3 +159,37 @@ fn bench_plan_prints_one_line_per_problem_and_a_summary() {
     assert!(summary["scenes"]["all"]["planning_time_us_p95"].is_number());
     std::fs::remove_dir_all(&dir).ok();
 }
+
+/// `armkit bench collision` times both checkers on an MBM scene; about half of the random
+/// configurations collide with the table_pick scene, and the sphere checker is the cheap one.
+#[test]
+fn bench_collision_reports_both_checkers() {
+    let m = fixtures();
+    let (code, out, err) = armkit(&[
+        "bench",
+        "collision",
+        "--robot",
+        &format!("{m}/ur5_spherized.urdf"),
+        "--srdf",
+        &format!("{m}/ur5.srdf"),
+        "--problems",
+        &format!("{m}/ur5_problems.json"),
+        "--json",
+    ]);
+    assert_eq!(code, 0, "{err}");
+    let v: Value = serde_json::from_str(&out).unwrap();
+    let fraction = v["colliding_fraction"].as_f64().unwrap();
+    assert!(fraction > 0.05 && fraction < 0.95, "{fraction}");
+    assert!(v["sphere_check_ns"].as_f64().unwrap() > 0.0);
+    assert!(v["geometry_check_ns"].as_f64().unwrap() > v["sphere_check_ns"].as_f64().unwrap());
+    let (code, _, err) = armkit(&[
+        "bench",
+        "collision",
+        "--robot",
+        &format!("{m}/ur5_spherized.urdf"),
+        "--problems",
+        "/nonexistent.json",
+    ]);
+    assert_eq!(code, 1);
+    assert!(err.contains("cannot read"), "{err}");
+}
