@@ -136,18 +136,19 @@ fn dynamics(model: &Model) -> Map<String, Value> {
 
 /// Runs `armkit bench`.
 pub fn run(args: &BenchArgs) -> anyhow::Result<Value> {
-    let (robot_bench, suite) = match &args.suite {
+    let robot_bench = match &args.suite {
         Suite::Plan(plan) => return crate::plan::bench_plan(plan),
         Suite::Collision(c) => return crate::bench_collision::run(c),
-        Suite::Kinematics(r) => (r, "kinematics"),
-        Suite::Dynamics(r) => (r, "dynamics"),
-        Suite::Ik(r) => (r, "ik"),
-        Suite::Control(r) => (r, "control"),
+        Suite::Kinematics(r) | Suite::Dynamics(r) | Suite::Ik(r) | Suite::Control(r) => r,
     };
     let model = robot_bench.robot.load()?;
-    let timings = match suite {
-        "kinematics" => kinematics(&model),
-        "dynamics" => {
+    let as_map = |value: Value, key: &str| match value {
+        Value::Object(map) => map,
+        other => Map::from_iter([(key.to_string(), other)]),
+    };
+    let timings = match &args.suite {
+        Suite::Kinematics(_) => kinematics(&model),
+        Suite::Dynamics(_) => {
             if !model.has_inertias {
                 anyhow::bail!(
                     "robot '{}' has no inertial data to time dynamics on",
@@ -156,14 +157,8 @@ pub fn run(args: &BenchArgs) -> anyhow::Result<Value> {
             }
             dynamics(&model)
         }
-        "control" => match armkit_sim::bench() {
-            Value::Object(map) => map,
-            other => Map::from_iter([("control".to_string(), other)]),
-        },
-        _ => match crate::ik::bench(&model)? {
-            Value::Object(map) => map,
-            other => Map::from_iter([("ik".to_string(), other)]),
-        },
+        Suite::Control(_) => as_map(armkit_sim::bench(), "control"),
+        _ => as_map(crate::ik::bench(&model)?, "ik"),
     };
     if robot_bench.json {
         return Ok(Value::Object(timings));

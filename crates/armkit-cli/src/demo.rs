@@ -20,8 +20,8 @@ use armkit::trajectory::{
 use armkit::{Data, Model};
 use armkit_collision::Scene;
 use armkit_planning::{
-    plan_path, ArmChecker, ArmGeometry, Goal, PlanOptions, PlannerKind, StateValidityChecker,
-    Termination,
+    first_violation, path_length, plan_path, ArmChecker, ArmGeometry, Goal, JointSpace,
+    PlanOptions, PlannerKind, StateValidityChecker, Termination,
 };
 use armkit_sim::scenarios::{
     handguide, home_pose, hybrid_wipe, track_trajectory, HybridWipeConfig, PathShape,
@@ -247,18 +247,10 @@ pub fn run(args: &DemoArgs) -> anyhow::Result<Value> {
             connect.solution.status.as_str()
         );
     }
-    let length = |p: &[Vec<f64>]| -> f64 {
-        p.windows(2)
-            .map(|w| {
-                w[0].iter()
-                    .zip(&w[1])
-                    .map(|(a, b)| (a - b).powi(2))
-                    .sum::<f64>()
-                    .sqrt()
-            })
-            .sum()
-    };
-    let dense_free = dense_check(&mut checker, &connect.path, 1.0 / 128.0);
+    let space = JointSpace::from_model(&model)?;
+    let length = |p: &[Vec<f64>]| path_length(&space, p);
+    // Independent dense re-check of the planner's edges.
+    let dense_free = first_violation(&space, &mut checker, &connect.path, 1.0 / 128.0).is_none();
     let stage = Stage {
         row: StageRow::new("plan", connect.solution.is_exact() && dense_free)
             .figure("rrt-connect", ms(connect.solution.planning_time))
@@ -516,28 +508,6 @@ pub fn run(args: &DemoArgs) -> anyhow::Result<Value> {
         bail!("a demo stage missed its threshold (see the table above)");
     }
     Ok(Value::Null)
-}
-
-/// Whether every configuration along `path`, sampled at `resolution` [rad] per segment (by the
-/// largest joint step), is collision-free: an independent re-check of the planner's edges.
-fn dense_check(checker: &mut ArmChecker, path: &[Vec<f64>], resolution: f64) -> bool {
-    path.windows(2).all(|w| {
-        let span = w[0]
-            .iter()
-            .zip(&w[1])
-            .map(|(a, b)| (a - b).abs())
-            .fold(0.0f64, f64::max);
-        let steps = (span / resolution).ceil().max(1.0) as usize;
-        (0..=steps).all(|k| {
-            let t = k as f64 / steps as f64;
-            let q: Vec<f64> = w[0]
-                .iter()
-                .zip(&w[1])
-                .map(|(a, b)| a + t * (b - a))
-                .collect();
-            checker.is_valid(&q)
-        })
-    })
 }
 
 /// Synthetic eye-in-hand data: 15 robot poses around a target, a camera 8 cm off the flange,
