@@ -59,12 +59,103 @@ fn random_arm(convention: Convention, rng: &mut ChaCha8Rng) -> Model {
     .unwrap()
 }
 
-fn models(rng: &mut ChaCha8Rng) -> Vec<Model> {
+/// A random rotational inertia about the centre of mass: `R·diag·Rᵀ` with principal moments
+/// that satisfy the triangle inequality.
+fn random_rotational(rng: &mut ChaCha8Rng) -> Matrix3<f64> {
+    let d = Vector3::new(
+        rng.random_range(0.01..0.1),
+        rng.random_range(0.01..0.1),
+        rng.random_range(0.01..0.1),
+    );
+    let r = nalgebra::Rotation3::from_scaled_axis(Vector3::new(
+        rng.random_range(-2.0..2.0),
+        rng.random_range(-2.0..2.0),
+        rng.random_range(-2.0..2.0),
+    ));
+    r.matrix()
+        * Matrix3::from_diagonal(&Vector3::new(d.y + d.z, d.x + d.z, d.x + d.y))
+        * r.matrix().transpose()
+}
+
+/// A URDF-like model: joint axes along ±x, ±y, ±z, placements turned by multiples of π/2
+/// (some written as 1.57079632679, as URDF files do), full inertias off the joint axes.
+/// With `branch`, a second arm hangs off joint 1, making the model a tree.
+fn axis_aligned_arm(rng: &mut ChaCha8Rng, branch: bool) -> Model {
+    let axes = [
+        Vector3::z(),
+        -Vector3::y(),
+        Vector3::x(),
+        -Vector3::z(),
+        Vector3::y(),
+        -Vector3::x(),
+        Vector3::z(),
+    ];
+    let turns = [
+        0.0,
+        1.570796325,
+        -std::f64::consts::FRAC_PI_2,
+        std::f64::consts::PI,
+    ];
+    let mut b = armkit::model::ModelBuilder::new("axis-aligned");
+    let add =
+        |b: &mut armkit::model::ModelBuilder, name: &str, parent, axis, rng: &mut ChaCha8Rng| {
+            let rpy = [0, 1, 2].map(|_| turns[rng.random_range(0..turns.len())]);
+            let placement = Se3::new(
+                *nalgebra::Rotation3::from_euler_angles(rpy[0], rpy[1], rpy[2]).matrix(),
+                Vector3::new(
+                    rng.random_range(-0.3..0.3),
+                    rng.random_range(-0.3..0.3),
+                    rng.random_range(-0.3..0.3),
+                ),
+            );
+            let id = b
+                .add_joint(
+                    name,
+                    parent,
+                    placement,
+                    armkit::model::JointKind::Revolute,
+                    axis,
+                    armkit::model::JointLimits::position(-3.0, 3.0),
+                )
+                .unwrap();
+            let com = Vector3::new(
+                rng.random_range(-0.1..0.1),
+                rng.random_range(-0.1..0.1),
+                rng.random_range(-0.1..0.1),
+            );
+            let inertia = Inertia::new(rng.random_range(0.5..5.0), com, random_rotational(rng));
+            b.add_inertia(name, Some(id), &Se3::identity(), inertia)
+                .unwrap();
+            id
+        };
+    let mut parent = None;
+    for (k, axis) in axes.iter().enumerate() {
+        parent = Some(add(&mut b, &format!("j{k}"), parent, *axis, rng));
+    }
+    if branch {
+        let mut parent = Some(1);
+        for (k, axis) in axes.iter().take(3).enumerate() {
+            parent = Some(add(&mut b, &format!("b{k}"), parent, *axis, rng));
+        }
+    }
+    b.build().unwrap()
+}
+
+/// Models from DH tables (they have the `flange` frame).
+fn dh_models(rng: &mut ChaCha8Rng) -> Vec<Model> {
     vec![
         presets::preset("ur5e").unwrap(),
         random_arm(Convention::Modified, rng),
         random_arm(Convention::Standard, rng),
     ]
+}
+
+/// The DH models, an axis-aligned serial arm and an axis-aligned tree.
+fn models(rng: &mut ChaCha8Rng) -> Vec<Model> {
+    let mut models = dh_models(rng);
+    models.push(axis_aligned_arm(rng, false));
+    models.push(axis_aligned_arm(rng, true));
+    models
 }
 
 #[test]
@@ -143,7 +234,7 @@ fn coriolis_matrix_is_consistent() {
 #[test]
 fn newton_euler_equals_rnea_and_tip_wrench_maps_through_jacobian() {
     let mut rng = ChaCha8Rng::seed_from_u64(14);
-    for model in models(&mut rng) {
+    for model in dh_models(&mut rng) {
         let n = model.nv();
         let flange = model.frame_id("flange").unwrap();
         let mut data = Data::new(&model);

@@ -1,11 +1,17 @@
 //! CRBA, the composite rigid-body algorithm for the joint-space inertia matrix (Walker & Orin
-//! 1982; Featherstone 2008, §6.2), in world coordinates: composite inertias of subtrees then add
-//! without transforms, and `M_ij = S_iᵀ·(I^c_j·S_j)` needs only dot products with the world-frame
-//! joint axes `S_i`.
+//! 1982; Featherstone 2008, §6.2).
+//!
+//! Serial chains of revolute joints whose axes and fixed placements are axis-aligned (the UR,
+//! Panda and RealMan arms) run in joint frames turned to rotate about z
+//! ([`super::axis_chain`]). Every other model runs in world coordinates: composite inertias of
+//! subtrees then add without transforms, and `M_ij = S_iᵀ·(I^c_j·S_j)` needs only dot products
+//! with the world-frame joint axes `S_i`.
 
 use nalgebra::DMatrix;
 
+use super::axis_chain::crba_turned;
 use super::check_inputs;
+use crate::spatial::trig::sin_cos_slice;
 use nalgebra::Vector3;
 
 use crate::kinematics::{forward_kinematics, world_axis};
@@ -23,6 +29,18 @@ pub fn crba<'a>(model: &Model, data: &'a mut Data, q: &[f64]) -> Result<&'a DMat
 
 pub(super) fn run(model: &Model, data: &mut Data, q: &[f64]) {
     let n = model.nv();
+    if let Some(links) = &data.axis_chain {
+        sin_cos_slice(q, &mut data.sin[..n], &mut data.cos[..n]);
+        crba_turned(
+            links,
+            &mut data.axis_composites,
+            &mut data.axis_columns,
+            &data.sin,
+            &data.cos,
+            &mut data.mass_matrix,
+        );
+        return;
+    }
     // Joint placements are valid: q was checked by the caller.
     let _ = forward_kinematics(model, data, q);
     for i in 0..n {

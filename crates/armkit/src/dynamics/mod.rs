@@ -9,6 +9,7 @@
 //! inputs (lengths, finiteness, the model carrying inertias) and then run without allocating.
 
 mod aba;
+mod axis_chain;
 mod body;
 mod coriolis;
 mod crba;
@@ -19,6 +20,7 @@ mod newton_euler;
 mod rnea;
 
 pub use aba::{aba, aba_with_forces};
+pub(crate) use axis_chain::{axis_chain, AxisLink, ColumnPair, Inertia6};
 pub(crate) use body::BodyInertia;
 pub use coriolis::coriolis_matrix;
 pub use crba::crba;

@@ -3,7 +3,7 @@
 use nalgebra::{DMatrix, DVector, Matrix6xX};
 
 use super::Model;
-use crate::dynamics::BodyInertia;
+use crate::dynamics::{axis_chain, AxisLink, BodyInertia, ColumnPair, Inertia6};
 use crate::spatial::{Force, Motion, Se3};
 
 /// Workspace for one thread. Created once with [`Data::new`]; the algorithms then only write
@@ -27,6 +27,12 @@ pub struct Data {
     pub(crate) bodies: Vec<BodyInertia>,
     /// Composite rigid-body inertia of each subtree, in its joint frame (CRBA).
     pub(crate) composites: Vec<BodyInertia>,
+    /// The joints in frames turned to rotate about z, when the model allows it (CRBA).
+    pub(crate) axis_chain: Option<Vec<AxisLink>>,
+    /// Composite inertias in the turned frames (CRBA).
+    pub(crate) axis_composites: Vec<Inertia6>,
+    /// Column forces in the turned frames (CRBA).
+    pub(crate) axis_columns: Vec<ColumnPair>,
     /// Joint axis of motion in the joint frame, as a unit spatial motion.
     pub(crate) subspaces: Vec<Motion>,
     /// Joint axis of motion in world coordinates (CRBA).
@@ -84,6 +90,7 @@ impl Data {
                 }
             })
             .collect();
+        let bodies: Vec<BodyInertia> = model.inertias.iter().map(BodyInertia::from).collect();
         Self {
             local_placements: vec![Se3::identity(); n],
             joint_placements: vec![Se3::identity(); n],
@@ -91,7 +98,10 @@ impl Data {
             velocities: vec![Motion::zero(); n],
             accelerations: vec![Motion::zero(); n],
             forces: vec![Force::zero(); n],
-            bodies: model.inertias.iter().map(BodyInertia::from).collect(),
+            axis_chain: axis_chain(model, &bodies),
+            axis_composites: vec![Inertia6::default(); n],
+            axis_columns: vec![ColumnPair::default(); n.div_ceil(2)],
+            bodies,
             composites: vec![BodyInertia::default(); n],
             world_axes: subspaces.clone(),
             subspaces,
