@@ -29,6 +29,21 @@ const fn sym_index(a: usize, b: usize) -> usize {
     }
 }
 
+/// Calls `$f::<A, B, C>(args)` for the permutation `$perm = [A, B, C]` of a turned link, so
+/// that the kernels index with constants.
+macro_rules! with_perm {
+    ($perm:expr, $f:ident($($arg:expr),* $(,)?)) => {
+        match $perm {
+            [0, 1, 2] => $f::<0, 1, 2>($($arg),*),
+            [0, 2, 1] => $f::<0, 2, 1>($($arg),*),
+            [1, 0, 2] => $f::<1, 0, 2>($($arg),*),
+            [1, 2, 0] => $f::<1, 2, 0>($($arg),*),
+            [2, 0, 1] => $f::<2, 0, 1>($($arg),*),
+            _ => $f::<2, 1, 0>($($arg),*),
+        }
+    };
+}
+
 /// A spatial inertia in origin form with plain arrays: mass [kg], first moment `m·c` [kg·m] and
 /// the rotational inertia about the frame origin [kg·m²] as `(xx, yy, zz, xy, xz, yz)`.
 #[derive(Clone, Copy, Debug, Default)]
@@ -42,10 +57,10 @@ pub(crate) struct Inertia6 {
 #[derive(Clone, Debug)]
 pub(crate) struct AxisLink {
     /// `(P·v)[a] = sign[a]·v[perm[a]]`.
-    perm: [usize; 3],
-    sign: [f64; 3],
+    pub perm: [usize; 3],
+    pub sign: [f64; 3],
     /// Origin of frame `i'` in frame `λ'` [m].
-    offset: [f64; 3],
+    pub offset: [f64; 3],
     /// The body inertia in frame `i'`.
     pub body: Inertia6,
 }
@@ -250,18 +265,196 @@ pub(crate) fn crba_turned(
         let (head, tail) = composites.split_at_mut(i);
         let (pairs, out) = (&mut columns[..=k], &mut head[i - 1]);
         let (x, parent) = (&tail[0], &links[i - 1].body);
-        match link.perm {
-            [0, 1, 2] => step::<0, 1, 2>(link, s, c, pairs, x, parent, out),
-            [0, 2, 1] => step::<0, 2, 1>(link, s, c, pairs, x, parent, out),
-            [1, 0, 2] => step::<1, 0, 2>(link, s, c, pairs, x, parent, out),
-            [1, 2, 0] => step::<1, 2, 0>(link, s, c, pairs, x, parent, out),
-            [2, 0, 1] => step::<2, 0, 1>(link, s, c, pairs, x, parent, out),
-            _ => step::<2, 1, 0>(link, s, c, pairs, x, parent, out),
-        }
+        with_perm!(link.perm, step(link, s, c, pairs, x, parent, out));
         for j in i..n {
             let m = columns[(n - 1 - j) / 2].n[2].to_array()[(n - 1 - j) % 2];
             mass_matrix[(i - 1, j)] = m;
             mass_matrix[(j, i - 1)] = m;
+        }
+    }
+}
+
+/// A spatial motion or force with plain arrays: angular and linear parts for motions
+/// ([rad/s, m/s] or their rates), linear and moment parts for forces [N, N·m].
+type Vec3 = [f64; 3];
+
+#[inline(always)]
+fn cross(a: &Vec3, b: &Vec3) -> Vec3 {
+    [
+        a[1] * b[2] - a[2] * b[1],
+        a[2] * b[0] - a[0] * b[2],
+        a[0] * b[1] - a[1] * b[0],
+    ]
+}
+
+#[inline(always)]
+fn add(a: &Vec3, b: &Vec3) -> Vec3 {
+    [a[0] + b[0], a[1] + b[1], a[2] + b[2]]
+}
+
+/// `Rᵀ·v` for `R = P·Rz(θ)`: undo the relabelling, then rotate by `−θ`.
+#[inline(always)]
+fn turn_in<const A: usize, const B: usize, const C: usize>(
+    link: &AxisLink,
+    s: f64,
+    c: f64,
+    v: &Vec3,
+) -> Vec3 {
+    let mut u = [0.0; 3];
+    u[A] = link.sign[0] * v[0];
+    u[B] = link.sign[1] * v[1];
+    u[C] = link.sign[2] * v[2];
+    [c * u[0] + s * u[1], c * u[1] - s * u[0], u[2]]
+}
+
+/// `R·v` for `R = P·Rz(θ)`.
+#[inline(always)]
+fn turn_out<const A: usize, const B: usize, const C: usize>(
+    link: &AxisLink,
+    s: f64,
+    c: f64,
+    v: &Vec3,
+) -> Vec3 {
+    let g = [c * v[0] - s * v[1], s * v[0] + c * v[1], v[2]];
+    [
+        link.sign[0] * g[A],
+        link.sign[1] * g[B],
+        link.sign[2] * g[C],
+    ]
+}
+
+/// The body's momentum-like product `I·(ω, v)` in origin form: `(m·v − h × ω, I·ω + h × v)`.
+#[inline(always)]
+fn inertia_mul(x: &Inertia6, w: &Vec3, v: &Vec3) -> (Vec3, Vec3) {
+    let [xx, yy, zz, xy, xz, yz] = x.i;
+    let hw = cross(&x.h, w);
+    let hv = cross(&x.h, v);
+    (
+        [
+            x.mass * v[0] - hw[0],
+            x.mass * v[1] - hw[1],
+            x.mass * v[2] - hw[2],
+        ],
+        [
+            xx * w[0] + xy * w[1] + xz * w[2] + hv[0],
+            xy * w[0] + yy * w[1] + yz * w[2] + hv[1],
+            xz * w[0] + yz * w[1] + zz * w[2] + hv[2],
+        ],
+    )
+}
+
+/// The outward state of RNEA at one body: velocity `(ω, v)` and spatial acceleration
+/// `(α, a)` of the turned frame, in that frame.
+#[derive(Clone, Copy)]
+struct Kinematics {
+    w: Vec3,
+    v: Vec3,
+    dw: Vec3,
+    dv: Vec3,
+}
+
+/// One outward step across joint `i` with rate `qd` and acceleration `qdd`, then the body's
+/// force `I·a + v ×* I·v` into `force`.
+#[inline(always)]
+#[allow(clippy::too_many_arguments)]
+fn rnea_out<const A: usize, const B: usize, const C: usize>(
+    link: &AxisLink,
+    s: f64,
+    c: f64,
+    qd: f64,
+    qdd: f64,
+    parent: &Kinematics,
+    this: &mut Kinematics,
+    force: &mut [Vec3; 2],
+) {
+    let p = &link.offset;
+    let mut w = turn_in::<A, B, C>(link, s, c, &parent.w);
+    let v = turn_in::<A, B, C>(link, s, c, &add(&parent.v, &cross(&parent.w, p)));
+    let mut dw = turn_in::<A, B, C>(link, s, c, &parent.dw);
+    let mut dv = turn_in::<A, B, C>(link, s, c, &add(&parent.dv, &cross(&parent.dw, p)));
+    w[2] += qd;
+    // v × (e_z·qd): angular ω × e_z·qd, linear v × e_z·qd.
+    dw[0] += w[1] * qd;
+    dw[1] -= w[0] * qd;
+    dw[2] += qdd;
+    dv[0] += v[1] * qd;
+    dv[1] -= v[0] * qd;
+    let body = &link.body;
+    let (fa, na) = inertia_mul(body, &dw, &dv);
+    let (fv, nv) = inertia_mul(body, &w, &v);
+    // v ×* (f, n) = (ω × f, ω × n + v × f).
+    let wf = cross(&w, &fv);
+    let wn = cross(&w, &nv);
+    let vf = cross(&v, &fv);
+    *force = [
+        add(&fa, &wf),
+        [
+            na[0] + wn[0] + vf[0],
+            na[1] + wn[1] + vf[1],
+            na[2] + wn[2] + vf[2],
+        ],
+    ];
+    *this = Kinematics { w, v, dw, dv };
+}
+
+/// The force of body `i` carried to its parent's turned frame: `(R·f, R·n + p × R·f)`, added.
+#[inline(always)]
+fn rnea_in<const A: usize, const B: usize, const C: usize>(
+    link: &AxisLink,
+    s: f64,
+    c: f64,
+    force: &[Vec3; 2],
+    parent: &mut [Vec3; 2],
+) {
+    let f = turn_out::<A, B, C>(link, s, c, &force[0]);
+    let n = turn_out::<A, B, C>(link, s, c, &force[1]);
+    let pf = cross(&link.offset, &f);
+    parent[0] = add(&parent[0], &f);
+    parent[1] = [
+        parent[1][0] + n[0] + pf[0],
+        parent[1][1] + n[1] + pf[1],
+        parent[1][2] + n[2] + pf[2],
+    ];
+}
+
+/// RNEA on the turned chain (Featherstone 2008, §5.3, in joint frames turned to rotate about
+/// z): velocities and accelerations outward with gravity as the base acceleration, forces
+/// inward, `τ_i` the z moment of body `i`'s force. `forces` has one entry per joint; `sin`,
+/// `cos` hold `sin q`, `cos q`. Torques go into `tau`.
+#[allow(clippy::too_many_arguments)]
+pub(crate) fn rnea_turned(
+    links: &[AxisLink],
+    gravity: &Vec3,
+    forces: &mut [[Vec3; 2]],
+    sin: &[f64],
+    cos: &[f64],
+    v: &[f64],
+    a: &[f64],
+    tau: &mut [f64],
+) {
+    let mut state = Kinematics {
+        w: [0.0; 3],
+        v: [0.0; 3],
+        dw: [0.0; 3],
+        dv: [-gravity[0], -gravity[1], -gravity[2]],
+    };
+    for (i, link) in links.iter().enumerate() {
+        let parent = state;
+        let (s, c) = (sin[i], cos[i]);
+        with_perm!(
+            link.perm,
+            rnea_out(link, s, c, v[i], a[i], &parent, &mut state, &mut forces[i])
+        );
+    }
+    for i in (0..links.len()).rev() {
+        tau[i] = forces[i][1][2];
+        if i > 0 {
+            let (head, tail) = forces.split_at_mut(i);
+            let link = &links[i];
+            with_perm!(
+                link.perm,
+                rnea_in(link, sin[i], cos[i], &tail[0], &mut head[i - 1])
+            );
         }
     }
 }
@@ -311,6 +504,28 @@ mod tests {
                 let b = crba(&model, &mut world, &q).unwrap();
                 assert!((a - b).amax() < 1e-12 * b.amax(), "{name}");
             }
+        }
+    }
+
+    /// RNEA on the turned chain equals the general joint-frame RNEA.
+    #[test]
+    fn turned_rnea_matches_joint_frame_rnea() {
+        let model = presets::preset("ur5e").unwrap();
+        let mut turned = Data::new(&model);
+        let mut general = Data::new(&model);
+        general.axis_chain = None;
+        for k in 0..20 {
+            let wave = |shift: usize, scale: f64| -> Vec<f64> {
+                (0..6)
+                    .map(|i| ((k * 5 + i * 3 + shift) as f64 * 0.41).sin() * scale)
+                    .collect()
+            };
+            let (q, v, a) = (wave(0, 3.0), wave(1, 2.0), wave(2, 5.0));
+            let x = crate::dynamics::rnea(&model, &mut turned, &q, &v, &a)
+                .unwrap()
+                .clone();
+            let y = crate::dynamics::rnea(&model, &mut general, &q, &v, &a).unwrap();
+            assert!((x - y).amax() < 1e-11 * y.amax());
         }
     }
 

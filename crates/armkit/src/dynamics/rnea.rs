@@ -3,8 +3,10 @@
 
 use nalgebra::DVector;
 
+use super::axis_chain::rnea_turned;
 use super::{check_forces, check_inputs};
 use crate::kinematics::local_placements;
+use crate::spatial::trig::sin_cos_slice;
 use crate::spatial::{Force, Motion};
 use crate::{Data, Error, Model};
 
@@ -46,6 +48,22 @@ pub(super) fn run(
     a: &[f64],
     fext: Option<&[Force]>,
 ) {
+    if let (Some(links), None) = (&data.axis_chain, fext) {
+        let n = model.nv();
+        sin_cos_slice(q, &mut data.sin[..n], &mut data.cos[..n]);
+        let g = model.gravity;
+        rnea_turned(
+            links,
+            &[g.x, g.y, g.z],
+            &mut data.axis_forces,
+            &data.sin,
+            &data.cos,
+            v,
+            a,
+            data.tau.as_mut_slice(),
+        );
+        return;
+    }
     let base_acceleration = Motion::new(-model.gravity, nalgebra::Vector3::zeros());
     local_placements(model, data, q);
     for (i, joint) in model.joints.iter().enumerate() {

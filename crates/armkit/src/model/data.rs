@@ -16,12 +16,14 @@ pub struct Data {
     pub joint_placements: Vec<Se3>,
     /// `world_t_frame` (after [`crate::kinematics::update_frame_placements`]).
     pub frame_placements: Vec<Se3>,
-    /// Spatial velocity of each joint frame, in that frame [m/s, rad/s].
+    /// Spatial velocity of each joint frame, in that frame [m/s, rad/s] (after
+    /// [`crate::kinematics::forward_kinematics_velocity`]; otherwise scratch of the recursions).
     pub velocities: Vec<Motion>,
-    /// Spatial acceleration of each joint frame, in that frame (gravity included as a base
-    /// acceleration by RNEA) [m/s², rad/s²].
+    /// Spatial acceleration of each joint frame, in that frame [m/s², rad/s²]: scratch of the
+    /// recursions, not an output (RNEA on an axis-aligned chain works in turned frames instead).
     pub accelerations: Vec<Motion>,
-    /// Spatial force transmitted to each body through its joint, in the joint frame [N, N·m].
+    /// Spatial force transmitted to each body through its joint, in the joint frame [N, N·m]:
+    /// scratch of the recursions, not an output.
     pub forces: Vec<Force>,
     /// Each joint's body inertia in origin form (from `model.inertias`).
     pub(crate) bodies: Vec<BodyInertia>,
@@ -31,6 +33,8 @@ pub struct Data {
     pub(crate) axis_chain: Option<Vec<AxisLink>>,
     /// Composite inertias in the turned frames (CRBA).
     pub(crate) axis_composites: Vec<Inertia6>,
+    /// Body forces `(f, n)` in the turned frames (RNEA).
+    pub(crate) axis_forces: Vec<[[f64; 3]; 2]>,
     /// Column forces in the turned frames (CRBA).
     pub(crate) axis_columns: Vec<ColumnPair>,
     /// Joint axis of motion in the joint frame, as a unit spatial motion.
@@ -100,6 +104,7 @@ impl Data {
             forces: vec![Force::zero(); n],
             axis_chain: axis_chain(model, &bodies),
             axis_composites: vec![Inertia6::default(); n],
+            axis_forces: vec![[[0.0; 3]; 2]; n],
             axis_columns: vec![ColumnPair::default(); n.div_ceil(2)],
             bodies,
             composites: vec![BodyInertia::default(); n],
