@@ -19,11 +19,13 @@ mod minv;
 mod newton_euler;
 mod rnea;
 
+pub(crate) use aba::AbaJoint;
 pub use aba::{aba, aba_with_forces};
-pub(crate) use axis_chain::{axis_chain, AxisLink, ColumnPair, Inertia6};
+pub(crate) use axis_chain::{axis_chain, AxisLink, Inertia6};
 pub(crate) use body::BodyInertia;
 pub use coriolis::coriolis_matrix;
 pub use crba::crba;
+pub(crate) use crba::ColumnPair;
 pub use energy::{kinetic_energy, potential_energy};
 pub use gravity::{gravity, nonlinear_effects};
 pub use minv::mass_matrix_inverse;

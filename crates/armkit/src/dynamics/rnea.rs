@@ -1,9 +1,12 @@
 //! RNEA, the recursive Newton–Euler algorithm for inverse dynamics (Luh, Walker & Paul 1980;
 //! Featherstone 2008, §5.3): `τ = M(q)·a + C(q, v)·v + g(q) − Σ J_iᵀ·f_ext,i`.
+//!
+//! Without external forces, axis-aligned serial chains run in joint frames turned to rotate
+//! about z ([`super::axis_chain`]); everything else in the model's joint frames.
 
 use nalgebra::DVector;
 
-use super::axis_chain::rnea_turned;
+use super::axis_chain::{add, cross, inertia_mul, turn_in, turn_out, with_perm, AxisLink, Vec3};
 use super::{check_forces, check_inputs};
 use crate::kinematics::local_placements;
 use crate::spatial::trig::sin_cos_slice;
@@ -93,6 +96,122 @@ pub(super) fn run(
         if let Some(p) = model.joints[i].parent {
             let fp = data.local_placements[i].act_force(&f);
             data.forces[p] += fp;
+        }
+    }
+}
+
+/// The outward state of RNEA at one body: velocity `(ω, v)` and spatial acceleration
+/// `(α, a)` of the turned frame, in that frame.
+#[derive(Clone, Copy)]
+struct Kinematics {
+    w: Vec3,
+    v: Vec3,
+    dw: Vec3,
+    dv: Vec3,
+}
+
+/// One outward step across joint `i` with rate `qd` and acceleration `qdd`, then the body's
+/// force `I·a + v ×* I·v` into `force`.
+#[inline(always)]
+#[allow(clippy::too_many_arguments)]
+fn rnea_out<const A: usize, const B: usize, const C: usize>(
+    link: &AxisLink,
+    s: f64,
+    c: f64,
+    qd: f64,
+    qdd: f64,
+    parent: &Kinematics,
+    this: &mut Kinematics,
+    force: &mut [Vec3; 2],
+) {
+    let p = &link.offset;
+    let mut w = turn_in::<A, B, C>(link, s, c, &parent.w);
+    let v = turn_in::<A, B, C>(link, s, c, &add(&parent.v, &cross(&parent.w, p)));
+    let mut dw = turn_in::<A, B, C>(link, s, c, &parent.dw);
+    let mut dv = turn_in::<A, B, C>(link, s, c, &add(&parent.dv, &cross(&parent.dw, p)));
+    w[2] += qd;
+    // v × (e_z·qd): angular ω × e_z·qd, linear v × e_z·qd.
+    dw[0] += w[1] * qd;
+    dw[1] -= w[0] * qd;
+    dw[2] += qdd;
+    dv[0] += v[1] * qd;
+    dv[1] -= v[0] * qd;
+    let body = &link.body;
+    let (fa, na) = inertia_mul(body, &dw, &dv);
+    let (fv, nv) = inertia_mul(body, &w, &v);
+    // v ×* (f, n) = (ω × f, ω × n + v × f).
+    let wf = cross(&w, &fv);
+    let wn = cross(&w, &nv);
+    let vf = cross(&v, &fv);
+    *force = [
+        add(&fa, &wf),
+        [
+            na[0] + wn[0] + vf[0],
+            na[1] + wn[1] + vf[1],
+            na[2] + wn[2] + vf[2],
+        ],
+    ];
+    *this = Kinematics { w, v, dw, dv };
+}
+
+/// The force of body `i` carried to its parent's turned frame: `(R·f, R·n + p × R·f)`, added.
+#[inline(always)]
+fn rnea_in<const A: usize, const B: usize, const C: usize>(
+    link: &AxisLink,
+    s: f64,
+    c: f64,
+    force: &[Vec3; 2],
+    parent: &mut [Vec3; 2],
+) {
+    let f = turn_out::<A, B, C>(link, s, c, &force[0]);
+    let n = turn_out::<A, B, C>(link, s, c, &force[1]);
+    let pf = cross(&link.offset, &f);
+    parent[0] = add(&parent[0], &f);
+    parent[1] = [
+        parent[1][0] + n[0] + pf[0],
+        parent[1][1] + n[1] + pf[1],
+        parent[1][2] + n[2] + pf[2],
+    ];
+}
+
+/// RNEA on the turned chain (Featherstone 2008, §5.3, in joint frames turned to rotate about
+/// z): velocities and accelerations outward with gravity as the base acceleration, forces
+/// inward, `τ_i` the z moment of body `i`'s force. `forces` has one entry per joint; `sin`,
+/// `cos` hold `sin q`, `cos q`. Torques go into `tau`.
+#[allow(clippy::too_many_arguments)]
+pub(crate) fn rnea_turned(
+    links: &[AxisLink],
+    gravity: &Vec3,
+    forces: &mut [[Vec3; 2]],
+    sin: &[f64],
+    cos: &[f64],
+    v: &[f64],
+    a: &[f64],
+    tau: &mut [f64],
+) {
+    let mut state = Kinematics {
+        w: [0.0; 3],
+        v: [0.0; 3],
+        dw: [0.0; 3],
+        dv: [-gravity[0], -gravity[1], -gravity[2]],
+    };
+    for (i, link) in links.iter().enumerate() {
+        let parent = state;
+        let (s, c) = (sin[i], cos[i]);
+        with_perm!(
+            link.perm,
+            rnea_out(link, s, c, v[i], a[i], &parent, &mut state, &mut forces[i])
+        );
+    }
+    for i in (0..links.len()).rev() {
+        tau[i] = forces[i][1][2];
+        if i > 0 {
+            let (head, tail) = forces.split_at_mut(i);
+            let link = &links[i];
+            with_perm!(
+                link.perm,
+                rnea_in(link, sin[i], cos[i], &tail[0], &mut head[i - 1])
+            );
         }
     }
 }

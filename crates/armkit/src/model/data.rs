@@ -3,7 +3,7 @@
 use nalgebra::{DMatrix, DVector, Matrix6xX};
 
 use super::Model;
-use crate::dynamics::{axis_chain, AxisLink, BodyInertia, ColumnPair, Inertia6};
+use crate::dynamics::{axis_chain, AbaJoint, AxisLink, BodyInertia, ColumnPair, Inertia6};
 use crate::spatial::{Force, Motion, Se3};
 
 /// Workspace for one thread. Created once with [`Data::new`]; the algorithms then only write
@@ -33,6 +33,8 @@ pub struct Data {
     pub(crate) axis_chain: Option<Vec<AxisLink>>,
     /// Composite inertias in the turned frames (CRBA).
     pub(crate) axis_composites: Vec<Inertia6>,
+    /// Per-joint articulated-body quantities in the turned frames (ABA).
+    pub(crate) axis_aba: Vec<AbaJoint>,
     /// Body forces `(f, n)` in the turned frames (RNEA).
     pub(crate) axis_forces: Vec<[[f64; 3]; 2]>,
     /// Column forces in the turned frames (CRBA).
@@ -104,6 +106,7 @@ impl Data {
             forces: vec![Force::zero(); n],
             axis_chain: axis_chain(model, &bodies),
             axis_composites: vec![Inertia6::default(); n],
+            axis_aba: vec![AbaJoint::default(); n],
             axis_forces: vec![[[0.0; 3]; 2]; n],
             axis_columns: vec![ColumnPair::default(); n.div_ceil(2)],
             bodies,
