@@ -37,9 +37,27 @@ fn count(f: impl FnOnce()) -> usize {
     ALLOCATIONS.load(Ordering::SeqCst) - before
 }
 
+/// The UR5e (axis-aligned: the turned-frame dynamics) and the same arm with one joint
+/// placement turned by 0.3 rad about its axis (not axis-aligned: the general recursions).
+fn models() -> [armkit::Model; 2] {
+    let aligned = presets::preset("ur5e").unwrap();
+    let mut turned = aligned.clone();
+    let p = &mut turned.joints[2].placement;
+    p.rotation *= armkit::spatial::Se3::rot_z(0.3).rotation;
+    [aligned, turned]
+}
+
 #[test]
 fn hot_paths_do_not_allocate() {
-    let model = presets::preset("ur5e").unwrap();
+    for model in models() {
+        hot_paths_of(&model);
+    }
+    // The counter itself works.
+    assert!(count(|| drop(vec![1u8; 16])) > 0);
+}
+
+fn hot_paths_of(model: &armkit::Model) {
+    let model = model.clone();
     let mut data = Data::new(&model);
     let q = [0.1, -1.2, 1.4, -0.3, 1.2, 0.5];
     let v = [0.3, -0.2, 0.5, 0.1, -0.4, 0.2];
@@ -67,7 +85,5 @@ fn hot_paths_do_not_allocate() {
             newton_euler(&model, &mut data, &q, &v, &a, None).unwrap();
         }
     });
-    assert_eq!(n, 0, "{n} allocations in the hot paths");
-    // The counter itself works.
-    assert!(count(|| drop(vec![1u8; 16])) > 0);
+    assert_eq!(n, 0, "{n} allocations in the hot paths of {}", model.name);
 }
