@@ -8,9 +8,9 @@ use anyhow::Context;
 use armkit::Model;
 use armkit_collision::Scene;
 use armkit_planning::{
-    first_violation, path_length, plan_path, verify_path, ArmGeometry, DiscreteMotionValidator,
-    GeometryChecker, Goal, InverseKinematics, JointSpace, PlanOptions, PlannerKind, Simplifier,
-    SphereChecker, Termination, VERIFY_RESOLUTION,
+    first_violation, path_length, plan_path, verify_and_shorten, verify_path, ArmGeometry,
+    DiscreteMotionValidator, GeometryChecker, Goal, InverseKinematics, JointSpace, PlanOptions,
+    PlannerKind, Simplifier, SphereChecker, Termination, VERIFY_RESOLUTION,
 };
 use nalgebra::{Isometry3, Quaternion, Translation3, UnitQuaternion};
 use serde_json::{json, Map, Value};
@@ -325,7 +325,9 @@ pub fn bench_plan(args: &BenchPlanArgs) -> anyhow::Result<Value> {
             let simplify_us = t.elapsed().as_secs_f64() * 1e6;
             let t = Instant::now();
             mv.set_resolution(VERIFY_RESOLUTION)?;
-            let verified = if s.is_exact() {
+            let verified = if s.is_exact() && args.simplify {
+                verify_and_shorten(&mut mv, &short, args.seed, &termination)?
+            } else if s.is_exact() {
                 verify_path(&mut mv, &short, args.seed, &termination)?
             } else {
                 None

@@ -28,7 +28,8 @@ pub use motion::{
     DEFAULT_RESOLUTION,
 };
 pub use planner::{
-    plan_path, verify_path, PlanOptions, PlannedPath, PlannerKind, VERIFY_RESOLUTION,
+    plan_path, verify_and_shorten, verify_path, PlanOptions, PlannedPath, PlannerKind,
+    VERIFY_RESOLUTION,
 };
 pub use rrt::Rrt;
 pub use rrt_connect::RrtConnect;

@@ -148,7 +148,12 @@ pub fn plan_path(
     let mut repaired_segments = 0;
     if let (Some(fine), true) = (options.verify_resolution, solution.is_exact()) {
         mv.set_resolution(fine)?;
-        match verify_path(&mut mv, &path, options.seed, &options.termination)? {
+        let verified = if options.simplify {
+            verify_and_shorten(&mut mv, &path, options.seed, &options.termination)?
+        } else {
+            verify_path(&mut mv, &path, options.seed, &options.termination)?
+        };
+        match verified {
             Some((verified, repaired)) => {
                 path = verified;
                 repaired_segments = repaired;
@@ -211,4 +216,21 @@ pub fn verify_path(
         repaired += 1;
     }
     Ok(Some((out, repaired)))
+}
+
+/// [`verify_path`], then, if segments had to be re-planned (raw RRT-Connect pieces), the
+/// simplifier again at the validator's resolution; it checks every edge it creates, so the
+/// result stays verified at that resolution.
+pub fn verify_and_shorten(
+    mv: &mut impl MotionValidator,
+    path: &[Vec<f64>],
+    seed: u64,
+    termination: &Termination,
+) -> Result<Option<(Vec<Vec<f64>>, usize)>> {
+    Ok(match verify_path(mv, path, seed, termination)? {
+        Some((verified, repaired)) if repaired > 0 => {
+            Some((Simplifier::new(seed).simplify(mv, &verified), repaired))
+        }
+        other => other,
+    })
 }

@@ -1,7 +1,7 @@
 //! Path simplification: vertex reduction (greedy: from each kept waypoint, jump to the farthest
 //! later waypoint reachable by one valid edge) and random shortcutting between points anywhere
-//! on the path (not only at waypoints), every new edge checked by the motion validator. The
-//! path never gets longer. The result goes to `armkit::trajectory` for timing.
+//! on the path (not only at waypoints), every new edge (including the pieces left of cut edges)
+//! checked by the motion validator. The path never gets longer. The result goes to `armkit::trajectory` for timing.
 
 use crate::motion::{path_length, MotionValidator};
 use crate::state_space::Sampler;
@@ -71,9 +71,13 @@ impl Simplifier {
             if space.distance(&a, &b) >= detour - 1e-9 {
                 continue;
             }
-            // `a` and `b` lie on validated edges but between their checked samples: check
-            // both as states (`check_motion` checks `b`).
-            if mv.is_valid(&a) && mv.check_motion(&a, &b) {
+            // `a` and `b` cut validated edges between their checked samples, so the two
+            // remaining pieces of those edges are checked as edges of their own too: every
+            // edge of the result has passed `check_motion` with its own samples.
+            if mv.check_motion(&path[i], &a)
+                && mv.check_motion(&a, &b)
+                && mv.check_motion(&b, &path[j + 1])
+            {
                 let tail = path.split_off(j + 1);
                 path.truncate(i + 1);
                 path.push(a.clone());
