@@ -1,8 +1,14 @@
-//! A fast `sin_cos` for joint angles, the one transcendental call in every kinematic recursion.
+//! A fast `sin_cos` for joint angles, the one transcendental call in every kinematic recursion,
+//! and a branch-free `atan2` for the analytic IK solvers, which take every joint angle from a
+//! `(sin, cos)` pair in one batch at the end of a solve.
 //!
-//! Cody–Waite reduction by π/2 with a three-part constant, then the minimax polynomials of
-//! Sun's fdlibm (`k_sin.c`, `k_cos.c`) on `[−π/4, π/4]`. Accurate to about one ulp for
-//! `|x| < 2^19·π/2`; larger arguments fall back to the standard library.
+//! `sin_cos`: Cody–Waite reduction by π/2 with a three-part constant, then the minimax
+//! polynomials of Sun's fdlibm (`k_sin.c`, `k_cos.c`) on `[−π/4, π/4]`. Accurate to about one
+//! ulp for `|x| < 2^19·π/2`; larger arguments fall back to the standard library.
+//!
+//! `atan2`: reduction to the first octant by symmetry, then by `atan(a) = π/4 + atan((a − 1) /
+//! (a + 1))` to `|t| ≤ tan(π/8)`, inside the range `[0, 7/16]` of fdlibm's `s_atan.c` minimax
+//! polynomial; one division per angle and no branch, so slices vectorise.
 
 const INV_PIO2: f64 = std::f64::consts::FRAC_2_PI;
 // π/2 split so that k·PIO2_1 is exact for |k| < 2^20.
@@ -51,6 +57,70 @@ pub fn sin_cos_slice(x: &[f64], sin: &mut [f64], cos: &mut [f64]) {
 /// Arguments below this are reduced exactly with the three-part π/2.
 const MAX_REDUCED: f64 = 8.0e5;
 
+// fdlibm `s_atan.c`: atan(t) = t − t·(z·P(z²) + z²·Q(z²)), z = t², for |t| < 7/16.
+const AT: [f64; 11] = [
+    3.333_333_333_333_293_2e-1,
+    -1.999_999_999_987_648_3e-1,
+    1.428_571_427_250_346_6e-1,
+    -1.111_111_040_546_235_6e-1,
+    9.090_887_133_436_507e-2,
+    -7.691_876_205_044_83e-2,
+    6.661_073_137_387_531e-2,
+    -5.833_570_133_790_573_5e-2,
+    4.976_877_994_615_932_4e-2,
+    -3.653_157_274_421_691_6e-2,
+    1.628_582_011_536_578_2e-2,
+];
+/// tan(π/8) = √2 − 1.
+const TAN_PI_8: f64 = 0.414_213_562_373_095_03;
+// π/4, π/2 and π as a double plus the rounding error of that double.
+const PIO4_HI: f64 = std::f64::consts::FRAC_PI_4;
+const PIO4_LO: f64 = 3.061_616_997_868_383e-17;
+const PIO2_HI: f64 = std::f64::consts::FRAC_PI_2;
+const PIO2_LO: f64 = 6.123_233_995_736_766e-17;
+const PI_HI: f64 = std::f64::consts::PI;
+const PI_LO: f64 = 1.224_646_799_147_353_2e-16;
+
+/// `atan2(y, x)` [rad] in `[−π, π]`, within about two ulps of the standard library for finite
+/// arguments, with the same signs of zero and `atan2(0, 0) = 0`; NaN in, NaN out (infinite
+/// arguments are not supported).
+#[inline(always)]
+pub fn atan2(y: f64, x: f64) -> f64 {
+    let (ax, ay) = (x.abs(), y.abs());
+    // First octant: atan(lo/hi) with lo ≤ hi.
+    let swap = ay > ax;
+    let (hi, lo) = if swap { (ay, ax) } else { (ax, ay) };
+    // Above tan(π/8), atan(lo/hi) = π/4 + atan((lo − hi)/(lo + hi)).
+    let shift = lo > TAN_PI_8 * hi;
+    let (num, den) = if shift { (lo - hi, lo + hi) } else { (lo, hi) };
+    let t = if hi == 0.0 { 0.0 } else { num / den };
+    let z = t * t;
+    let w = z * z;
+    let s1 = z * (AT[0] + w * (AT[2] + w * (AT[4] + w * (AT[6] + w * (AT[8] + w * AT[10])))));
+    let s2 = w * (AT[1] + w * (AT[3] + w * (AT[5] + w * (AT[7] + w * AT[9]))));
+    let atan_t = t - t * (s1 + s2);
+    let r = if shift {
+        PIO4_HI + (atan_t + PIO4_LO)
+    } else {
+        atan_t
+    };
+    let r = if swap { (PIO2_HI - r) + PIO2_LO } else { r };
+    let r = if x.is_sign_negative() {
+        (PI_HI - r) + PI_LO
+    } else {
+        r
+    };
+    r.copysign(y)
+}
+
+/// `out[i] = atan2(y[i], x[i])` for slices of one length (see [`atan2`]).
+#[inline]
+pub fn atan2_slice(y: &[f64], x: &[f64], out: &mut [f64]) {
+    for ((o, y), x) in out.iter_mut().zip(y).zip(x) {
+        *o = atan2(*y, *x);
+    }
+}
+
 #[inline(always)]
 fn reduced_sin_cos(x: f64) -> (f64, f64) {
     // Round to nearest by adding and removing 1.5·2^52 (no libm call); the low mantissa bits
@@ -76,7 +146,50 @@ fn reduced_sin_cos(x: f64) -> (f64, f64) {
 
 #[cfg(test)]
 mod tests {
-    use super::sin_cos;
+    use super::{atan2, sin_cos};
+
+    #[test]
+    fn atan2_matches_the_standard_library() {
+        let mut worst = 0.0f64;
+        let mut x = -3.0;
+        while x < 3.0 {
+            let mut y = -3.0;
+            while y < 3.0 {
+                let (a, a0) = (atan2(y, x), y.atan2(x));
+                worst = worst.max((a - a0).abs() / a0.abs().max(f64::MIN_POSITIVE));
+                y += 7.31e-3;
+            }
+            x += 6.97e-3;
+        }
+        // Near the octant boundaries, the axes and tan(π/8), and across scales.
+        for &(y, x) in &[
+            (1.0, 1.0),
+            (1.0, 1.0 + 1e-15),
+            (0.414_213_562_373_095, 1.0),
+            (0.414_213_562_373_096, 1.0),
+            (1e-300, 1.0),
+            (1.0, 1e-300),
+            (-1e-20, -1.0),
+            (3e200, -2e200),
+            (-0.5, 1e-17),
+        ] {
+            for (y, x) in [(y, x), (-y, x), (y, -x), (-y, -x), (x, y)] {
+                let (a, a0) = (atan2(y, x), y.atan2(x));
+                worst = worst.max((a - a0).abs() / a0.abs());
+            }
+        }
+        assert!(worst < 4.5e-16, "worst relative error {worst:e}");
+        for (y, x) in [(0.0, 0.0), (-0.0, 0.0), (0.0, -0.0), (-0.0, -0.0), (0.0, -1.0)] {
+            assert_eq!(atan2(y, x).to_bits(), y.atan2(x).to_bits(), "({y}, {x})");
+        }
+        assert!(atan2(f64::NAN, 1.0).is_nan() && atan2(1.0, f64::NAN).is_nan());
+        let (ys, xs) = ([0.3, -2.0, 0.0], [-1.0, 0.5, 2.0]);
+        let mut out = [0.0; 3];
+        super::atan2_slice(&ys, &xs, &mut out);
+        for i in 0..3 {
+            assert_eq!(out[i].to_bits(), atan2(ys[i], xs[i]).to_bits());
+        }
+    }
 
     #[test]
     fn slice_version_matches() {
