@@ -18,6 +18,7 @@
 //! solver is built.
 
 pub mod detect;
+mod frames;
 pub mod limits;
 pub mod numeric;
 mod poe;
@@ -208,7 +209,6 @@ pub enum IkError {
     Input(#[from] crate::Error),
 }
 
-/// Checks that a target pose is finite.
 /// Refuses a request made with another model than the one a solver was built for (compared by
 /// the geometry fingerprint of `frame`'s chain), or with a non-finite target.
 pub(crate) fn check_request(
@@ -227,6 +227,7 @@ pub(crate) fn check_request(
     check_target(target)
 }
 
+/// Checks that a target pose is finite.
 pub(crate) fn check_target(target: &Se3) -> Result<(), IkError> {
     if target
         .rotation
@@ -285,63 +286,161 @@ impl IkSolver {
     }
 }
 
-/// Gathers the candidates of an analytic solver: wraps them into the limits, polishes them on
-/// the exact chain when the model is only nearly ideal, and keeps the best least-squares
-/// candidate for the `Unreachable` error.
-pub(crate) struct Collector<'a> {
-    pub out: &'a mut Solutions,
-    pub bounds: &'a JointBounds,
-    pub apply_limits: bool,
-    /// The exact chain, for Newton polishing.
-    pub chain: &'a poe::Chain6,
-    /// Polish every solution (the model is only nearly ideal); otherwise only those in a
-    /// singular band, where the closed form loses digits.
-    pub polish_all: bool,
-    pub target: &'a Se3,
-    pub exact: usize,
-    pub least_squares: Option<([f64; 6], f64)>,
+/// At most six angles per solution in one solve's [`Angles`].
+const MAX_ANGLES: usize = 6 * MAX_SOLUTIONS;
+
+/// The joint angles of one analytic solve, kept as `atan2` arguments (proportional to
+/// `(sin θ, cos θ)`) while the solver branches, and evaluated together in one vectorised
+/// [`atan2_slice`](crate::spatial::trig::atan2_slice) at the end. Solutions refer to them by
+/// index, so an angle shared by several solutions is evaluated once.
+pub(crate) struct Angles {
+    y: [f64; MAX_ANGLES],
+    x: [f64; MAX_ANGLES],
+    len: usize,
 }
 
-impl Collector<'_> {
-    /// An exact solution.
-    pub fn exact(&mut self, mut q: [f64; 6], singular: Singularity) {
-        for v in q.iter_mut() {
-            *v = subproblem::wrap_pi(*v);
+impl Angles {
+    fn new() -> Self {
+        Self {
+            y: [0.0; MAX_ANGLES],
+            x: [0.0; MAX_ANGLES],
+            len: 0,
         }
-        if self.polish_all || singular.any() {
-            self.chain.refine(self.target, &mut q, 4);
+    }
+
+    /// Adds the angle `atan2(y, x)` and returns its index.
+    #[inline]
+    pub fn push(&mut self, y: f64, x: f64) -> u8 {
+        self.y[self.len] = y;
+        self.x[self.len] = x;
+        self.len += 1;
+        (self.len - 1) as u8
+    }
+
+    /// Adds the angle of a pair and returns its index.
+    #[inline]
+    pub fn push_sc(&mut self, a: subproblem::SinCos) -> u8 {
+        self.push(a.s, a.c)
+    }
+}
+
+/// A solution of an analytic solver before its angles are evaluated.
+#[derive(Clone, Copy, Debug, Default)]
+struct Candidate {
+    /// Indices into [`Angles`], one per joint (the solver's `assemble` maps them to joints).
+    angle: [u8; 6],
+    singular: Singularity,
+    /// Residual of the failing subproblem; 0 for an exact solution.
+    residual: f64,
+}
+
+/// Gathers the candidates of an analytic solver: evaluates their angles in one batch, wraps
+/// them into the limits, polishes them on the exact chain when the model is only nearly ideal,
+/// and keeps the best least-squares candidate for the `Unreachable` error.
+pub(crate) struct Collector<'a> {
+    out: &'a mut Solutions,
+    bounds: &'a JointBounds,
+    apply_limits: bool,
+    /// The exact chain, for Newton polishing.
+    chain: &'a poe::Chain6,
+    /// Polish every solution (the model is only nearly ideal); otherwise only those in a
+    /// singular band, where the closed form loses digits.
+    polish_all: bool,
+    target: &'a Se3,
+    /// The angles of the candidates.
+    pub angles: Angles,
+    candidates: [Candidate; MAX_SOLUTIONS],
+    len: usize,
+}
+
+impl<'a> Collector<'a> {
+    /// An empty collection writing into `out` (cleared).
+    pub fn new(
+        out: &'a mut Solutions,
+        bounds: &'a JointBounds,
+        apply_limits: bool,
+        chain: &'a poe::Chain6,
+        polish_all: bool,
+        target: &'a Se3,
+    ) -> Self {
+        out.clear();
+        Self {
+            out,
+            bounds,
+            apply_limits,
+            chain,
+            polish_all,
+            target,
+            angles: Angles::new(),
+            candidates: [Candidate::default(); MAX_SOLUTIONS],
+            len: 0,
         }
-        self.exact += 1;
-        let q = if self.apply_limits {
-            match self.bounds.wrap(&q) {
-                Some(q) => q,
-                None => return,
-            }
-        } else {
-            q
+    }
+
+    /// A candidate: indices into [`Collector::angles`], its flags, and the residual of its
+    /// failing subproblem (0 for an exact solution).
+    #[inline]
+    pub fn candidate(&mut self, angle: [u8; 6], singular: Singularity, residual: f64) {
+        self.candidates[self.len] = Candidate {
+            angle,
+            singular,
+            residual,
         };
-        self.out.push(q, singular);
+        self.len += 1;
     }
 
-    /// A least-squares candidate with the residual of its failing subproblem.
-    pub fn least_squares(&mut self, mut q: [f64; 6], residual: f64) {
-        for v in q.iter_mut() {
-            *v = subproblem::wrap_pi(*v);
+    /// Evaluates the angles, turns each candidate into a configuration with `assemble`
+    /// (angle values, the candidate's indices), and gives the typed result.
+    pub fn finish(
+        self,
+        assemble: impl Fn(&[f64; MAX_ANGLES], &[u8; 6]) -> [f64; 6],
+    ) -> Result<(), IkError> {
+        let mut values = [0.0; MAX_ANGLES];
+        let n = self.angles.len;
+        crate::spatial::trig::atan2_slice(
+            &self.angles.y[..n],
+            &self.angles.x[..n],
+            &mut values[..n],
+        );
+        let mut exact = 0;
+        let mut least_squares: Option<([f64; 6], f64)> = None;
+        for k in 0..self.len {
+            let Candidate {
+                angle,
+                singular,
+                residual,
+            } = self.candidates[k];
+            let mut q = assemble(&values, &angle);
+            for v in q.iter_mut() {
+                *v = subproblem::wrap_pi(*v);
+            }
+            if residual > 0.0 {
+                match least_squares {
+                    Some((_, r)) if r <= residual => {}
+                    _ => least_squares = Some((q, residual)),
+                }
+                continue;
+            }
+            if self.polish_all || singular.any() {
+                self.chain.refine(self.target, &mut q, 4);
+            }
+            exact += 1;
+            let q = if self.apply_limits {
+                match self.bounds.wrap(&q) {
+                    Some(q) => q,
+                    None => continue,
+                }
+            } else {
+                q
+            };
+            self.out.push(q, singular);
         }
-        match self.least_squares {
-            Some((_, r)) if r <= residual => {}
-            _ => self.least_squares = Some((q, residual)),
-        }
-    }
-
-    /// The typed result.
-    pub fn finish(self) -> Result<(), IkError> {
         if !self.out.is_empty() {
             Ok(())
-        } else if self.exact > 0 {
-            Err(IkError::OutsideLimits { count: self.exact })
+        } else if exact > 0 {
+            Err(IkError::OutsideLimits { count: exact })
         } else {
-            let (nearest, residual) = match self.least_squares {
+            let (nearest, residual) = match least_squares {
                 Some((q, r)) => (Some(q), r),
                 None => (None, f64::INFINITY),
             };
@@ -350,17 +449,26 @@ impl Collector<'_> {
     }
 }
 
-/// The roots of a subproblem-4 outcome, whether they are exact, their residual, and whether
-/// they count as singular (merged or closer than `2·tol` [rad]).
-pub(crate) fn roots(s: subproblem::Sp4, free: f64, tol: f64) -> ([f64; 2], usize, f64, bool) {
-    use subproblem::Sp4;
+/// The roots of a subproblem-4 outcome (the seed's angle `free` [rad] when every angle solves
+/// it), how many there are, their residual, and whether they count as singular (merged, or
+/// closer than `2·tol` [rad]).
+pub(crate) fn roots(
+    s: subproblem::Roots,
+    free: f64,
+    tol: f64,
+) -> ([subproblem::SinCos; 2], usize, f64, bool) {
+    use subproblem::{Roots, SinCos};
     match s {
-        Sp4::Two(a, b) => {
-            let near = subproblem::wrap_pi(a - b).abs() < 2.0 * tol;
+        Roots::Two(a, b) => {
+            let gap = a.sub(b);
+            let near = gap.c > 0.0 && gap.s.abs() < 2.0 * tol;
             ([a, b], 2, 0.0, near)
         }
-        Sp4::Tangent(a) => ([a, a], 1, 0.0, true),
-        Sp4::Free => ([free, free], 1, 0.0, true),
-        Sp4::LeastSquares(a, r) => ([a, a], 1, r, false),
+        Roots::Tangent(a) => ([a, a], 1, 0.0, true),
+        Roots::Free => {
+            let a = SinCos::of(free);
+            ([a, a], 1, 0.0, true)
+        }
+        Roots::LeastSquares(a, r) => ([a, a], 1, r, false),
     }
 }

@@ -16,13 +16,17 @@
 //! 4. `rot(h4, −q4)·R36·h6 = rot(h5, q5)·h6`: subproblem 2, `(q4, q5)` (two wrist flips; `q4`
 //!    free at the wrist singularity, where the seed's value is kept), then subproblem 1 for `q6`.
 //!
+//! Every angle is carried as a `(sin, cos)` pair through the branches, `R2·R3` is the single
+//! rotation `rot(h, q2 ± q3)`, and `R06 = R_0T·R_6Tᵀ` enters only on `h6` and on a perpendicular
+//! of it; the joint values are taken by one batch of `atan2` at the end.
+//!
 //! All vectors in the base frame at `q = 0`; angles [rad], lengths [m].
 
-use nalgebra::Vector3;
+use nalgebra::{Matrix3, Vector3};
 
 use super::detect::{fingerprint, spherical_pattern, Ideal, DEFAULT_TOLERANCE, POLISH_ABOVE};
 use super::poe::Chain6;
-use super::subproblem::{rotate, rotate_sc, sp1, sp2, sp3, sp4, Sp2};
+use super::subproblem::{rotate, sp1, SinCos, Sp2, Sp2Roots, Sp3, Sp4};
 use super::{roots, Collector, IkError, JointBounds, Singularity, Solutions};
 use crate::spatial::Se3;
 use crate::Model;
@@ -37,10 +41,18 @@ pub struct SphericalWristSolver {
     fingerprint: u64,
     frame: usize,
     g: Ideal,
+    /// `R_6Tᵀ`, so that `R06 = R_0T·R_6Tᵀ`.
+    r_t6: Matrix3<f64>,
     /// `hᵀ·(p12 + p23 + p34)` [m]: the shoulder offset along axes 2, 3.
     offset: f64,
+    /// `h3 = sign3·h2`.
+    sign3: f64,
     /// A unit vector perpendicular to axis 6.
     perp6: Vector3<f64>,
+    /// Step 2: `|rot(h3, q3)·p34 + p23| = |v|`.
+    sp3_q3: Sp3,
+    /// Step 4: `rot(h4, −q4)·R36·h6 = rot(h5, q5)·h6`.
+    sp2_wrist: Sp2,
     chain: Chain6,
     polish_all: bool,
     bounds: JointBounds,
@@ -75,8 +87,12 @@ impl SphericalWristSolver {
             model_name: model.name.clone(),
             fingerprint: fingerprint(model, frame),
             frame,
+            r_t6: g.r_6t.transpose(),
             offset: g.h[1].dot(&(g.p[1] + g.p[2] + g.p[3])),
+            sign3: g.h[2].dot(&g.h[1]).signum(),
             perp6: h6.cross(&pick).normalize(),
+            sp3_q3: Sp3::new(&g.h[2], &g.p[3], &(-g.p[2])),
+            sp2_wrist: Sp2::new(&g.h[3], &g.h[4], &g.h[5]),
             polish_all: g.deviation > POLISH_ABOVE,
             chain,
             g,
@@ -115,86 +131,91 @@ impl SphericalWristSolver {
             &self.model_name,
             target,
         )?;
-        out.clear();
         let free = seed.copied().unwrap_or([0.0; 6]);
         let tol = self.singular_tolerance;
         let (h, p) = (&self.g.h, &self.g.p);
-        let r06 = target.rotation * self.g.r_6t.transpose();
+        let r06 = target.rotation * self.r_t6;
         let e1 = target.translation - r06 * p[6] - p[0];
-        let mut c = Collector {
+        let mut c = Collector::new(
             out,
-            bounds: &self.bounds,
-            apply_limits: self.apply_limits,
-            chain: &self.chain,
-            polish_all: self.polish_all,
+            &self.bounds,
+            self.apply_limits,
+            &self.chain,
+            self.polish_all,
             target,
-            exact: 0,
-            least_squares: None,
-        };
-        let shoulder_near = h[0].cross(&e1).norm() < tol;
+        );
+        let shoulder_near = h[0].cross(&e1).norm_squared() < tol * tol;
         // R36 = (R1·R2·R3)ᵀ·R06 is only needed on h6 and on a perpendicular of it.
         let (u6, w6) = (r06 * h[5], r06 * self.perp6);
-        let (q1s, n1, res1, sing1) =
-            roots(sp4(&e1, &h[0], &h[1], self.offset, TANGENT), free[0], tol);
+        // 1. q1: e1ᵀ·rot(h1, q1)·h = offset.
+        let (q1s, n1, res1, sing1) = roots(
+            Sp4::new(&e1, &h[0], &h[1]).solve(self.offset, TANGENT),
+            free[0],
+            tol,
+        );
         for &q1 in &q1s[..n1] {
-            let (s1, c1) = q1.sin_cos();
-            let v = rotate_sc(&h[0], -s1, c1, &e1) - p[1];
-            let (u1, w1) = (
-                rotate_sc(&h[0], -s1, c1, &u6),
-                rotate_sc(&h[0], -s1, c1, &w6),
-            );
+            let i1 = c.angles.push_sc(q1);
+            let v = rotate(&h[0], q1.neg(), &e1) - p[1];
+            let (u1, w1) = (rotate(&h[0], q1.neg(), &u6), rotate(&h[0], q1.neg(), &w6));
+            // 2. q3 (elbow up / down).
             let (q3s, n3, res3, elbow) =
-                roots(sp3(&h[2], &p[3], &(-p[2]), v.norm(), TANGENT), free[2], tol);
+                roots(self.sp3_q3.solve(v.norm_squared(), TANGENT), free[2], tol);
             for &q3 in &q3s[..n3] {
+                let i3 = c.angles.push_sc(q3);
+                // 3. q2.
                 let y = p[2] + rotate(&h[2], q3, &p[3]);
-                let q2 = sp1(&h[1], &y, &v).unwrap_or(free[1]);
-                let (s2, c2) = q2.sin_cos();
-                let (s3, c3) = q3.sin_cos();
-                let back =
-                    |x: &Vector3<f64>| rotate_sc(&h[2], -s3, c3, &rotate_sc(&h[1], -s2, c2, x));
-                let (a6, b6) = (back(&u1), back(&w1)); // R36·h6, R36·perp6
-                let wrist = h[3].cross(&a6).norm() < tol;
-                let mut wrists = [(0.0, 0.0); 2];
+                let q2 = match sp1(&h[1], &y, &v) {
+                    Some((y, x)) => SinCos::from_vector(y, x),
+                    None => SinCos::of(free[1]),
+                };
+                let i2 = c.angles.push_sc(q2);
+                // R2·R3 = rot(h, q2 + sign3·q3).
+                let q23 = q2.add(if self.sign3 > 0.0 { q3 } else { q3.neg() });
+                let (a6, b6) = (rotate(&h[1], q23.neg(), &u1), rotate(&h[1], q23.neg(), &w1)); // R36·h6, R36·perp6
+                let wrist = h[3].cross(&a6).norm_squared() < tol * tol;
+                // 4. (q4, q5), then q6.
+                let mut wrists = [(SinCos::ZERO, SinCos::ZERO); 2];
                 let mut res_w = 0.0;
-                let nw = match sp2(&h[3], &a6, &h[4], &h[5]) {
-                    Sp2::Exact(s, n) => {
+                let nw = match self.sp2_wrist.solve(&a6) {
+                    Sp2Roots::Exact(s, n) => {
                         for (w, (t1, t2)) in wrists.iter_mut().zip(s) {
-                            *w = (-t1, t2);
+                            *w = (t1.neg(), t2);
                         }
                         n
                     }
-                    Sp2::FreeFirst => {
-                        let q4 = free[3];
-                        let target6 = rotate(&h[3], -q4, &a6);
-                        wrists[0] = (q4, sp1(&h[4], &h[5], &target6).unwrap_or(0.0));
+                    Sp2Roots::FreeFirst => {
+                        let q4 = SinCos::of(free[3]);
+                        let target6 = rotate(&h[3], q4.neg(), &a6);
+                        let q5 = match sp1(&h[4], &h[5], &target6) {
+                            Some((y, x)) => SinCos::from_vector(y, x),
+                            None => SinCos::ZERO,
+                        };
+                        wrists[0] = (q4, q5);
                         1
                     }
-                    Sp2::LeastSquares(t1, t2) => {
+                    Sp2Roots::LeastSquares(t1, t2) => {
                         res_w = (rotate(&h[3], t1, &a6) - rotate(&h[4], t2, &h[5])).norm();
-                        wrists[0] = (-t1, t2);
+                        wrists[0] = (t1.neg(), t2);
                         1
                     }
                 };
                 for &(q4, q5) in &wrists[..nw] {
-                    let x = rotate(&h[4], -q5, &rotate(&h[3], -q4, &b6)); // R45ᵀ·R36·perp6
-                    let q6 = sp1(&h[5], &self.perp6, &x).unwrap_or(0.0);
-                    let q = [q1, q2, q3, q4, q5, q6];
+                    let x = rotate(&h[4], q5.neg(), &rotate(&h[3], q4.neg(), &b6)); // R45ᵀ·R36·perp6
+                    let i6 = match sp1(&h[5], &self.perp6, &x) {
+                        Some((y, x)) => c.angles.push(y, x),
+                        None => c.angles.push_sc(SinCos::ZERO),
+                    };
+                    let (i4, i5) = (c.angles.push_sc(q4), c.angles.push_sc(q5));
+                    let singular = Singularity {
+                        wrist,
+                        shoulder: sing1 || shoulder_near,
+                        elbow,
+                    };
                     let residual = res1.max(res3).max(res_w);
-                    if residual > 0.0 {
-                        c.least_squares(q, residual);
-                    } else {
-                        c.exact(
-                            q,
-                            Singularity {
-                                wrist,
-                                shoulder: sing1 || shoulder_near,
-                                elbow,
-                            },
-                        );
-                    }
+                    c.candidate([i1, i2, i3, i4, i5, i6], singular, residual);
                 }
             }
         }
-        c.finish()
+        c.finish(|v, i| i.map(|k| v[k as usize]))
     }
 }

@@ -15,15 +15,24 @@
 //! 5. the planar 3R problem `R2·(p23 + R3·p34) = R1ᵀ·(e − p01) − p12 − R234·p45`:
 //!    subproblem 3 for `q3`, subproblem 1 for `q2`, and `q4` from the sum.
 //!
+//! Every angle is carried as a `(sin, cos)` pair through the branches (subproblems 3 and 4 by
+//! their closed-form roots, subproblem 1 by its `atan2` arguments), in constant frames where
+//! each joint rotation is a plane rotation ([`frames`](super::frames)): the shoulder frame for
+//! `R1`, the arm plane for `R2`, `R3`, `R4` and the frame `(a6, h6 × a6, h6)` of axis 6 for
+//! `R6`. The target enters once, as `R06` on that frame's axes; each branch then costs a few
+//! scalar products, and the joint values are taken by one batch of `atan2` at the end, with
+//! `q4` from the sum `ψ = q2 + q3 + q4`.
+//!
 //! All vectors in the base frame at `q = 0`; angles [rad], lengths [m].
 
-use nalgebra::Vector3;
+use nalgebra::{Matrix3, Vector3};
 
-use super::detect::{fingerprint, ur_pattern, Ideal, DEFAULT_TOLERANCE, POLISH_ABOVE};
+use super::detect::{fingerprint, ur_pattern, DEFAULT_TOLERANCE, POLISH_ABOVE};
+use super::frames::{frame, rotate_z, Shoulder, Swing};
 use super::poe::Chain6;
-use super::subproblem::{rotate, rotate_sc, sp1, sp3, sp4};
+use super::subproblem::{sp1_z, SinCos, Sp3, Sp4};
 use super::{roots, Collector, IkError, JointBounds, Singularity, Solutions};
-use crate::spatial::{so3, Se3};
+use crate::spatial::Se3;
 use crate::Model;
 
 /// Relative band in which subproblem roots are merged into one tangent root.
@@ -35,14 +44,29 @@ pub struct UrSolver {
     model_name: String,
     fingerprint: u64,
     frame: usize,
-    g: Ideal,
+    /// The frames of joint 1 and axes 2–4.
+    shoulder: Shoulder,
+    /// `R_6Tᵀ·F6ᵀ`, with `F6` the rows `a6`, `h6 × a6`, `h6` of axis 6's frame: the target
+    /// rotation times it gives `R06` on those axes.
+    tool: Matrix3<f64>,
+    /// `R_6Tᵀ·p6T` [m]: `R06·p6T = R_0T·tool_offset`.
+    tool_offset: Vector3<f64>,
+    /// `p01` in the shoulder frame [m].
+    origin: Vector3<f64>,
+    /// `p12`, `p23`, `p34`, `p45` in arm-plane coordinates [m].
+    p_plane: [Vector3<f64>; 4],
     /// `hᵀ·(p12 + p23 + p34 + p45)` [m]: the constant second row of `T_1^4`.
     offset: f64,
-    /// A unit vector perpendicular to `h`.
-    perp: Vector3<f64>,
     /// `hᵢ = signᵢ·h` for joints 3 and 4.
     sign3: f64,
     sign4: f64,
+    /// Step 2: `hᵀ·rot(h5, q5)·h6 = d5`.
+    sp4_q5: Sp4,
+    /// `rot(h5, θ)·h` and `rot(h5, θ)·perp` in axis 6's frame.
+    swing_h: Swing,
+    swing_perp: Swing,
+    /// Step 5: `|rot(h3, q3)·p34 + p23| = |v|`.
+    sp3_q3: Sp3,
     /// The exact chain (Newton polishing of near-singular or nearly-ideal solutions).
     chain: Chain6,
     polish_all: bool,
@@ -62,26 +86,38 @@ impl UrSolver {
     }
 
     /// Builds the solver with a detection tolerance [rad, m].
-    pub fn with_tolerance(model: &Model, frame: usize, tol: f64) -> Result<Self, IkError> {
-        let chain = Chain6::from_model(model, frame, "ur")?;
+    pub fn with_tolerance(model: &Model, frame_id: usize, tol: f64) -> Result<Self, IkError> {
+        let chain = Chain6::from_model(model, frame_id, "ur")?;
         let g = ur_pattern(&chain, tol).map_err(|reason| IkError::NotApplicable {
             solver: "ur",
             reason,
         })?;
-        let h = g.h[1];
-        let offset = h.dot(&(g.p[1] + g.p[2] + g.p[3] + g.p[4]));
-        let perp = h.cross(&g.h[0]).normalize();
+        let (h, p) = (&g.h, &g.p);
+        let axis = h[1];
+        let shoulder = Shoulder::new(&h[0], &axis);
+        // Axis 6's frame, with a6 along the part of h5 perpendicular to h6.
+        let a6 = (h[4] - h[5] * h[4].dot(&h[5])).normalize();
+        let f6 = frame(&a6, &h[5]);
+        let r_t6 = g.r_6t.transpose();
+        let perp = shoulder.frame().row(0).transpose();
         Ok(Self {
             model_name: model.name.clone(),
-            fingerprint: fingerprint(model, frame),
-            frame,
-            sign3: g.h[2].dot(&h).signum(),
-            sign4: g.h[3].dot(&h).signum(),
-            offset,
-            perp,
+            fingerprint: fingerprint(model, frame_id),
+            frame: frame_id,
+            tool: r_t6 * f6.transpose(),
+            tool_offset: r_t6 * p[6],
+            origin: shoulder.frame() * p[0],
+            p_plane: [1, 2, 3, 4].map(|i| shoulder.in_plane(&p[i])),
+            offset: axis.dot(&(p[1] + p[2] + p[3] + p[4])),
+            sign3: h[2].dot(&axis).signum(),
+            sign4: h[3].dot(&axis).signum(),
+            sp4_q5: Sp4::new(&axis, &h[4], &h[5]),
+            swing_h: Swing::new(&h[4], &axis, &f6),
+            swing_perp: Swing::new(&h[4], &perp, &f6),
+            sp3_q3: Sp3::new(&h[2], &p[3], &(-p[2])),
             polish_all: g.deviation > POLISH_ABOVE,
+            shoulder,
             chain,
-            g,
             bounds: JointBounds::from_model(model),
             singular_tolerance: 1e-6,
             apply_limits: true,
@@ -119,68 +155,89 @@ impl UrSolver {
             &self.model_name,
             target,
         )?;
-        out.clear();
         let free = seed.copied().unwrap_or([0.0; 6]);
         let tol = self.singular_tolerance;
-        let (h, p) = (&self.g.h, &self.g.p);
-        let axis = h[1];
-        let r06 = target.rotation * self.g.r_6t.transpose();
-        let e1 = target.translation - r06 * p[6] - p[0];
-        let mut c = Collector {
+        let [p12, p23, p34, p45] = &self.p_plane;
+        // The target in the shoulder frame: R06 on axis 6's frame (columns) and the
+        // intersection e of axes 5 and 6, relative to p01.
+        let m = self.shoulder.frame() * target.rotation;
+        let u = m * self.tool;
+        let e1 =
+            self.shoulder.frame() * target.translation - self.origin - m * self.tool_offset;
+        let mut c = Collector::new(
             out,
-            bounds: &self.bounds,
-            apply_limits: self.apply_limits,
-            chain: &self.chain,
-            polish_all: self.polish_all,
+            &self.bounds,
+            self.apply_limits,
+            &self.chain,
+            self.polish_all,
             target,
-            exact: 0,
-            least_squares: None,
-        };
-        // 1. q1 from the constant row.
-        let (q1s, n1, res1, sing1) =
-            roots(sp4(&e1, &h[0], &axis, self.offset, TANGENT), free[0], tol);
+        );
+        // 1. q1 from the constant row: e1ᵀ·rot(h1, q1)·h = offset.
+        let (q1s, n1, res1, sing1) = roots(
+            self.shoulder.q1(&e1).solve(self.offset, TANGENT),
+            free[0],
+            tol,
+        );
         for &q1 in &q1s[..n1] {
-            let r1 = so3::exp(&(h[0] * q1));
-            let m = r1.transpose() * r06; // R234·R5·R6
-                                          // 2. q5.
-            let d5 = axis.dot(&(m * h[5]));
-            let (q5s, n5, res5, _) = roots(sp4(&axis, &h[4], &h[5], d5, TANGENT), free[4], tol);
+            let i1 = c.angles.push_sc(q1);
+            // R1ᵀ·R06 on axis 6's frame, in arm-plane coordinates: the column j holds
+            // (R1·perp, R1·(h × perp), R1·h)ᵀ·R06·f6_j.
+            let uj = [0, 1, 2].map(|j| self.shoulder.unwind(q1, &u.column(j).into_owned()));
+            let v6 = Vector3::new(uj[0].z, uj[1].z, uj[2].z); // R6ᵀ·R5ᵀ·h in axis 6's frame
+            let e = self.shoulder.unwind(q1, &e1) - p12; // R1ᵀ·(e − p01) − p12
+            // 2. q5: hᵀ·R5·h6 = (R1·h)ᵀ·R06·h6.
+            let (q5s, n5, res5, _) = roots(self.sp4_q5.solve(v6.z, TANGENT), free[4], tol);
             for &q5 in &q5s[..n5] {
-                let (s5, c5) = q5.sin_cos();
-                let r5t_h = rotate_sc(&h[4], -s5, c5, &axis);
-                // 3. q6 (free when axis 6 lines up with axes 2–4).
-                let wrist = h[5].cross(&r5t_h).norm() < tol;
-                let q6 = sp1(&h[5], &(m.transpose() * axis), &r5t_h).unwrap_or(free[5]);
-                let (s6, c6) = q6.sin_cos();
-                // 4. q2 + q3 + q4 from R234 = m·R6ᵀ·R5ᵀ applied to vectors.
-                let r234 =
-                    |x: &Vector3<f64>| m * rotate_sc(&h[5], -s6, c6, &rotate_sc(&h[4], -s5, c5, x));
-                let psi = sp1(&axis, &self.perp, &r234(&self.perp)).unwrap_or(0.0);
-                // 5. Planar 3R.
-                let v = r1.transpose() * e1 - p[1] - r234(&p[4]);
+                let i5 = c.angles.push_sc(q5);
+                // 3. q6: rot(h6, q6)·v6 = R5ᵀ·h (free when axis 6 lines up with axes 2–4).
+                let r5t_h = self.swing_h.at(q5.neg());
+                let wrist = r5t_h.x * r5t_h.x + r5t_h.y * r5t_h.y < tol * tol;
+                let q6 = match sp1_z(&v6, &r5t_h) {
+                    Some((y, x)) => SinCos::from_vector(y, x),
+                    None => SinCos::of(free[5]),
+                };
+                let i6 = c.angles.push_sc(q6);
+                // 4. ψ = q2 + q3 + q4 (with the axis signs): R234 = R1ᵀ·R06·R6ᵀ·R5ᵀ is a
+                // rotation about h, read on perp.
+                let y = rotate_z(q6.neg(), &self.swing_perp.at(q5.neg()));
+                let psi = SinCos {
+                    s: y.x * uj[0].y + y.y * uj[1].y + y.z * uj[2].y,
+                    c: y.x * uj[0].x + y.y * uj[1].x + y.z * uj[2].x,
+                };
+                let ipsi = c.angles.push_sc(psi);
+                // 5. Planar 3R: R2·(p23 + R3·p34) = v.
+                let v = e - rotate_z(psi, p45);
                 let (q3s, n3, res3, elbow) =
-                    roots(sp3(&h[2], &p[3], &(-p[2]), v.norm(), TANGENT), free[2], tol);
+                    roots(self.sp3_q3.solve(v.norm_squared(), TANGENT), free[2], tol);
                 for &q3 in &q3s[..n3] {
-                    let y = p[2] + rotate(&h[2], q3, &p[3]);
-                    let q2 = sp1(&axis, &y, &v).unwrap_or(free[1]);
-                    let q4 = self.sign4 * (psi - q2 - self.sign3 * q3);
-                    let q = [q1, q2, q3, q4, q5, q6];
+                    let i3 = c.angles.push_sc(q3);
+                    let turn3 = if self.sign3 > 0.0 { q3 } else { q3.neg() };
+                    let i2 = match sp1_z(&(p23 + rotate_z(turn3, p34)), &v) {
+                        Some((y, x)) => c.angles.push(y, x),
+                        None => c.angles.push_sc(SinCos::of(free[1])),
+                    };
+                    let singular = Singularity {
+                        wrist,
+                        shoulder: sing1,
+                        elbow,
+                    };
                     let residual = res1.max(res5).max(res3);
-                    if residual > 0.0 {
-                        c.least_squares(q, residual);
-                    } else {
-                        c.exact(
-                            q,
-                            Singularity {
-                                wrist,
-                                shoulder: sing1,
-                                elbow,
-                            },
-                        );
-                    }
+                    c.candidate([i1, i2, i3, ipsi, i5, i6], singular, residual);
                 }
             }
         }
-        c.finish()
+        // Slot 3 holds ψ: q4 = sign4·(ψ − q2 − sign3·q3).
+        let (sign3, sign4) = (self.sign3, self.sign4);
+        c.finish(|v, i| {
+            let (q2, q3) = (v[i[1] as usize], v[i[2] as usize]);
+            [
+                v[i[0] as usize],
+                q2,
+                q3,
+                sign4 * (v[i[3] as usize] - q2 - sign3 * q3),
+                v[i[4] as usize],
+                v[i[5] as usize],
+            ]
+        })
     }
 }
