@@ -47,11 +47,8 @@ impl Shoulder {
     pub fn new(h1: &Vector3<f64>, h: &Vector3<f64>) -> Self {
         let perp = h.cross(h1).normalize();
         let frame = frame(&perp, h1);
-        let plane = Matrix3::from_rows(&[
-            perp.transpose(),
-            h.cross(&perp).transpose(),
-            h.transpose(),
-        ]);
+        let plane =
+            Matrix3::from_rows(&[perp.transpose(), h.cross(&perp).transpose(), h.transpose()]);
         Self {
             frame,
             plane,
@@ -142,7 +139,9 @@ mod tests {
             crate::ik::subproblem::Roots::Two(a, b) => [a, b],
             other => panic!("{other:?}"),
         };
-        assert!(lhs.iter().any(|r| (r.s - q1.s).abs() + (r.c - q1.c).abs() < 1e-14));
+        assert!(lhs
+            .iter()
+            .any(|r| (r.s - q1.s).abs() + (r.c - q1.c).abs() < 1e-14));
         // Swing in a frame.
         let f = frame(&Vector3::new(1.0, 0.0, 0.0), &Vector3::z());
         let k = Vector3::new(0.0, 0.6, 0.8);

@@ -38,6 +38,7 @@ impl JointBounds {
 
     /// `q` with every joint moved by a multiple of 2π to the equivalent inside the limits that
     /// is closest to `reference[i]`; `None` when some joint has no equivalent inside its limits.
+    #[inline]
     pub fn wrap_near(&self, q: &[f64; 6], reference: &[f64; 6]) -> Option<[f64; 6]> {
         let mut out = *q;
         for i in 0..6 {
@@ -46,8 +47,17 @@ impl JointBounds {
         Some(out)
     }
 
+    /// Whether every joint's limits contain `[−π, π]`, so that [`JointBounds::wrap`] leaves a
+    /// configuration in `(−π, π]` unchanged.
+    #[inline]
+    pub fn contains_principal(&self) -> bool {
+        use std::f64::consts::PI;
+        (0..6).all(|i| self.lower[i] <= -PI && self.upper[i] >= PI)
+    }
+
     /// `q` wrapped into the limits, each joint at the equivalent closest to its value in
     /// `(−π, π]` (that is, closest to zero).
+    #[inline]
     pub fn wrap(&self, q: &[f64; 6]) -> Option<[f64; 6]> {
         self.wrap_near(q, &[0.0; 6])
     }
@@ -98,6 +108,7 @@ impl JointBounds {
 const EDGE: f64 = 1e-12;
 
 /// `value + 2πk` inside `[lo, hi]` closest to `reference`, if any.
+#[inline]
 pub fn closest_equivalent(value: f64, reference: f64, lo: f64, hi: f64) -> Option<f64> {
     if lo > hi {
         return None;
@@ -208,6 +219,12 @@ mod tests {
             assert!((0..6).all(|i| e[i] >= b.lower[i] && e[i] <= b.upper[i]));
         }
         assert_eq!(count_distinct(&all, 1e-9), 1);
+        // [−π, π] on joint 3 and [−2π, 2π] elsewhere: wrap keeps a configuration in (−π, π].
+        assert!(b.contains_principal());
+        let q = [PI, -3.0, 1.0, 0.0, 3.0, -0.1];
+        assert_eq!(b.wrap(&q), Some(q));
+        b.upper[2] = 3.0;
+        assert!(!b.contains_principal());
     }
 
     #[test]

@@ -340,7 +340,9 @@ struct Candidate {
 pub(crate) struct Collector<'a> {
     out: &'a mut Solutions,
     bounds: &'a JointBounds,
-    apply_limits: bool,
+    /// Wrap into the limits (off when not asked for, or when the limits contain `[−π, π]`,
+    /// where the wrapped angles are already the equivalents closest to zero).
+    wrap: bool,
     /// The exact chain, for Newton polishing.
     chain: &'a poe::Chain6,
     /// Polish every solution (the model is only nearly ideal); otherwise only those in a
@@ -367,7 +369,7 @@ impl<'a> Collector<'a> {
         Self {
             out,
             bounds,
-            apply_limits,
+            wrap: apply_limits && !bounds.contains_principal(),
             chain,
             polish_all,
             target,
@@ -389,19 +391,15 @@ impl<'a> Collector<'a> {
         self.len += 1;
     }
 
-    /// Evaluates the angles, turns each candidate into a configuration with `assemble`
+    /// Evaluates the angles (in place), turns each candidate into a configuration with `assemble`
     /// (angle values, the candidate's indices), and gives the typed result.
     pub fn finish(
-        self,
+        mut self,
         assemble: impl Fn(&[f64; MAX_ANGLES], &[u8; 6]) -> [f64; 6],
     ) -> Result<(), IkError> {
-        let mut values = [0.0; MAX_ANGLES];
         let n = self.angles.len;
-        crate::spatial::trig::atan2_slice(
-            &self.angles.y[..n],
-            &self.angles.x[..n],
-            &mut values[..n],
-        );
+        crate::spatial::trig::atan2_slice(&mut self.angles.y[..n], &self.angles.x[..n]);
+        let values = &self.angles.y;
         let mut exact = 0;
         let mut least_squares: Option<([f64; 6], f64)> = None;
         for k in 0..self.len {
@@ -410,7 +408,7 @@ impl<'a> Collector<'a> {
                 singular,
                 residual,
             } = self.candidates[k];
-            let mut q = assemble(&values, &angle);
+            let mut q = assemble(values, &angle);
             for v in q.iter_mut() {
                 *v = subproblem::wrap_pi(*v);
             }
@@ -425,7 +423,7 @@ impl<'a> Collector<'a> {
                 self.chain.refine(self.target, &mut q, 4);
             }
             exact += 1;
-            let q = if self.apply_limits {
+            let q = if self.wrap {
                 match self.bounds.wrap(&q) {
                     Some(q) => q,
                     None => continue,
@@ -452,6 +450,7 @@ impl<'a> Collector<'a> {
 /// The roots of a subproblem-4 outcome (the seed's angle `free` [rad] when every angle solves
 /// it), how many there are, their residual, and whether they count as singular (merged, or
 /// closer than `2·tol` [rad]).
+#[inline]
 pub(crate) fn roots(
     s: subproblem::Roots,
     free: f64,

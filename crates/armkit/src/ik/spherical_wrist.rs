@@ -16,17 +16,20 @@
 //! 4. `rot(h4, −q4)·R36·h6 = rot(h5, q5)·h6`: subproblem 2, `(q4, q5)` (two wrist flips; `q4`
 //!    free at the wrist singularity, where the seed's value is kept), then subproblem 1 for `q6`.
 //!
-//! Every angle is carried as a `(sin, cos)` pair through the branches, `R2·R3` is the single
-//! rotation `rot(h, q2 ± q3)`, and `R06 = R_0T·R_6Tᵀ` enters only on `h6` and on a perpendicular
-//! of it; the joint values are taken by one batch of `atan2` at the end.
+//! Every angle is carried as a `(sin, cos)` pair through the branches. Joints 1–3 are solved in
+//! the constant frames of [`frames`](super::frames), where `R1` and `R2·R3 = rot(h, q2 ± q3)`
+//! are plane rotations, and the wrist in arm-plane coordinates; the target enters once, as
+//! `R06` on `h6` and on a perpendicular of it. The joint values are taken by one batch of
+//! `atan2` at the end.
 //!
 //! All vectors in the base frame at `q = 0`; angles [rad], lengths [m].
 
-use nalgebra::{Matrix3, Vector3};
+use nalgebra::Vector3;
 
-use super::detect::{fingerprint, spherical_pattern, Ideal, DEFAULT_TOLERANCE, POLISH_ABOVE};
+use super::detect::{fingerprint, spherical_pattern, DEFAULT_TOLERANCE, POLISH_ABOVE};
+use super::frames::{rotate_z, Shoulder};
 use super::poe::Chain6;
-use super::subproblem::{rotate, sp1, SinCos, Sp2, Sp2Roots, Sp3, Sp4};
+use super::subproblem::{rotate, sp1, sp1_z, SinCos, Sp2, Sp2Roots, Sp3};
 use super::{roots, Collector, IkError, JointBounds, Singularity, Solutions};
 use crate::spatial::Se3;
 use crate::Model;
@@ -40,18 +43,27 @@ pub struct SphericalWristSolver {
     model_name: String,
     fingerprint: u64,
     frame: usize,
-    g: Ideal,
-    /// `R_6Tᵀ`, so that `R06 = R_0T·R_6Tᵀ`.
-    r_t6: Matrix3<f64>,
+    /// The frames of joint 1 and axes 2, 3.
+    shoulder: Shoulder,
+    /// `R_6Tᵀ·h6`, `R_6Tᵀ·perp6` and `R_6Tᵀ·p6T`: the target rotation times them gives `R06`
+    /// on `h6`, on `perp6` and on `p6T`.
+    tool_axis: Vector3<f64>,
+    tool_perp: Vector3<f64>,
+    tool_offset: Vector3<f64>,
+    /// `p01` in the shoulder frame [m].
+    origin: Vector3<f64>,
+    /// `p12`, `p23`, `p34` in arm-plane coordinates [m].
+    p_plane: [Vector3<f64>; 3],
     /// `hᵀ·(p12 + p23 + p34)` [m]: the shoulder offset along axes 2, 3.
     offset: f64,
     /// `h3 = sign3·h2`.
     sign3: f64,
-    /// A unit vector perpendicular to axis 6.
+    /// Axes 4, 5, 6 and a unit vector perpendicular to axis 6, in arm-plane coordinates.
+    wrist_axes: [Vector3<f64>; 3],
     perp6: Vector3<f64>,
     /// Step 2: `|rot(h3, q3)·p34 + p23| = |v|`.
     sp3_q3: Sp3,
-    /// Step 4: `rot(h4, −q4)·R36·h6 = rot(h5, q5)·h6`.
+    /// Step 4: `rot(h4, −q4)·R36·h6 = rot(h5, q5)·h6` (arm-plane coordinates).
     sp2_wrist: Sp2,
     chain: Chain6,
     polish_all: bool,
@@ -77,25 +89,34 @@ impl SphericalWristSolver {
             solver: "spherical_wrist",
             reason,
         })?;
-        let h6 = g.h[5];
-        let pick = if h6.x.abs() < 0.9 {
+        let (h, p) = (&g.h, &g.p);
+        let shoulder = Shoulder::new(&h[0], &h[1]);
+        let pick = if h[5].x.abs() < 0.9 {
             Vector3::x()
         } else {
             Vector3::y()
         };
+        let perp6 = h[5].cross(&pick).normalize();
+        let r_t6 = g.r_6t.transpose();
+        let wrist_axes = [3, 4, 5].map(|i| shoulder.in_plane(&h[i]));
         Ok(Self {
             model_name: model.name.clone(),
             fingerprint: fingerprint(model, frame),
             frame,
-            r_t6: g.r_6t.transpose(),
-            offset: g.h[1].dot(&(g.p[1] + g.p[2] + g.p[3])),
-            sign3: g.h[2].dot(&g.h[1]).signum(),
-            perp6: h6.cross(&pick).normalize(),
-            sp3_q3: Sp3::new(&g.h[2], &g.p[3], &(-g.p[2])),
-            sp2_wrist: Sp2::new(&g.h[3], &g.h[4], &g.h[5]),
+            tool_axis: r_t6 * h[5],
+            tool_perp: r_t6 * perp6,
+            tool_offset: r_t6 * p[6],
+            origin: shoulder.frame() * p[0],
+            p_plane: [1, 2, 3].map(|i| shoulder.in_plane(&p[i])),
+            offset: h[1].dot(&(p[1] + p[2] + p[3])),
+            sign3: h[2].dot(&h[1]).signum(),
+            perp6: shoulder.in_plane(&perp6),
+            sp3_q3: Sp3::new(&h[2], &p[3], &(-p[2])),
+            sp2_wrist: Sp2::new(&wrist_axes[0], &wrist_axes[1], &wrist_axes[2]),
+            wrist_axes,
             polish_all: g.deviation > POLISH_ABOVE,
+            shoulder,
             chain,
-            g,
             bounds: JointBounds::from_model(model),
             singular_tolerance: 1e-6,
             apply_limits: true,
@@ -133,9 +154,13 @@ impl SphericalWristSolver {
         )?;
         let free = seed.copied().unwrap_or([0.0; 6]);
         let tol = self.singular_tolerance;
-        let (h, p) = (&self.g.h, &self.g.p);
-        let r06 = target.rotation * self.r_t6;
-        let e1 = target.translation - r06 * p[6] - p[0];
+        let [p12, p23, p34] = &self.p_plane;
+        let [h4, h5, h6] = &self.wrist_axes;
+        // The target in the shoulder frame: the wrist centre relative to p01, and R06 on h6
+        // and perp6 (R36 = (R1·R2·R3)ᵀ·R06 is only needed on those).
+        let m = self.shoulder.frame() * target.rotation;
+        let e1 = self.shoulder.frame() * target.translation - self.origin - m * self.tool_offset;
+        let (u6, w6) = (m * self.tool_axis, m * self.tool_perp);
         let mut c = Collector::new(
             out,
             &self.bounds,
@@ -144,35 +169,34 @@ impl SphericalWristSolver {
             self.polish_all,
             target,
         );
-        let shoulder_near = h[0].cross(&e1).norm_squared() < tol * tol;
-        // R36 = (R1·R2·R3)ᵀ·R06 is only needed on h6 and on a perpendicular of it.
-        let (u6, w6) = (r06 * h[5], r06 * self.perp6);
-        // 1. q1: e1ᵀ·rot(h1, q1)·h = offset.
+        let shoulder_near = e1.x * e1.x + e1.y * e1.y < tol * tol; // |h1 × e1| < tol
+                                                                   // 1. q1: e1ᵀ·rot(h1, q1)·h = offset.
         let (q1s, n1, res1, sing1) = roots(
-            Sp4::new(&e1, &h[0], &h[1]).solve(self.offset, TANGENT),
+            self.shoulder.q1(&e1).solve(self.offset, TANGENT),
             free[0],
             tol,
         );
         for &q1 in &q1s[..n1] {
             let i1 = c.angles.push_sc(q1);
-            let v = rotate(&h[0], q1.neg(), &e1) - p[1];
-            let (u1, w1) = (rotate(&h[0], q1.neg(), &u6), rotate(&h[0], q1.neg(), &w6));
+            // Arm-plane coordinates of R1ᵀ·(e − p01) − p12, R1ᵀ·R06·h6 and R1ᵀ·R06·perp6.
+            let v = self.shoulder.unwind(q1, &e1) - p12;
+            let (u1, w1) = (self.shoulder.unwind(q1, &u6), self.shoulder.unwind(q1, &w6));
             // 2. q3 (elbow up / down).
-            let (q3s, n3, res3, elbow) =
-                roots(self.sp3_q3.solve(v.norm_squared(), TANGENT), free[2], tol);
+            let v2 = v.norm_squared();
+            let (q3s, n3, res3, elbow) = roots(self.sp3_q3.solve(v2, TANGENT), free[2], tol);
             for &q3 in &q3s[..n3] {
                 let i3 = c.angles.push_sc(q3);
-                // 3. q2.
-                let y = p[2] + rotate(&h[2], q3, &p[3]);
-                let q2 = match sp1(&h[1], &y, &v) {
+                // 3. q2: rot(h, q2)·(p23 + R3·p34) = v.
+                let turn3 = if self.sign3 > 0.0 { q3 } else { q3.neg() };
+                let q2 = match sp1_z(&(p23 + rotate_z(turn3, p34)), &v, v2) {
                     Some((y, x)) => SinCos::from_vector(y, x),
                     None => SinCos::of(free[1]),
                 };
                 let i2 = c.angles.push_sc(q2);
-                // R2·R3 = rot(h, q2 + sign3·q3).
-                let q23 = q2.add(if self.sign3 > 0.0 { q3 } else { q3.neg() });
-                let (a6, b6) = (rotate(&h[1], q23.neg(), &u1), rotate(&h[1], q23.neg(), &w1)); // R36·h6, R36·perp6
-                let wrist = h[3].cross(&a6).norm_squared() < tol * tol;
+                // R36·h6 and R36·perp6, with R2·R3 = rot(h, q2 + sign3·q3).
+                let q23 = q2.add(turn3).neg();
+                let (a6, b6) = (rotate_z(q23, &u1), rotate_z(q23, &w1));
+                let wrist = h4.cross(&a6).norm_squared() < tol * tol;
                 // 4. (q4, q5), then q6.
                 let mut wrists = [(SinCos::ZERO, SinCos::ZERO); 2];
                 let mut res_w = 0.0;
@@ -185,8 +209,8 @@ impl SphericalWristSolver {
                     }
                     Sp2Roots::FreeFirst => {
                         let q4 = SinCos::of(free[3]);
-                        let target6 = rotate(&h[3], q4.neg(), &a6);
-                        let q5 = match sp1(&h[4], &h[5], &target6) {
+                        let target6 = rotate(h4, q4.neg(), &a6);
+                        let q5 = match sp1(h5, h6, &target6) {
                             Some((y, x)) => SinCos::from_vector(y, x),
                             None => SinCos::ZERO,
                         };
@@ -194,14 +218,14 @@ impl SphericalWristSolver {
                         1
                     }
                     Sp2Roots::LeastSquares(t1, t2) => {
-                        res_w = (rotate(&h[3], t1, &a6) - rotate(&h[4], t2, &h[5])).norm();
+                        res_w = (rotate(h4, t1, &a6) - rotate(h5, t2, h6)).norm();
                         wrists[0] = (t1.neg(), t2);
                         1
                     }
                 };
                 for &(q4, q5) in &wrists[..nw] {
-                    let x = rotate(&h[4], q5.neg(), &rotate(&h[3], q4.neg(), &b6)); // R45ᵀ·R36·perp6
-                    let i6 = match sp1(&h[5], &self.perp6, &x) {
+                    let x = rotate(h5, q5.neg(), &rotate(h4, q4.neg(), &b6)); // R45ᵀ·R36·perp6
+                    let i6 = match sp1(h6, &self.perp6, &x) {
                         Some((y, x)) => c.angles.push(y, x),
                         None => c.angles.push_sc(SinCos::ZERO),
                     };

@@ -108,10 +108,10 @@ pub(crate) fn sp1(k: &Vector3<f64>, p: &Vector3<f64>, q: &Vector3<f64>) -> Optio
     Some((kxp.dot(q), perp.dot(q)))
 }
 
-/// Subproblem 1 about the `z` axis of the vectors' frame: as [`sp1`] with `k = z`.
+/// Subproblem 1 about the `z` axis of the vectors' frame: as [`sp1`] with `k = z`, given the
+/// squared scale of `p` and `q` for the degenerate test (`|p|² = |q|²` for an exact solution).
 #[inline]
-pub(crate) fn sp1_z(p: &Vector3<f64>, q: &Vector3<f64>) -> Option<(f64, f64)> {
-    let scale2 = p.norm_squared().max(q.norm_squared());
+pub(crate) fn sp1_z(p: &Vector3<f64>, q: &Vector3<f64>, scale2: f64) -> Option<(f64, f64)> {
     if p.x * p.x + p.y * p.y <= DEGENERATE * DEGENERATE * scale2 {
         return None;
     }
@@ -307,14 +307,24 @@ impl Sp2 {
     }
 }
 
-/// `θ` wrapped into `(−π, π]` (no division for the common case `|θ| ≤ π`).
+/// `θ` wrapped into `(−π, π]` (no division for the common case `|θ| ≤ π`, and no call to
+/// `round`, which the baseline x86-64 target has no instruction for).
 #[inline]
 pub(crate) fn wrap_pi(theta: f64) -> f64 {
     use std::f64::consts::{PI, TAU};
     if theta > -PI && theta <= PI {
         return theta;
     }
-    let t = theta - TAU * (theta / TAU).round();
+    // Nearest integer by adding and removing 1.5·2^52, exact below 2^51; larger multiples of
+    // 2π are integers already.
+    const SHIFTER: f64 = 6_755_399_441_055_744.0;
+    let k = theta / TAU;
+    let k = if k.abs() < 2.251_799_813_685_248e15 {
+        (k + SHIFTER) - SHIFTER
+    } else {
+        k
+    };
+    let t = theta - TAU * k;
     if t <= -PI {
         t + TAU
     } else if t > PI {
@@ -346,6 +356,29 @@ mod tests {
     }
 
     #[test]
+    fn wrap_pi_wraps() {
+        use std::f64::consts::{PI, TAU};
+        for (theta, expected) in [
+            (0.3, 0.3),
+            (PI, PI),
+            (-PI, PI),
+            (3.0 * PI - 0.5, PI - 0.5),
+            (-7.0 * PI + 0.25, -PI + 0.25),
+            (1e6 + 0.1, {
+                let r = (1e6 + 0.1f64).rem_euclid(TAU);
+                if r > PI {
+                    r - TAU
+                } else {
+                    r
+                }
+            }),
+        ] {
+            assert!((wrap_pi(theta) - expected).abs() < 1e-9, "{theta}");
+        }
+        assert!(wrap_pi(f64::NAN).is_nan());
+    }
+
+    #[test]
     fn sp1_recovers_angle() {
         let k = unit(0.3, -0.2, 0.9);
         let p = Vector3::new(0.4, 1.0, -0.3);
@@ -353,8 +386,9 @@ mod tests {
         let (y, x) = sp1(&k, &p, &q).unwrap();
         assert!((y.atan2(x) - 1.234).abs() < 1e-14);
         assert!(sp1(&k, &(k * 2.0), &q).is_none());
-        assert_eq!(sp1_z(&p, &q), sp1(&Vector3::z(), &p, &q));
-        assert!(sp1_z(&Vector3::z(), &q).is_none());
+        let scale2 = p.norm_squared();
+        assert_eq!(sp1_z(&p, &q, scale2), sp1(&Vector3::z(), &p, &q));
+        assert!(sp1_z(&Vector3::z(), &q, 1.0).is_none());
     }
 
     #[test]

@@ -162,8 +162,7 @@ impl UrSolver {
         // intersection e of axes 5 and 6, relative to p01.
         let m = self.shoulder.frame() * target.rotation;
         let u = m * self.tool;
-        let e1 =
-            self.shoulder.frame() * target.translation - self.origin - m * self.tool_offset;
+        let e1 = self.shoulder.frame() * target.translation - self.origin - m * self.tool_offset;
         let mut c = Collector::new(
             out,
             &self.bounds,
@@ -185,14 +184,15 @@ impl UrSolver {
             let uj = [0, 1, 2].map(|j| self.shoulder.unwind(q1, &u.column(j).into_owned()));
             let v6 = Vector3::new(uj[0].z, uj[1].z, uj[2].z); // R6ᵀ·R5ᵀ·h in axis 6's frame
             let e = self.shoulder.unwind(q1, &e1) - p12; // R1ᵀ·(e − p01) − p12
-            // 2. q5: hᵀ·R5·h6 = (R1·h)ᵀ·R06·h6.
+                                                         // 2. q5: hᵀ·R5·h6 = (R1·h)ᵀ·R06·h6.
             let (q5s, n5, res5, _) = roots(self.sp4_q5.solve(v6.z, TANGENT), free[4], tol);
             for &q5 in &q5s[..n5] {
                 let i5 = c.angles.push_sc(q5);
-                // 3. q6: rot(h6, q6)·v6 = R5ᵀ·h (free when axis 6 lines up with axes 2–4).
+                // 3. q6: rot(h6, q6)·v6 = R5ᵀ·h, both unit (free when axis 6 lines up with
+                // axes 2–4).
                 let r5t_h = self.swing_h.at(q5.neg());
                 let wrist = r5t_h.x * r5t_h.x + r5t_h.y * r5t_h.y < tol * tol;
-                let q6 = match sp1_z(&v6, &r5t_h) {
+                let q6 = match sp1_z(&v6, &r5t_h, 1.0) {
                     Some((y, x)) => SinCos::from_vector(y, x),
                     None => SinCos::of(free[5]),
                 };
@@ -207,12 +207,12 @@ impl UrSolver {
                 let ipsi = c.angles.push_sc(psi);
                 // 5. Planar 3R: R2·(p23 + R3·p34) = v.
                 let v = e - rotate_z(psi, p45);
-                let (q3s, n3, res3, elbow) =
-                    roots(self.sp3_q3.solve(v.norm_squared(), TANGENT), free[2], tol);
+                let v2 = v.norm_squared();
+                let (q3s, n3, res3, elbow) = roots(self.sp3_q3.solve(v2, TANGENT), free[2], tol);
                 for &q3 in &q3s[..n3] {
                     let i3 = c.angles.push_sc(q3);
                     let turn3 = if self.sign3 > 0.0 { q3 } else { q3.neg() };
-                    let i2 = match sp1_z(&(p23 + rotate_z(turn3, p34)), &v) {
+                    let i2 = match sp1_z(&(p23 + rotate_z(turn3, p34)), &v, v2) {
                         Some((y, x)) => c.angles.push(y, x),
                         None => c.angles.push_sc(SinCos::of(free[1])),
                     };

@@ -34,9 +34,17 @@ const C6: f64 = -1.135_964_755_778_819_5e-11;
 #[inline(always)]
 pub fn sin_cos(x: f64) -> (f64, f64) {
     if x.is_nan() || x.abs() >= MAX_REDUCED {
-        return x.sin_cos();
+        return std_sin_cos(x);
     }
     reduced_sin_cos(x)
+}
+
+/// The standard library's `sin_cos`, kept out of line: inlined, its speculatable intrinsics
+/// let the compiler evaluate it on every call and select.
+#[cold]
+#[inline(never)]
+fn std_sin_cos(x: f64) -> (f64, f64) {
+    x.sin_cos()
 }
 
 /// Sines and cosines of a slice, written into `sin` and `cos` (same length). Branch-free in the
@@ -113,11 +121,11 @@ pub fn atan2(y: f64, x: f64) -> f64 {
     r.copysign(y)
 }
 
-/// `out[i] = atan2(y[i], x[i])` for slices of one length (see [`atan2`]).
+/// `y[i] ← atan2(y[i], x[i])` for slices of one length (see [`atan2`]).
 #[inline]
-pub fn atan2_slice(y: &[f64], x: &[f64], out: &mut [f64]) {
-    for ((o, y), x) in out.iter_mut().zip(y).zip(x) {
-        *o = atan2(*y, *x);
+pub fn atan2_slice(y: &mut [f64], x: &[f64]) {
+    for (y, x) in y.iter_mut().zip(x) {
+        *y = atan2(*y, *x);
     }
 }
 
@@ -179,13 +187,19 @@ mod tests {
             }
         }
         assert!(worst < 4.5e-16, "worst relative error {worst:e}");
-        for (y, x) in [(0.0, 0.0), (-0.0, 0.0), (0.0, -0.0), (-0.0, -0.0), (0.0, -1.0)] {
+        for (y, x) in [
+            (0.0, 0.0),
+            (-0.0, 0.0),
+            (0.0, -0.0),
+            (-0.0, -0.0),
+            (0.0, -1.0),
+        ] {
             assert_eq!(atan2(y, x).to_bits(), y.atan2(x).to_bits(), "({y}, {x})");
         }
         assert!(atan2(f64::NAN, 1.0).is_nan() && atan2(1.0, f64::NAN).is_nan());
         let (ys, xs) = ([0.3, -2.0, 0.0], [-1.0, 0.5, 2.0]);
-        let mut out = [0.0; 3];
-        super::atan2_slice(&ys, &xs, &mut out);
+        let mut out = ys;
+        super::atan2_slice(&mut out, &xs);
         for i in 0..3 {
             assert_eq!(out[i].to_bits(), atan2(ys[i], xs[i]).to_bits());
         }
