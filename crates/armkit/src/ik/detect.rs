@@ -18,6 +18,7 @@ use nalgebra::{Matrix3, Vector3};
 
 use super::poe::{common_point, parallel, Chain6};
 use super::IkError;
+use crate::model::Axis;
 use crate::Model;
 
 /// Default detection tolerance [rad for directions, m for distances].
@@ -180,30 +181,47 @@ pub(crate) fn spherical_pattern(chain: &Chain6, tol: f64) -> Result<Ideal, Strin
     ))
 }
 
-/// A hash of the geometry that the kinematics of `frame` depend on (joint count, parents,
-/// joint and frame origins, joint axes), cheap enough to check on every call: a solver built
-/// for one model refuses another.
-pub(crate) fn fingerprint(model: &Model, frame: usize) -> u64 {
-    let mut h: u64 = 0xcbf2_9ce4_8422_2325;
-    let mut mix = |x: u64| {
-        h ^= x;
-        h = h.wrapping_mul(0x0000_0100_0000_01b3);
-    };
-    mix(((model.joints.len() as u64) << 32) | frame as u64);
-    for j in &model.joints {
-        let t = &j.placement.translation;
-        let a = j.axis.vector();
-        mix(t.x.to_bits() ^ a.x.to_bits().rotate_left(17));
-        mix(t.y.to_bits() ^ a.y.to_bits().rotate_left(17));
-        mix(t.z.to_bits()
-            ^ a.z.to_bits().rotate_left(17)
-            ^ j.parent.map_or(u64::MAX, |p| p as u64));
+/// The geometry that the kinematics of a frame depend on (every joint's parent, origin and
+/// axis, and the frame's parent and origin), kept by a solver and compared on every call, so
+/// that a solver built for one model refuses another: a few loads and comparisons, and no
+/// hash collisions.
+#[derive(Clone, Debug, PartialEq)]
+pub(crate) struct ChainKey {
+    joints: Vec<(Option<usize>, Vector3<f64>, Axis)>,
+    frame: Option<(Option<usize>, Vector3<f64>)>,
+}
+
+impl ChainKey {
+    /// The key of `frame`'s chain in `model`.
+    pub fn new(model: &Model, frame: usize) -> Self {
+        Self {
+            joints: model
+                .joints
+                .iter()
+                .map(|j| (j.parent, j.placement.translation, j.axis))
+                .collect(),
+            frame: Self::frame(model, frame),
+        }
     }
-    if let Some(f) = model.frames.get(frame) {
-        let t = &f.placement.translation;
-        mix(t.x.to_bits() ^ f.parent.map_or(u64::MAX, |p| p as u64));
-        mix(t.y.to_bits());
-        mix(t.z.to_bits());
+
+    fn frame(model: &Model, frame: usize) -> Option<(Option<usize>, Vector3<f64>)> {
+        model
+            .frames
+            .get(frame)
+            .map(|f| (f.parent, f.placement.translation))
     }
-    h
+
+    /// Whether `frame`'s chain in `model` has this geometry.
+    #[inline]
+    pub fn matches(&self, model: &Model, frame: usize) -> bool {
+        self.joints.len() == model.joints.len()
+            && self
+                .joints
+                .iter()
+                .zip(&model.joints)
+                .all(|(&(parent, t, axis), j)| {
+                    parent == j.parent && t == j.placement.translation && axis == j.axis
+                })
+            && self.frame == Self::frame(model, frame)
+    }
 }

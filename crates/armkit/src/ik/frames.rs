@@ -135,10 +135,9 @@ mod tests {
         // Joint 1's equation.
         let e = s.frame() * x;
         let d = x.dot(&rotate(&h1, q1, &h));
-        let lhs = match s.q1(&e).solve(d, 1e-12) {
-            crate::ik::subproblem::Roots::Two(a, b) => [a, b],
-            other => panic!("{other:?}"),
-        };
+        let r = s.q1(&e).solve(d, 1e-12);
+        assert_eq!(r.kind, crate::ik::subproblem::RootKind::Two);
+        let lhs = [r.phi.add(r.delta), r.phi.sub(r.delta)];
         assert!(lhs
             .iter()
             .any(|r| (r.s - q1.s).abs() + (r.c - q1.c).abs() < 1e-14));

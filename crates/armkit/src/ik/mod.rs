@@ -210,15 +210,15 @@ pub enum IkError {
 }
 
 /// Refuses a request made with another model than the one a solver was built for (compared by
-/// the geometry fingerprint of `frame`'s chain), or with a non-finite target.
+/// the geometry of `frame`'s chain), or with a non-finite target.
 pub(crate) fn check_request(
     model: &Model,
     frame: usize,
-    expected_fingerprint: u64,
+    key: &detect::ChainKey,
     expected_model: &str,
     target: &Se3,
 ) -> Result<(), IkError> {
-    if detect::fingerprint(model, frame) != expected_fingerprint {
+    if !key.matches(model, frame) {
         return Err(IkError::ModelMismatch {
             expected: expected_model.to_string(),
             actual: model.name.clone(),
@@ -227,14 +227,11 @@ pub(crate) fn check_request(
     check_target(target)
 }
 
-/// Checks that a target pose is finite.
+/// Checks that a target pose is finite: `v·0` is 0 for a finite `v` and NaN otherwise, so the
+/// sum over the twelve entries is 0 exactly when all are finite (no branch per entry).
 pub(crate) fn check_target(target: &Se3) -> Result<(), IkError> {
-    if target
-        .rotation
-        .iter()
-        .chain(target.translation.iter())
-        .any(|v| !v.is_finite())
-    {
+    let zeros = target.rotation.map(|v| v * 0.0).sum() + target.translation.map(|v| v * 0.0).sum();
+    if zeros != 0.0 {
         return Err(IkError::Input(crate::Error::NotFinite {
             what: "target pose",
         }));
@@ -286,49 +283,38 @@ impl IkSolver {
     }
 }
 
-/// At most six angles per solution in one solve's [`Angles`].
-const MAX_ANGLES: usize = 6 * MAX_SOLUTIONS;
+/// Slots of one solve's [`Angles`].
+pub(crate) const MAX_ANGLES: usize = 32;
 
 /// The joint angles of one analytic solve, kept as `atan2` arguments (proportional to
-/// `(sin θ, cos θ)`) while the solver branches, and evaluated together in one vectorised
-/// [`atan2_slice`](crate::spatial::trig::atan2_slice) at the end. Solutions refer to them by
-/// index, so an angle shared by several solutions is evaluated once.
+/// `(sin θ, cos θ)`) in slots that the solver assigns to the branches, and evaluated together
+/// in one vectorised [`atan2_slice`](crate::spatial::trig::atan2_slice) at the end. An angle
+/// shared by several solutions is evaluated once.
 pub(crate) struct Angles {
     y: [f64; MAX_ANGLES],
     x: [f64; MAX_ANGLES],
-    len: usize,
 }
 
 impl Angles {
-    fn new() -> Self {
-        Self {
-            y: [0.0; MAX_ANGLES],
-            x: [0.0; MAX_ANGLES],
-            len: 0,
-        }
+    /// Sets slot `i` to the angle `atan2(y, x)`.
+    #[inline]
+    pub fn set(&mut self, i: usize, y: f64, x: f64) {
+        self.y[i] = y;
+        self.x[i] = x;
     }
 
-    /// Adds the angle `atan2(y, x)` and returns its index.
+    /// Sets slot `i` to the angle of a pair.
     #[inline]
-    pub fn push(&mut self, y: f64, x: f64) -> u8 {
-        self.y[self.len] = y;
-        self.x[self.len] = x;
-        self.len += 1;
-        (self.len - 1) as u8
-    }
-
-    /// Adds the angle of a pair and returns its index.
-    #[inline]
-    pub fn push_sc(&mut self, a: subproblem::SinCos) -> u8 {
-        self.push(a.s, a.c)
+    pub fn set_sc(&mut self, i: usize, a: subproblem::SinCos) {
+        self.set(i, a.s, a.c);
     }
 }
 
 /// A solution of an analytic solver before its angles are evaluated.
 #[derive(Clone, Copy, Debug, Default)]
 struct Candidate {
-    /// Indices into [`Angles`], one per joint (the solver's `assemble` maps them to joints).
-    angle: [u8; 6],
+    /// Which root (0 or 1) it takes at each of the solver's three branching levels.
+    branch: [usize; 3],
     singular: Singularity,
     /// Residual of the failing subproblem; 0 for an exact solution.
     residual: f64,
@@ -373,42 +359,46 @@ impl<'a> Collector<'a> {
             chain,
             polish_all,
             target,
-            angles: Angles::new(),
+            angles: Angles {
+                y: [0.0; MAX_ANGLES],
+                x: [0.0; MAX_ANGLES],
+            },
             candidates: [Candidate::default(); MAX_SOLUTIONS],
             len: 0,
         }
     }
 
-    /// A candidate: indices into [`Collector::angles`], its flags, and the residual of its
+    /// A candidate: its roots at the three branching levels, its flags, and the residual of its
     /// failing subproblem (0 for an exact solution).
     #[inline]
-    pub fn candidate(&mut self, angle: [u8; 6], singular: Singularity, residual: f64) {
+    pub fn candidate(&mut self, branch: [usize; 3], singular: Singularity, residual: f64) {
         self.candidates[self.len] = Candidate {
-            angle,
+            branch,
             singular,
             residual,
         };
         self.len += 1;
     }
 
-    /// Evaluates the angles (in place), turns each candidate into a configuration with `assemble`
-    /// (angle values, the candidate's indices), and gives the typed result.
+    /// Evaluates the first `slots` angles (in place), turns each candidate into a
+    /// configuration with `assemble` (angle values, the candidate's roots), and gives the typed
+    /// result.
     pub fn finish(
         mut self,
-        assemble: impl Fn(&[f64; MAX_ANGLES], &[u8; 6]) -> [f64; 6],
+        slots: usize,
+        assemble: impl Fn(&[f64; MAX_ANGLES], [usize; 3]) -> [f64; 6],
     ) -> Result<(), IkError> {
-        let n = self.angles.len;
-        crate::spatial::trig::atan2_slice(&mut self.angles.y[..n], &self.angles.x[..n]);
+        crate::spatial::trig::atan2_slice(&mut self.angles.y[..slots], &self.angles.x[..slots]);
         let values = &self.angles.y;
         let mut exact = 0;
         let mut least_squares: Option<([f64; 6], f64)> = None;
         for k in 0..self.len {
             let Candidate {
-                angle,
+                branch,
                 singular,
                 residual,
             } = self.candidates[k];
-            let mut q = assemble(values, &angle);
+            let mut q = assemble(values, branch);
             for v in q.iter_mut() {
                 *v = subproblem::wrap_pi(*v);
             }
@@ -447,27 +437,50 @@ impl<'a> Collector<'a> {
     }
 }
 
-/// The roots of a subproblem-4 outcome (the seed's angle `free` [rad] when every angle solves
-/// it), how many there are, their residual, and whether they count as singular (merged, or
-/// closer than `2·tol` [rad]).
+/// The branches of a subproblem-4 (or 3) outcome.
+pub(crate) struct Branches {
+    /// The roots `φ + δ`, `φ − δ` as pairs; the first `n` count.
+    pub roots: [subproblem::SinCos; 2],
+    pub n: usize,
+    /// `δ`, for the angle table: root `i` is `φ + (1 − 2i)·δ`. When every angle solves the
+    /// equation, `φ + δ` is the seed's angle.
+    pub delta: subproblem::SinCos,
+    /// Residual of the equation (0 when exact).
+    pub residual: f64,
+    /// Whether the roots count as singular: merged, or closer than `2·tol` [rad].
+    pub singular: bool,
+}
+
+/// The branches of `roots`, with the seed's angle `free` [rad] when every angle solves it.
 #[inline]
-pub(crate) fn roots(
-    s: subproblem::Roots,
-    free: f64,
-    tol: f64,
-) -> ([subproblem::SinCos; 2], usize, f64, bool) {
-    use subproblem::{Roots, SinCos};
-    match s {
-        Roots::Two(a, b) => {
-            let gap = a.sub(b);
-            let near = gap.c > 0.0 && gap.s.abs() < 2.0 * tol;
-            ([a, b], 2, 0.0, near)
+pub(crate) fn branches(roots: subproblem::Roots, free: f64, tol: f64) -> Branches {
+    use subproblem::{RootKind, SinCos};
+    let subproblem::Roots { phi, delta, kind } = roots;
+    let (delta, n, residual, singular) = match kind {
+        RootKind::Two => {
+            // The roots differ by 2δ: sin 2δ = 2·sin δ·cos δ, cos 2δ = cos²δ − sin²δ.
+            let near = delta.c * delta.c > delta.s * delta.s && (delta.s * delta.c).abs() < tol;
+            (delta, 2, 0.0, near)
         }
-        Roots::Tangent(a) => ([a, a], 1, 0.0, true),
-        Roots::Free => {
-            let a = SinCos::of(free);
-            ([a, a], 1, 0.0, true)
-        }
-        Roots::LeastSquares(a, r) => ([a, a], 1, r, false),
+        RootKind::Tangent => (delta, 1, 0.0, true),
+        RootKind::Free => (SinCos::of(free).sub(phi), 1, 0.0, true),
+        RootKind::LeastSquares(r) => (delta, 1, r, false),
+    };
+    Branches {
+        roots: [phi.add(delta), phi.sub(delta)],
+        n,
+        delta,
+        residual,
+        singular,
+    }
+}
+
+/// `+1` for root 0 and `−1` for root 1 of a [`Branches`].
+#[inline]
+pub(crate) fn root_sign(i: usize) -> f64 {
+    if i == 0 {
+        1.0
+    } else {
+        -1.0
     }
 }

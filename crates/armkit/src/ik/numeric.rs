@@ -18,7 +18,7 @@ use std::time::{Duration, Instant};
 
 use nalgebra::{Matrix6, Vector3, Vector6};
 
-use super::detect::fingerprint;
+use super::detect::ChainKey;
 use super::IkError;
 use crate::kinematics::{forward_kinematics, frame_jacobian, frame_placement, ReferenceFrame};
 use crate::model::{Data, Model};
@@ -105,7 +105,7 @@ pub struct NumericReport {
 #[derive(Clone, Debug)]
 pub struct NumericIk {
     model_name: String,
-    fingerprint: u64,
+    key: ChainKey,
     frame: usize,
     /// Settings (may be changed between calls; `rest` must have one entry per joint).
     pub options: NumericOptions,
@@ -139,7 +139,7 @@ impl NumericIk {
         let finite = |v: f64, d: f64| if v.is_finite() { v } else { d };
         Ok(Self {
             model_name: model.name.clone(),
-            fingerprint: fingerprint(model, frame),
+            key: ChainKey::new(model, frame),
             frame,
             rng: options.rng_seed | 1,
             options,
@@ -201,13 +201,7 @@ impl NumericIk {
         seed: Option<&[f64]>,
         q_out: &mut [f64],
     ) -> Result<NumericReport, IkError> {
-        super::check_request(
-            model,
-            self.frame,
-            self.fingerprint,
-            &self.model_name,
-            target,
-        )?;
+        super::check_request(model, self.frame, &self.key, &self.model_name, target)?;
         let n = self.q.len();
         if q_out.len() != n {
             return Err(IkError::Input(crate::Error::DimensionMismatch {

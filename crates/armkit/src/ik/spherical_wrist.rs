@@ -26,11 +26,11 @@
 
 use nalgebra::Vector3;
 
-use super::detect::{fingerprint, spherical_pattern, DEFAULT_TOLERANCE, POLISH_ABOVE};
+use super::detect::{spherical_pattern, ChainKey, DEFAULT_TOLERANCE, POLISH_ABOVE};
 use super::frames::{rotate_z, Shoulder};
 use super::poe::Chain6;
 use super::subproblem::{rotate, sp1, sp1_z, SinCos, Sp2, Sp2Roots, Sp3};
-use super::{roots, Collector, IkError, JointBounds, Singularity, Solutions};
+use super::{branches, root_sign, Collector, IkError, JointBounds, Singularity, Solutions};
 use crate::spatial::Se3;
 use crate::Model;
 
@@ -41,7 +41,7 @@ const TANGENT: f64 = 1e-12;
 #[derive(Clone, Debug)]
 pub struct SphericalWristSolver {
     model_name: String,
-    fingerprint: u64,
+    key: ChainKey,
     frame: usize,
     /// The frames of joint 1 and axes 2, 3.
     shoulder: Shoulder,
@@ -61,8 +61,9 @@ pub struct SphericalWristSolver {
     /// Axes 4, 5, 6 and a unit vector perpendicular to axis 6, in arm-plane coordinates.
     wrist_axes: [Vector3<f64>; 3],
     perp6: Vector3<f64>,
-    /// Step 2: `|rot(h3, q3)·p34 + p23| = |v|`.
+    /// Step 2: `|rot(h3, q3)·p34 + p23| = |v|`, with the angle of its `φ` [rad].
     sp3_q3: Sp3,
+    phi3: f64,
     /// Step 4: `rot(h4, −q4)·R36·h6 = rot(h5, q5)·h6` (arm-plane coordinates).
     sp2_wrist: Sp2,
     chain: Chain6,
@@ -99,9 +100,10 @@ impl SphericalWristSolver {
         let perp6 = h[5].cross(&pick).normalize();
         let r_t6 = g.r_6t.transpose();
         let wrist_axes = [3, 4, 5].map(|i| shoulder.in_plane(&h[i]));
+        let sp3_q3 = Sp3::new(&h[2], &p[3], &(-p[2]));
         Ok(Self {
             model_name: model.name.clone(),
-            fingerprint: fingerprint(model, frame),
+            key: ChainKey::new(model, frame),
             frame,
             tool_axis: r_t6 * h[5],
             tool_perp: r_t6 * perp6,
@@ -111,7 +113,8 @@ impl SphericalWristSolver {
             offset: h[1].dot(&(p[1] + p[2] + p[3])),
             sign3: h[2].dot(&h[1]).signum(),
             perp6: shoulder.in_plane(&perp6),
-            sp3_q3: Sp3::new(&h[2], &p[3], &(-p[2])),
+            phi3: sp3_q3.phi().s.atan2(sp3_q3.phi().c),
+            sp3_q3,
             sp2_wrist: Sp2::new(&wrist_axes[0], &wrist_axes[1], &wrist_axes[2]),
             wrist_axes,
             polish_all: g.deviation > POLISH_ABOVE,
@@ -145,13 +148,7 @@ impl SphericalWristSolver {
         seed: Option<&[f64; 6]>,
         out: &mut Solutions,
     ) -> Result<(), IkError> {
-        super::check_request(
-            model,
-            self.frame,
-            self.fingerprint,
-            &self.model_name,
-            target,
-        )?;
+        super::check_request(model, self.frame, &self.key, &self.model_name, target)?;
         let free = seed.copied().unwrap_or([0.0; 6]);
         let tol = self.singular_tolerance;
         let [p12, p23, p34] = &self.p_plane;
@@ -170,29 +167,34 @@ impl SphericalWristSolver {
             target,
         );
         let shoulder_near = e1.x * e1.x + e1.y * e1.y < tol * tol; // |h1 × e1| < tol
-                                                                   // 1. q1: e1ᵀ·rot(h1, q1)·h = offset.
-        let (q1s, n1, res1, sing1) = roots(
-            self.shoulder.q1(&e1).solve(self.offset, TANGENT),
-            free[0],
-            tol,
-        );
-        for &q1 in &q1s[..n1] {
-            let i1 = c.angles.push_sc(q1);
+                                                                   // Angle slots: q1 = φ1 ± δ1, q3 = φ3 ± δ3 (φ3 constant), by the roots (a, k, w)
+                                                                   // taken at the three branching levels (q1, q3, wrist).
+        const PHI1: usize = 0;
+        const DELTA1: usize = 1;
+        let delta3 = |a: usize| 2 + a;
+        let q2_slot = |a: usize, k: usize| 4 + 2 * a + k;
+        let wrist_slot = |j: usize, a: usize, k: usize, w: usize| 8 * j + 4 * a + 2 * k + w;
+        // 1. q1: e1ᵀ·rot(h1, q1)·h = offset.
+        let s1 = self.shoulder.q1(&e1).solve(self.offset, TANGENT);
+        c.angles.set_sc(PHI1, s1.phi);
+        let b1 = branches(s1, free[0], tol);
+        c.angles.set_sc(DELTA1, b1.delta);
+        for (a, &q1) in b1.roots[..b1.n].iter().enumerate() {
             // Arm-plane coordinates of R1ᵀ·(e − p01) − p12, R1ᵀ·R06·h6 and R1ᵀ·R06·perp6.
             let v = self.shoulder.unwind(q1, &e1) - p12;
             let (u1, w1) = (self.shoulder.unwind(q1, &u6), self.shoulder.unwind(q1, &w6));
             // 2. q3 (elbow up / down).
             let v2 = v.norm_squared();
-            let (q3s, n3, res3, elbow) = roots(self.sp3_q3.solve(v2, TANGENT), free[2], tol);
-            for &q3 in &q3s[..n3] {
-                let i3 = c.angles.push_sc(q3);
+            let b3 = branches(self.sp3_q3.solve(v2, TANGENT), free[2], tol);
+            c.angles.set_sc(delta3(a), b3.delta);
+            for (k, &q3) in b3.roots[..b3.n].iter().enumerate() {
                 // 3. q2: rot(h, q2)·(p23 + R3·p34) = v.
                 let turn3 = if self.sign3 > 0.0 { q3 } else { q3.neg() };
                 let q2 = match sp1_z(&(p23 + rotate_z(turn3, p34)), &v, v2) {
                     Some((y, x)) => SinCos::from_vector(y, x),
                     None => SinCos::of(free[1]),
                 };
-                let i2 = c.angles.push_sc(q2);
+                c.angles.set_sc(q2_slot(a, k), q2);
                 // R36·h6 and R36·perp6, with R2·R3 = rot(h, q2 + sign3·q3).
                 let q23 = q2.add(turn3).neg();
                 let (a6, b6) = (rotate_z(q23, &u1), rotate_z(q23, &w1));
@@ -223,23 +225,33 @@ impl SphericalWristSolver {
                         1
                     }
                 };
-                for &(q4, q5) in &wrists[..nw] {
+                for (w, &(q4, q5)) in wrists[..nw].iter().enumerate() {
                     let x = rotate(h5, q5.neg(), &rotate(h4, q4.neg(), &b6)); // R45ᵀ·R36·perp6
-                    let i6 = match sp1(h6, &self.perp6, &x) {
-                        Some((y, x)) => c.angles.push(y, x),
-                        None => c.angles.push_sc(SinCos::ZERO),
-                    };
-                    let (i4, i5) = (c.angles.push_sc(q4), c.angles.push_sc(q5));
+                    match sp1(h6, &self.perp6, &x) {
+                        Some((y, x)) => c.angles.set(wrist_slot(3, a, k, w), y, x),
+                        None => c.angles.set_sc(wrist_slot(3, a, k, w), SinCos::ZERO),
+                    }
+                    c.angles.set_sc(wrist_slot(1, a, k, w), q4);
+                    c.angles.set_sc(wrist_slot(2, a, k, w), q5);
                     let singular = Singularity {
                         wrist,
-                        shoulder: sing1 || shoulder_near,
-                        elbow,
+                        shoulder: b1.singular || shoulder_near,
+                        elbow: b3.singular,
                     };
-                    let residual = res1.max(res3).max(res_w);
-                    c.candidate([i1, i2, i3, i4, i5, i6], singular, residual);
+                    let residual = b1.residual.max(b3.residual).max(res_w);
+                    c.candidate([a, k, w], singular, residual);
                 }
             }
         }
-        c.finish(|v, i| i.map(|k| v[k as usize]))
+        c.finish(32, |v, [a, k, w]| {
+            [
+                v[PHI1] + root_sign(a) * v[DELTA1],
+                v[q2_slot(a, k)],
+                self.phi3 + root_sign(k) * v[delta3(a)],
+                v[wrist_slot(1, a, k, w)],
+                v[wrist_slot(2, a, k, w)],
+                v[wrist_slot(3, a, k, w)],
+            ]
+        })
     }
 }

@@ -33,6 +33,8 @@ pub(crate) struct SinCos {
 impl SinCos {
     /// The zero angle.
     pub const ZERO: SinCos = SinCos { s: 0.0, c: 1.0 };
+    /// The angle π.
+    pub const PI: SinCos = SinCos { s: 0.0, c: -1.0 };
 
     /// The pair of an angle given by its value [rad].
     #[inline]
@@ -74,15 +76,6 @@ impl SinCos {
             c: self.c,
         }
     }
-
-    /// `θ + π`.
-    #[inline]
-    pub fn flip(self) -> Self {
-        Self {
-            s: -self.s,
-            c: -self.c,
-        }
-    }
 }
 
 /// `rot(k, θ)·p` by Rodrigues' formula.
@@ -118,17 +111,29 @@ pub(crate) fn sp1_z(p: &Vector3<f64>, q: &Vector3<f64>, scale2: f64) -> Option<(
     Some((p.x * q.y - p.y * q.x, p.x * q.x + p.y * q.y))
 }
 
-/// The outcome of subproblem 4 (and 3).
+/// The kind of a subproblem-4 (or 3) outcome.
 #[derive(Clone, Copy, Debug, PartialEq)]
-pub(crate) enum Roots {
-    /// Two distinct exact solutions.
-    Two(SinCos, SinCos),
-    /// One (double) solution at a tangency (`|r/ρ|` in `[1 − 4ε, 1 + tangent_tol]`).
-    Tangent(SinCos),
-    /// Every angle solves it (`p` on the axis and the equation holds).
+pub(crate) enum RootKind {
+    /// Two distinct exact solutions, `φ + δ` and `φ − δ`.
+    Two,
+    /// One (double) solution `φ + δ` at a tangency (`|r/ρ|` in `[1 − 4ε, 1 + tangent_tol]`,
+    /// `δ` = 0 or π).
+    Tangent,
+    /// Every angle solves it (`p` on the axis and the equation holds); `φ + δ` is 0.
     Free,
-    /// No exact solution: the least-squares angle and the residual of the equation.
-    LeastSquares(SinCos, f64),
+    /// No exact solution: `φ + δ` is the least-squares angle (`δ` = 0 or π), with the residual
+    /// of the equation.
+    LeastSquares(f64),
+}
+
+/// The roots `φ ± δ` of subproblem 4 (and 3), `δ ∈ [0, π]`: both for [`RootKind::Two`],
+/// otherwise only `φ + δ`. `φ` depends only on the equation's coefficients, so a solver that
+/// solves one equation for many right-hand sides takes its angle once.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub(crate) struct Roots {
+    pub phi: SinCos,
+    pub delta: SinCos,
+    pub kind: RootKind,
 }
 
 /// Subproblem 4, `θ` with `hᵀ·rot(k, θ)·p = d` (`h` need not be unit), prepared for any `d`:
@@ -174,32 +179,42 @@ impl Sp4 {
         }
     }
 
+    /// `φ`: the roots are `φ ± δ`.
+    pub fn phi(&self) -> SinCos {
+        self.phi
+    }
+
     /// The roots for the right-hand side `d`. `tangent_tol` is the relative width of the band
     /// in which two solutions are merged into one tangent solution.
     #[inline]
     pub fn solve(&self, d: f64, tangent_tol: f64) -> Roots {
         let r = d - self.c0;
+        let roots = |delta, kind| Roots {
+            phi: self.phi,
+            delta,
+            kind,
+        };
         if self.rho <= DEGENERATE * self.scale.max(1e-300) {
             return if r.abs() <= 1e-9 * self.scale.max(1.0) {
-                Roots::Free
+                roots(SinCos::ZERO, RootKind::Free)
             } else {
-                Roots::LeastSquares(SinCos::ZERO, r.abs())
+                roots(SinCos::ZERO, RootKind::LeastSquares(r.abs()))
             };
         }
         // cos(θ − φ) = x: θ = φ ± acos x.
         let x = r * self.inv_rho;
-        let nearest = if x > 0.0 { self.phi } else { self.phi.flip() };
+        let nearest = if x > 0.0 { SinCos::ZERO } else { SinCos::PI };
         if x.abs() > 1.0 + tangent_tol {
-            return Roots::LeastSquares(nearest, r.abs() - self.rho);
+            return roots(nearest, RootKind::LeastSquares(r.abs() - self.rho));
         }
         if x.abs() >= 1.0 - ROUNDING {
-            return Roots::Tangent(nearest);
+            return roots(nearest, RootKind::Tangent);
         }
         let delta = SinCos {
             s: ((1.0 - x) * (1.0 + x)).sqrt(),
             c: x,
         };
-        Roots::Two(self.phi.add(delta), self.phi.sub(delta))
+        roots(delta, RootKind::Two)
     }
 }
 
@@ -218,6 +233,11 @@ impl Sp3 {
             sp4: Sp4::new(p2, k, p1),
             half_sum: 0.5 * (p1.norm_squared() + p2.norm_squared()),
         }
+    }
+
+    /// `φ`: the roots are `φ ± δ`.
+    pub fn phi(&self) -> SinCos {
+        self.sp4.phi()
     }
 
     /// The roots for the distance `d` given as `d²` [m²].
@@ -307,12 +327,12 @@ impl Sp2 {
     }
 }
 
-/// `θ` wrapped into `(−π, π]` (no division for the common case `|θ| ≤ π`, and no call to
+/// `θ` wrapped into `(−π, π]` (one comparison for the common case `|θ| < π`, and no call to
 /// `round`, which the baseline x86-64 target has no instruction for).
 #[inline]
 pub(crate) fn wrap_pi(theta: f64) -> f64 {
     use std::f64::consts::{PI, TAU};
-    if theta > -PI && theta <= PI {
+    if theta.abs() < PI {
         return theta;
     }
     // Nearest integer by adding and removing 1.5·2^52, exact below 2^51; larger multiples of
@@ -351,7 +371,7 @@ mod tests {
         let (a, b) = (SinCos::of(0.4), SinCos::of(-1.3));
         assert!((angle(a.add(b)) + 0.9).abs() < 1e-15);
         assert!((angle(a.sub(b)) - 1.7).abs() < 1e-15);
-        assert!((angle(a.flip()) - (0.4 - std::f64::consts::PI)).abs() < 1e-15);
+        assert!((angle(a.add(SinCos::PI)) - (0.4 - std::f64::consts::PI)).abs() < 1e-15);
         assert!((angle(SinCos::from_vector(-3.0, 4.0)) - (-3.0f64).atan2(4.0)).abs() < 1e-15);
     }
 
@@ -398,20 +418,23 @@ mod tests {
         let p = Vector3::new(0.3, 0.2, -0.6);
         let d = h.dot(&rotate(&k, SinCos::of(0.7), &p));
         let sp4 = Sp4::new(&h, &k, &p);
-        let Roots::Two(a, b) = sp4.solve(d, 1e-9) else {
-            panic!("expected two roots")
-        };
+        let r = sp4.solve(d, 1e-9);
+        assert_eq!(r.kind, RootKind::Two);
+        let (a, b) = (r.phi.add(r.delta), r.phi.sub(r.delta));
         assert!((angle(a) - 0.7).abs() < 1e-12 || (angle(b) - 0.7).abs() < 1e-12);
         for t in [a, b] {
             assert!((h.dot(&rotate(&k, t, &p)) - d).abs() < 1e-14);
         }
         let p2 = Vector3::new(1.0, 0.0, 0.2);
         let d3 = (rotate(&k, SinCos::of(-2.0), &p) - p2).norm();
-        let Roots::Two(a, b) = Sp3::new(&k, &p, &p2).solve(d3 * d3, 1e-9) else {
-            panic!("expected two roots")
-        };
+        let r = Sp3::new(&k, &p, &p2).solve(d3 * d3, 1e-9);
+        assert_eq!(r.kind, RootKind::Two);
+        let (a, b) = (r.phi.add(r.delta), r.phi.sub(r.delta));
         assert!((angle(a) + 2.0).abs() < 1e-12 || (angle(b) + 2.0).abs() < 1e-12);
-        assert!(matches!(sp4.solve(10.0, 1e-9), Roots::LeastSquares(..)));
+        assert!(matches!(
+            sp4.solve(10.0, 1e-9).kind,
+            RootKind::LeastSquares(..)
+        ));
     }
 
     #[test]

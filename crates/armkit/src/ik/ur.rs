@@ -27,11 +27,11 @@
 
 use nalgebra::{Matrix3, Vector3};
 
-use super::detect::{fingerprint, ur_pattern, DEFAULT_TOLERANCE, POLISH_ABOVE};
+use super::detect::{ur_pattern, ChainKey, DEFAULT_TOLERANCE, POLISH_ABOVE};
 use super::frames::{frame, rotate_z, Shoulder, Swing};
 use super::poe::Chain6;
 use super::subproblem::{sp1_z, SinCos, Sp3, Sp4};
-use super::{roots, Collector, IkError, JointBounds, Singularity, Solutions};
+use super::{branches, root_sign, Collector, IkError, JointBounds, Singularity, Solutions};
 use crate::spatial::Se3;
 use crate::Model;
 
@@ -42,7 +42,7 @@ const TANGENT: f64 = 1e-12;
 #[derive(Clone, Debug)]
 pub struct UrSolver {
     model_name: String,
-    fingerprint: u64,
+    key: ChainKey,
     frame: usize,
     /// The frames of joint 1 and axes 2–4.
     shoulder: Shoulder,
@@ -60,13 +60,15 @@ pub struct UrSolver {
     /// `hᵢ = signᵢ·h` for joints 3 and 4.
     sign3: f64,
     sign4: f64,
-    /// Step 2: `hᵀ·rot(h5, q5)·h6 = d5`.
+    /// Step 2: `hᵀ·rot(h5, q5)·h6 = d5`, with the angle of its `φ` [rad].
     sp4_q5: Sp4,
+    phi5: f64,
     /// `rot(h5, θ)·h` and `rot(h5, θ)·perp` in axis 6's frame.
     swing_h: Swing,
     swing_perp: Swing,
-    /// Step 5: `|rot(h3, q3)·p34 + p23| = |v|`.
+    /// Step 5: `|rot(h3, q3)·p34 + p23| = |v|`, with the angle of its `φ` [rad].
     sp3_q3: Sp3,
+    phi3: f64,
     /// The exact chain (Newton polishing of near-singular or nearly-ideal solutions).
     chain: Chain6,
     polish_all: bool,
@@ -100,9 +102,12 @@ impl UrSolver {
         let f6 = frame(&a6, &h[5]);
         let r_t6 = g.r_6t.transpose();
         let perp = shoulder.frame().row(0).transpose();
+        let sp4_q5 = Sp4::new(&axis, &h[4], &h[5]);
+        let sp3_q3 = Sp3::new(&h[2], &p[3], &(-p[2]));
+        let angle = |a: SinCos| a.s.atan2(a.c);
         Ok(Self {
             model_name: model.name.clone(),
-            fingerprint: fingerprint(model, frame_id),
+            key: ChainKey::new(model, frame_id),
             frame: frame_id,
             tool: r_t6 * f6.transpose(),
             tool_offset: r_t6 * p[6],
@@ -111,10 +116,12 @@ impl UrSolver {
             offset: axis.dot(&(p[1] + p[2] + p[3] + p[4])),
             sign3: h[2].dot(&axis).signum(),
             sign4: h[3].dot(&axis).signum(),
-            sp4_q5: Sp4::new(&axis, &h[4], &h[5]),
+            phi5: angle(sp4_q5.phi()),
+            sp4_q5,
             swing_h: Swing::new(&h[4], &axis, &f6),
             swing_perp: Swing::new(&h[4], &perp, &f6),
-            sp3_q3: Sp3::new(&h[2], &p[3], &(-p[2])),
+            phi3: angle(sp3_q3.phi()),
+            sp3_q3,
             polish_all: g.deviation > POLISH_ABOVE,
             shoulder,
             chain,
@@ -148,13 +155,7 @@ impl UrSolver {
         seed: Option<&[f64; 6]>,
         out: &mut Solutions,
     ) -> Result<(), IkError> {
-        super::check_request(
-            model,
-            self.frame,
-            self.fingerprint,
-            &self.model_name,
-            target,
-        )?;
+        super::check_request(model, self.frame, &self.key, &self.model_name, target)?;
         let free = seed.copied().unwrap_or([0.0; 6]);
         let tol = self.singular_tolerance;
         let [p12, p23, p34, p45] = &self.p_plane;
@@ -171,23 +172,30 @@ impl UrSolver {
             self.polish_all,
             target,
         );
+        // Angle slots: q1 = φ1 ± δ1, q5 = φ5 ± δ5, q3 = φ3 ± δ3 (φ5, φ3 constant), by the
+        // roots (a, b, c) taken at the three branching levels.
+        const PHI1: usize = 0;
+        const DELTA1: usize = 1;
+        let delta5 = |a: usize| 2 + a;
+        let q6_slot = |a: usize, b: usize| 4 + 2 * a + b;
+        let psi_slot = |a: usize, b: usize| 8 + 2 * a + b;
+        let delta3 = |a: usize, b: usize| 12 + 2 * a + b;
+        let q2_slot = |a: usize, b: usize, c: usize| 16 + 4 * a + 2 * b + c;
         // 1. q1 from the constant row: e1ᵀ·rot(h1, q1)·h = offset.
-        let (q1s, n1, res1, sing1) = roots(
-            self.shoulder.q1(&e1).solve(self.offset, TANGENT),
-            free[0],
-            tol,
-        );
-        for &q1 in &q1s[..n1] {
-            let i1 = c.angles.push_sc(q1);
+        let s1 = self.shoulder.q1(&e1).solve(self.offset, TANGENT);
+        c.angles.set_sc(PHI1, s1.phi);
+        let b1 = branches(s1, free[0], tol);
+        c.angles.set_sc(DELTA1, b1.delta);
+        for (a, &q1) in b1.roots[..b1.n].iter().enumerate() {
             // R1ᵀ·R06 on axis 6's frame, in arm-plane coordinates: the column j holds
             // (R1·perp, R1·(h × perp), R1·h)ᵀ·R06·f6_j.
             let uj = [0, 1, 2].map(|j| self.shoulder.unwind(q1, &u.column(j).into_owned()));
             let v6 = Vector3::new(uj[0].z, uj[1].z, uj[2].z); // R6ᵀ·R5ᵀ·h in axis 6's frame
             let e = self.shoulder.unwind(q1, &e1) - p12; // R1ᵀ·(e − p01) − p12
                                                          // 2. q5: hᵀ·R5·h6 = (R1·h)ᵀ·R06·h6.
-            let (q5s, n5, res5, _) = roots(self.sp4_q5.solve(v6.z, TANGENT), free[4], tol);
-            for &q5 in &q5s[..n5] {
-                let i5 = c.angles.push_sc(q5);
+            let b5 = branches(self.sp4_q5.solve(v6.z, TANGENT), free[4], tol);
+            c.angles.set_sc(delta5(a), b5.delta);
+            for (b, &q5) in b5.roots[..b5.n].iter().enumerate() {
                 // 3. q6: rot(h6, q6)·v6 = R5ᵀ·h, both unit (free when axis 6 lines up with
                 // axes 2–4).
                 let r5t_h = self.swing_h.at(q5.neg());
@@ -196,7 +204,7 @@ impl UrSolver {
                     Some((y, x)) => SinCos::from_vector(y, x),
                     None => SinCos::of(free[5]),
                 };
-                let i6 = c.angles.push_sc(q6);
+                c.angles.set_sc(q6_slot(a, b), q6);
                 // 4. ψ = q2 + q3 + q4 (with the axis signs): R234 = R1ᵀ·R06·R6ᵀ·R5ᵀ is a
                 // rotation about h, read on perp.
                 let y = rotate_z(q6.neg(), &self.swing_perp.at(q5.neg()));
@@ -204,40 +212,36 @@ impl UrSolver {
                     s: y.x * uj[0].y + y.y * uj[1].y + y.z * uj[2].y,
                     c: y.x * uj[0].x + y.y * uj[1].x + y.z * uj[2].x,
                 };
-                let ipsi = c.angles.push_sc(psi);
+                c.angles.set_sc(psi_slot(a, b), psi);
                 // 5. Planar 3R: R2·(p23 + R3·p34) = v.
                 let v = e - rotate_z(psi, p45);
                 let v2 = v.norm_squared();
-                let (q3s, n3, res3, elbow) = roots(self.sp3_q3.solve(v2, TANGENT), free[2], tol);
-                for &q3 in &q3s[..n3] {
-                    let i3 = c.angles.push_sc(q3);
+                let b3 = branches(self.sp3_q3.solve(v2, TANGENT), free[2], tol);
+                c.angles.set_sc(delta3(a, b), b3.delta);
+                for (k, &q3) in b3.roots[..b3.n].iter().enumerate() {
                     let turn3 = if self.sign3 > 0.0 { q3 } else { q3.neg() };
-                    let i2 = match sp1_z(&(p23 + rotate_z(turn3, p34)), &v, v2) {
-                        Some((y, x)) => c.angles.push(y, x),
-                        None => c.angles.push_sc(SinCos::of(free[1])),
-                    };
+                    match sp1_z(&(p23 + rotate_z(turn3, p34)), &v, v2) {
+                        Some((y, x)) => c.angles.set(q2_slot(a, b, k), y, x),
+                        None => c.angles.set_sc(q2_slot(a, b, k), SinCos::of(free[1])),
+                    }
                     let singular = Singularity {
                         wrist,
-                        shoulder: sing1,
-                        elbow,
+                        shoulder: b1.singular,
+                        elbow: b3.singular,
                     };
-                    let residual = res1.max(res5).max(res3);
-                    c.candidate([i1, i2, i3, ipsi, i5, i6], singular, residual);
+                    let residual = b1.residual.max(b5.residual).max(b3.residual);
+                    c.candidate([a, b, k], singular, residual);
                 }
             }
         }
-        // Slot 3 holds ψ: q4 = sign4·(ψ − q2 − sign3·q3).
-        let (sign3, sign4) = (self.sign3, self.sign4);
-        c.finish(|v, i| {
-            let (q2, q3) = (v[i[1] as usize], v[i[2] as usize]);
-            [
-                v[i[0] as usize],
-                q2,
-                q3,
-                sign4 * (v[i[3] as usize] - q2 - sign3 * q3),
-                v[i[4] as usize],
-                v[i[5] as usize],
-            ]
+        // q4 = sign4·(ψ − q2 − sign3·q3).
+        c.finish(24, |v, [a, b, k]| {
+            let q1 = v[PHI1] + root_sign(a) * v[DELTA1];
+            let q5 = self.phi5 + root_sign(b) * v[delta5(a)];
+            let q3 = self.phi3 + root_sign(k) * v[delta3(a, b)];
+            let q2 = v[q2_slot(a, b, k)];
+            let q4 = self.sign4 * (v[psi_slot(a, b)] - q2 - self.sign3 * q3);
+            [q1, q2, q3, q4, q5, v[q6_slot(a, b)]]
         })
     }
 }
