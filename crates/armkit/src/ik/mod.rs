@@ -398,30 +398,42 @@ impl<'a> Collector<'a> {
                 singular,
                 residual,
             } = self.candidates[k];
-            let mut q = assemble(values, branch);
+            // Built in place in the next free entry of `out` (at most MAX_SOLUTIONS
+            // candidates), element by element: no copy of the configuration.
+            let n = self.out.len;
+            let q = &mut self.out.q[n];
+            *q = assemble(values, branch);
             for v in q.iter_mut() {
                 *v = subproblem::wrap_pi(*v);
             }
             if residual > 0.0 {
                 match least_squares {
                     Some((_, r)) if r <= residual => {}
-                    _ => least_squares = Some((q, residual)),
+                    _ => least_squares = Some((*q, residual)),
                 }
                 continue;
             }
             if self.polish_all || singular.any() {
-                self.chain.refine(self.target, &mut q, 4);
+                self.chain.refine(self.target, q, 4);
             }
             exact += 1;
-            let q = if self.wrap {
-                match self.bounds.wrap(&q) {
-                    Some(q) => q,
-                    None => continue,
+            if self.wrap {
+                let b = self.bounds;
+                let inside = (0..6).all(|i| {
+                    match limits::closest_equivalent(q[i], 0.0, b.lower[i], b.upper[i]) {
+                        Some(v) => {
+                            q[i] = v;
+                            true
+                        }
+                        None => false,
+                    }
+                });
+                if !inside {
+                    continue;
                 }
-            } else {
-                q
-            };
-            self.out.push(q, singular);
+            }
+            self.out.singular[n] = singular;
+            self.out.len = n + 1;
         }
         if !self.out.is_empty() {
             Ok(())
@@ -475,12 +487,9 @@ pub(crate) fn branches(roots: subproblem::Roots, free: f64, tol: f64) -> Branche
     }
 }
 
-/// `+1` for root 0 and `−1` for root 1 of a [`Branches`].
+/// `+1` for root 0 and `−1` for root 1 of a [`Branches`] (arithmetic: a branch on the root
+/// would be mispredicted half the time).
 #[inline]
 pub(crate) fn root_sign(i: usize) -> f64 {
-    if i == 0 {
-        1.0
-    } else {
-        -1.0
-    }
+    1.0 - 2.0 * i as f64
 }

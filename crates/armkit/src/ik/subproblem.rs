@@ -203,12 +203,12 @@ impl Sp4 {
         }
         // cos(θ − φ) = x: θ = φ ± acos x.
         let x = r * self.inv_rho;
-        let nearest = if x > 0.0 { SinCos::ZERO } else { SinCos::PI };
+        let nearest = || if x > 0.0 { SinCos::ZERO } else { SinCos::PI };
         if x.abs() > 1.0 + tangent_tol {
-            return roots(nearest, RootKind::LeastSquares(r.abs() - self.rho));
+            return roots(nearest(), RootKind::LeastSquares(r.abs() - self.rho));
         }
         if x.abs() >= 1.0 - ROUNDING {
-            return roots(nearest, RootKind::Tangent);
+            return roots(nearest(), RootKind::Tangent);
         }
         let delta = SinCos {
             s: ((1.0 - x) * (1.0 + x)).sqrt(),
@@ -327,27 +327,24 @@ impl Sp2 {
     }
 }
 
-/// `θ` wrapped into `(−π, π]` (one comparison for the common case `|θ| < π`, and no call to
-/// `round`, which the baseline x86-64 target has no instruction for).
+/// `θ` wrapped into `(−π, π]`, without branches (the solvers wrap sums of angles, half of
+/// which lie outside, so a branch would be mispredicted half the time) and without `round`,
+/// which the baseline x86-64 target has no instruction for. Exact for `|θ| < π`.
 #[inline]
 pub(crate) fn wrap_pi(theta: f64) -> f64 {
     use std::f64::consts::{PI, TAU};
-    if theta.abs() < PI {
-        return theta;
-    }
-    // Nearest integer by adding and removing 1.5·2^52, exact below 2^51; larger multiples of
-    // 2π are integers already.
+    // Nearest integer to θ/2π by adding and removing 1.5·2^52, exact below 2^51; larger
+    // quotients are integers already.
     const SHIFTER: f64 = 6_755_399_441_055_744.0;
-    let k = theta / TAU;
+    let k = theta * (1.0 / TAU);
     let k = if k.abs() < 2.251_799_813_685_248e15 {
         (k + SHIFTER) - SHIFTER
     } else {
         k
     };
     let t = theta - TAU * k;
-    if t <= -PI {
-        t + TAU
-    } else if t > PI {
+    let t = if t <= -PI { t + TAU } else { t };
+    if t > PI {
         t - TAU
     } else {
         t
