@@ -449,7 +449,8 @@ impl<'a> Collector<'a> {
     }
 }
 
-/// The branches of a subproblem-4 (or 3) outcome.
+/// The branches of a subproblem-4 (or 3) outcome (the default has none).
+#[derive(Clone, Copy, Debug, Default)]
 pub(crate) struct Branches {
     /// The roots `φ + δ`, `φ − δ` as pairs; the first `n` count.
     pub roots: [subproblem::SinCos; 2],

@@ -22,7 +22,7 @@ pub(crate) const DEGENERATE: f64 = 1e-12;
 const ROUNDING: f64 = 4.0 * f64::EPSILON;
 
 /// An angle `θ` as `(sin θ, cos θ)`, a unit pair.
-#[derive(Clone, Copy, Debug, PartialEq)]
+#[derive(Clone, Copy, Debug, Default, PartialEq)]
 pub(crate) struct SinCos {
     /// `sin θ`.
     pub s: f64,

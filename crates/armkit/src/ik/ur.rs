@@ -31,7 +31,7 @@ use super::detect::{ur_pattern, ChainKey, DEFAULT_TOLERANCE, POLISH_ABOVE};
 use super::frames::{frame, rotate_z, Shoulder, Swing};
 use super::poe::Chain6;
 use super::subproblem::{sp1_z, SinCos, Sp3, Sp4};
-use super::{branches, root_sign, Collector, IkError, JointBounds, Singularity, Solutions};
+use super::{branches, root_sign, Branches, Collector, IkError, JointBounds, Singularity, Solutions};
 use crate::spatial::Se3;
 use crate::Model;
 
@@ -173,33 +173,48 @@ impl UrSolver {
             target,
         );
         // Angle slots: q1 = φ1 ± δ1, q5 = φ5 ± δ5, q3 = φ3 ± δ3 (φ5, φ3 constant), by the
-        // roots (a, b, c) taken at the three branching levels.
+        // roots (a, b, k) taken at the three branching levels.
         const PHI1: usize = 0;
         const DELTA1: usize = 1;
         let delta5 = |a: usize| 2 + a;
         let q6_slot = |a: usize, b: usize| 4 + 2 * a + b;
         let psi_slot = |a: usize, b: usize| 8 + 2 * a + b;
         let delta3 = |a: usize, b: usize| 12 + 2 * a + b;
-        let q2_slot = |a: usize, b: usize, c: usize| 16 + 4 * a + 2 * b + c;
+        let q2_slot = |a: usize, b: usize, k: usize| 16 + 4 * a + 2 * b + k;
+        // The branches are solved level by level (all q1 roots, then all (q1, q5) pairs, then
+        // all elbows), so that the square roots and divisions of independent branches overlap.
         // 1. q1 from the constant row: e1ᵀ·rot(h1, q1)·h = offset.
         let s1 = self.shoulder.q1(&e1).solve(self.offset, TANGENT);
         c.angles.set_sc(PHI1, s1.phi);
         let b1 = branches(s1, free[0], tol);
         c.angles.set_sc(DELTA1, b1.delta);
-        for (a, &q1) in b1.roots[..b1.n].iter().enumerate() {
-            // R1ᵀ·R06 on axis 6's frame, in arm-plane coordinates: the column j holds
-            // (R1·perp, R1·(h × perp), R1·h)ᵀ·R06·f6_j.
-            let uj = [0, 1, 2].map(|j| self.shoulder.unwind(q1, &u.column(j).into_owned()));
+        // 2. Per q1: R1ᵀ·R06 on axis 6's frame in arm-plane coordinates (column j holds
+        // (R1·perp, R1·(h × perp), R1·h)ᵀ·R06·f6_j), R1ᵀ·(e − p01) − p12, and q5 from
+        // hᵀ·R5·h6 = (R1·h)ᵀ·R06·h6.
+        let mut uj = [[Vector3::zeros(); 3]; 2];
+        let mut e = [Vector3::zeros(); 2];
+        let mut b5 = [Branches::default(); 2];
+        for a in 0..b1.n {
+            let q1 = b1.roots[a];
+            uj[a] = [0, 1, 2].map(|j| self.shoulder.unwind(q1, &u.column(j).into_owned()));
+            e[a] = self.shoulder.unwind(q1, &e1) - p12;
+            b5[a] = branches(self.sp4_q5.solve(uj[a][2].z, TANGENT), free[4], tol);
+            c.angles.set_sc(delta5(a), b5[a].delta);
+        }
+        // 3–5. Per (q1, q5): q6, ψ, the planar target v and the elbow roots.
+        let mut v = [[Vector3::zeros(); 2]; 2];
+        let mut v2 = [[0.0; 2]; 2];
+        let mut wrist = [[false; 2]; 2];
+        let mut b3 = [[Branches::default(); 2]; 2];
+        for a in 0..b1.n {
+            let uj = &uj[a];
             let v6 = Vector3::new(uj[0].z, uj[1].z, uj[2].z); // R6ᵀ·R5ᵀ·h in axis 6's frame
-            let e = self.shoulder.unwind(q1, &e1) - p12; // R1ᵀ·(e − p01) − p12
-                                                         // 2. q5: hᵀ·R5·h6 = (R1·h)ᵀ·R06·h6.
-            let b5 = branches(self.sp4_q5.solve(v6.z, TANGENT), free[4], tol);
-            c.angles.set_sc(delta5(a), b5.delta);
-            for (b, &q5) in b5.roots[..b5.n].iter().enumerate() {
+            for b in 0..b5[a].n {
+                let q5 = b5[a].roots[b];
                 // 3. q6: rot(h6, q6)·v6 = R5ᵀ·h, both unit (free when axis 6 lines up with
                 // axes 2–4).
                 let r5t_h = self.swing_h.at(q5.neg());
-                let wrist = r5t_h.x * r5t_h.x + r5t_h.y * r5t_h.y < tol * tol;
+                wrist[a][b] = r5t_h.x * r5t_h.x + r5t_h.y * r5t_h.y < tol * tol;
                 let q6 = match sp1_z(&v6, &r5t_h, 1.0) {
                     Some((y, x)) => SinCos::from_vector(y, x),
                     None => SinCos::of(free[5]),
@@ -214,22 +229,30 @@ impl UrSolver {
                 };
                 c.angles.set_sc(psi_slot(a, b), psi);
                 // 5. Planar 3R: R2·(p23 + R3·p34) = v.
-                let v = e - rotate_z(psi, p45);
-                let v2 = v.norm_squared();
-                let b3 = branches(self.sp3_q3.solve(v2, TANGENT), free[2], tol);
-                c.angles.set_sc(delta3(a, b), b3.delta);
-                for (k, &q3) in b3.roots[..b3.n].iter().enumerate() {
+                v[a][b] = e[a] - rotate_z(psi, p45);
+                v2[a][b] = v[a][b].norm_squared();
+                b3[a][b] = branches(self.sp3_q3.solve(v2[a][b], TANGENT), free[2], tol);
+                c.angles.set_sc(delta3(a, b), b3[a][b].delta);
+            }
+        }
+        // 5. Per (q1, q5, q3): q2.
+        for a in 0..b1.n {
+            for b in 0..b5[a].n {
+                let b3 = &b3[a][b];
+                for k in 0..b3.n {
+                    let q3 = b3.roots[k];
                     let turn3 = if self.sign3 > 0.0 { q3 } else { q3.neg() };
-                    match sp1_z(&(p23 + rotate_z(turn3, p34)), &v, v2) {
+                    let y = p23 + rotate_z(turn3, p34);
+                    match sp1_z(&y, &v[a][b], v2[a][b]) {
                         Some((y, x)) => c.angles.set(q2_slot(a, b, k), y, x),
                         None => c.angles.set_sc(q2_slot(a, b, k), SinCos::of(free[1])),
                     }
                     let singular = Singularity {
-                        wrist,
+                        wrist: wrist[a][b],
                         shoulder: b1.singular,
                         elbow: b3.singular,
                     };
-                    let residual = b1.residual.max(b5.residual).max(b3.residual);
+                    let residual = b1.residual.max(b5[a].residual).max(b3.residual);
                     c.candidate([a, b, k], singular, residual);
                 }
             }
