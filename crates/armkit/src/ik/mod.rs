@@ -381,8 +381,8 @@ impl<'a> Collector<'a> {
     }
 
     /// Evaluates the first `slots` angles (in place), turns each candidate into a
-    /// configuration with `assemble` (angle values, the candidate's roots), and gives the typed
-    /// result.
+    /// configuration with `assemble` (angle values, the candidate's roots; each joint value in
+    /// `(−3π, 3π)`, wrapped here into `(−π, π]`), and gives the typed result.
     pub fn finish(
         mut self,
         slots: usize,
@@ -397,15 +397,13 @@ impl<'a> Collector<'a> {
                 branch,
                 singular,
                 residual,
-            } = self.candidates[k];
+            } = &self.candidates[k];
+            let (singular, residual) = (*singular, *residual);
             // Built in place in the next free entry of `out` (at most MAX_SOLUTIONS
             // candidates), element by element: no copy of the configuration.
             let n = self.out.len;
             let q = &mut self.out.q[n];
-            *q = assemble(values, branch);
-            for v in q.iter_mut() {
-                *v = subproblem::wrap_pi(*v);
-            }
+            *q = assemble(values, *branch).map(subproblem::wrap_turn);
             if residual > 0.0 {
                 match least_squares {
                     Some((_, r)) if r <= residual => {}

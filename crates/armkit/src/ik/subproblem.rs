@@ -327,25 +327,15 @@ impl Sp2 {
     }
 }
 
-/// `θ` wrapped into `(−π, π]`, without branches (the solvers wrap sums of angles, half of
-/// which lie outside, so a branch would be mispredicted half the time) and without `round`,
-/// which the baseline x86-64 target has no instruction for. Exact for `|θ| < π`.
+/// `θ ∈ (−3π, 3π)` wrapped into `(−π, π]` by at most one turn, without branches: the solvers
+/// wrap sums of two angles, half of which lie outside, so a branch would be mispredicted half
+/// the time. Exact for `|θ| < π`.
 #[inline]
-pub(crate) fn wrap_pi(theta: f64) -> f64 {
+pub(crate) fn wrap_turn(theta: f64) -> f64 {
     use std::f64::consts::{PI, TAU};
-    // Nearest integer to θ/2π by adding and removing 1.5·2^52, exact below 2^51; larger
-    // quotients are integers already.
-    const SHIFTER: f64 = 6_755_399_441_055_744.0;
-    let k = theta * (1.0 / TAU);
-    let k = if k.abs() < 2.251_799_813_685_248e15 {
-        (k + SHIFTER) - SHIFTER
-    } else {
-        k
-    };
-    let t = theta - TAU * k;
-    let t = if t <= -PI { t + TAU } else { t };
-    if t > PI {
-        t - TAU
+    let t = if theta > PI { theta - TAU } else { theta };
+    if t <= -PI {
+        t + TAU
     } else {
         t
     }
@@ -373,26 +363,19 @@ mod tests {
     }
 
     #[test]
-    fn wrap_pi_wraps() {
-        use std::f64::consts::{PI, TAU};
+    fn wrap_turn_wraps() {
+        use std::f64::consts::PI;
         for (theta, expected) in [
             (0.3, 0.3),
             (PI, PI),
             (-PI, PI),
             (3.0 * PI - 0.5, PI - 0.5),
-            (-7.0 * PI + 0.25, -PI + 0.25),
-            (1e6 + 0.1, {
-                let r = (1e6 + 0.1f64).rem_euclid(TAU);
-                if r > PI {
-                    r - TAU
-                } else {
-                    r
-                }
-            }),
+            (-3.0 * PI + 0.25, -PI + 0.25),
+            (-1.5 * PI, 0.5 * PI),
         ] {
-            assert!((wrap_pi(theta) - expected).abs() < 1e-9, "{theta}");
+            assert!((wrap_turn(theta) - expected).abs() < 1e-15, "{theta}");
         }
-        assert!(wrap_pi(f64::NAN).is_nan());
+        assert_eq!(wrap_turn(-0.7), -0.7);
     }
 
     #[test]

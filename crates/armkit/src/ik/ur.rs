@@ -30,8 +30,10 @@ use nalgebra::{Matrix3, Vector3};
 use super::detect::{ur_pattern, ChainKey, DEFAULT_TOLERANCE, POLISH_ABOVE};
 use super::frames::{frame, rotate_z, Shoulder, Swing};
 use super::poe::Chain6;
-use super::subproblem::{sp1_z, SinCos, Sp3, Sp4};
-use super::{branches, root_sign, Branches, Collector, IkError, JointBounds, Singularity, Solutions};
+use super::subproblem::{sp1_z, wrap_turn, SinCos, Sp3, Sp4};
+use super::{
+    branches, root_sign, Branches, Collector, IkError, JointBounds, Singularity, Solutions,
+};
 use crate::spatial::Se3;
 use crate::Model;
 
@@ -257,11 +259,11 @@ impl UrSolver {
                 }
             }
         }
-        // q4 = sign4·(ψ − q2 − sign3·q3).
+        // q4 = sign4·(ψ − q2 − sign3·q3), with q3 wrapped first so that q4 stays within 3π.
         c.finish(24, |v, [a, b, k]| {
             let q1 = v[PHI1] + root_sign(a) * v[DELTA1];
             let q5 = self.phi5 + root_sign(b) * v[delta5(a)];
-            let q3 = self.phi3 + root_sign(k) * v[delta3(a, b)];
+            let q3 = wrap_turn(self.phi3 + root_sign(k) * v[delta3(a, b)]);
             let q2 = v[q2_slot(a, b, k)];
             let q4 = self.sign4 * (v[psi_slot(a, b)] - q2 - self.sign3 * q3);
             [q1, q2, q3, q4, q5, v[q6_slot(a, b)]]

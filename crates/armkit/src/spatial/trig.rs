@@ -121,9 +121,29 @@ pub fn atan2(y: f64, x: f64) -> f64 {
     r.copysign(y)
 }
 
-/// `y[i] ← atan2(y[i], x[i])` for slices of one length (see [`atan2`]).
+/// `y[i] ← atan2(y[i], x[i])` for slices of one length (see [`atan2`]). On x86-64 CPUs with
+/// AVX2 the loop runs four angles per instruction (one blend per select instead of three);
+/// the arithmetic is the same, so are the results.
 #[inline]
 pub fn atan2_slice(y: &mut [f64], x: &[f64]) {
+    #[cfg(target_arch = "x86_64")]
+    if std::arch::is_x86_feature_detected!("avx2") {
+        // SAFETY: the CPU supports AVX2, the only feature the function enables.
+        unsafe { atan2_slice_avx2(y, x) };
+        return;
+    }
+    atan2_loop(y, x);
+}
+
+/// [`atan2_loop`] compiled for AVX2.
+#[cfg(target_arch = "x86_64")]
+#[target_feature(enable = "avx2")]
+unsafe fn atan2_slice_avx2(y: &mut [f64], x: &[f64]) {
+    atan2_loop(y, x);
+}
+
+#[inline(always)]
+fn atan2_loop(y: &mut [f64], x: &[f64]) {
     for (y, x) in y.iter_mut().zip(x) {
         *y = atan2(*y, *x);
     }
