@@ -486,9 +486,9 @@ pub(crate) fn branches(roots: subproblem::Roots, free: f64, tol: f64) -> Branche
     }
 }
 
-/// `+1` for root 0 and `−1` for root 1 of a [`Branches`] (arithmetic: a branch on the root
-/// would be mispredicted half the time).
+/// The angle [rad] of root `i` of a [`Branches`]: `φ + δ` for root 0, `φ − δ` for root 1 (by
+/// the sign bit, without a branch, which would be mispredicted half the time).
 #[inline]
-pub(crate) fn root_sign(i: usize) -> f64 {
-    1.0 - 2.0 * i as f64
+pub(crate) fn root_angle(phi: f64, delta: f64, i: usize) -> f64 {
+    phi + f64::from_bits(delta.to_bits() ^ (((i & 1) as u64) << 63))
 }

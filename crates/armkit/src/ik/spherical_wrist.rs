@@ -30,7 +30,7 @@ use super::detect::{spherical_pattern, ChainKey, DEFAULT_TOLERANCE, POLISH_ABOVE
 use super::frames::{rotate_z, Shoulder};
 use super::poe::Chain6;
 use super::subproblem::{rotate, sp1, sp1_z, SinCos, Sp2, Sp2Roots, Sp3};
-use super::{branches, root_sign, Collector, IkError, JointBounds, Singularity, Solutions};
+use super::{branches, root_angle, Collector, IkError, JointBounds, Singularity, Solutions};
 use crate::spatial::Se3;
 use crate::Model;
 
@@ -245,9 +245,9 @@ impl SphericalWristSolver {
         }
         c.finish(32, |v, [a, k, w]| {
             [
-                v[PHI1] + root_sign(a) * v[DELTA1],
+                root_angle(v[PHI1], v[DELTA1], a),
                 v[q2_slot(a, k)],
-                self.phi3 + root_sign(k) * v[delta3(a)],
+                root_angle(self.phi3, v[delta3(a)], k),
                 v[wrist_slot(1, a, k, w)],
                 v[wrist_slot(2, a, k, w)],
                 v[wrist_slot(3, a, k, w)],

@@ -32,7 +32,7 @@ use super::frames::{frame, rotate_z, Shoulder, Swing};
 use super::poe::Chain6;
 use super::subproblem::{sp1_z, wrap_turn, SinCos, Sp3, Sp4};
 use super::{
-    branches, root_sign, Branches, Collector, IkError, JointBounds, Singularity, Solutions,
+    branches, root_angle, Branches, Collector, IkError, JointBounds, Singularity, Solutions,
 };
 use crate::spatial::Se3;
 use crate::Model;
@@ -261,9 +261,9 @@ impl UrSolver {
         }
         // q4 = sign4·(ψ − q2 − sign3·q3), with q3 wrapped first so that q4 stays within 3π.
         c.finish(24, |v, [a, b, k]| {
-            let q1 = v[PHI1] + root_sign(a) * v[DELTA1];
-            let q5 = self.phi5 + root_sign(b) * v[delta5(a)];
-            let q3 = wrap_turn(self.phi3 + root_sign(k) * v[delta3(a, b)]);
+            let q1 = root_angle(v[PHI1], v[DELTA1], a);
+            let q5 = root_angle(self.phi5, v[delta5(a)], b);
+            let q3 = wrap_turn(root_angle(self.phi3, v[delta3(a, b)], k));
             let q2 = v[q2_slot(a, b, k)];
             let q4 = self.sign4 * (v[psi_slot(a, b)] - q2 - self.sign3 * q3);
             [q1, q2, q3, q4, q5, v[q6_slot(a, b)]]
