@@ -188,8 +188,11 @@ impl SphericalWristSolver {
             let b3 = branches(self.sp3_q3.solve(v2, TANGENT), free[2], tol);
             c.angles.set_sc(delta3(a), b3.delta);
             for (k, &q3) in b3.roots[..b3.n].iter().enumerate() {
-                // 3. q2: rot(h, q2)·(p23 + R3·p34) = v.
-                let turn3 = if self.sign3 > 0.0 { q3 } else { q3.neg() };
+                // 3. q2: rot(h, q2)·(p23 + R3·p34) = v, with R3 = rot(h, sign3·q3).
+                let turn3 = SinCos {
+                    s: self.sign3 * q3.s,
+                    c: q3.c,
+                };
                 let q2 = match sp1_z(&(p23 + rotate_z(turn3, p34)), &v, v2) {
                     Some((y, x)) => SinCos::from_vector(y, x),
                     None => SinCos::of(free[1]),

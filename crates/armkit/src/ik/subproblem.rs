@@ -333,12 +333,10 @@ impl Sp2 {
 #[inline]
 pub(crate) fn wrap_turn(theta: f64) -> f64 {
     use std::f64::consts::{PI, TAU};
-    let t = if theta > PI { theta - TAU } else { theta };
-    if t <= -PI {
-        t + TAU
-    } else {
-        t
-    }
+    // Two masks and two additions (at most one of them is not 0).
+    let down = if theta > PI { TAU } else { 0.0 };
+    let up = if theta <= -PI { TAU } else { 0.0 };
+    (theta - down) + up
 }
 
 #[cfg(test)]

@@ -243,7 +243,11 @@ impl UrSolver {
                 let b3 = &b3[a][b];
                 for k in 0..b3.n {
                     let q3 = b3.roots[k];
-                    let turn3 = if self.sign3 > 0.0 { q3 } else { q3.neg() };
+                    // rot(h3, q3) = rot(h, sign3·q3).
+                    let turn3 = SinCos {
+                        s: self.sign3 * q3.s,
+                        c: q3.c,
+                    };
                     let y = p23 + rotate_z(turn3, p34);
                     match sp1_z(&y, &v[a][b], v2[a][b]) {
                         Some((y, x)) => c.angles.set(q2_slot(a, b, k), y, x),
