@@ -296,6 +296,15 @@ pub(crate) struct Angles {
 }
 
 impl Angles {
+    /// Every slot at angle 0.
+    #[inline]
+    pub fn new() -> Self {
+        Self {
+            y: [0.0; MAX_ANGLES],
+            x: [0.0; MAX_ANGLES],
+        }
+    }
+
     /// Sets slot `i` to the angle `atan2(y, x)`.
     #[inline]
     pub fn set(&mut self, i: usize, y: f64, x: f64) {
@@ -308,21 +317,18 @@ impl Angles {
     pub fn set_sc(&mut self, i: usize, a: subproblem::SinCos) {
         self.set(i, a.s, a.c);
     }
+
+    /// The values [rad] of the first `slots` angles (the others are not meaningful).
+    #[inline]
+    pub fn evaluate(&mut self, slots: usize) -> &[f64; MAX_ANGLES] {
+        crate::spatial::trig::atan2_slice(&mut self.y[..slots], &self.x[..slots]);
+        &self.y
+    }
 }
 
-/// A solution of an analytic solver before its angles are evaluated.
-#[derive(Clone, Copy, Debug, Default)]
-struct Candidate {
-    /// Which root (0 or 1) it takes at each of the solver's three branching levels.
-    branch: [usize; 3],
-    singular: Singularity,
-    /// Residual of the failing subproblem; 0 for an exact solution.
-    residual: f64,
-}
-
-/// Gathers the candidates of an analytic solver: evaluates their angles in one batch, wraps
-/// them into the limits, polishes them on the exact chain when the model is only nearly ideal,
-/// and keeps the best least-squares candidate for the `Unreachable` error.
+/// Gathers the candidates of an analytic solver: wraps them into the limits, polishes them on
+/// the exact chain when the model is only nearly ideal, and keeps the best least-squares
+/// candidate for the `Unreachable` error.
 pub(crate) struct Collector<'a> {
     out: &'a mut Solutions,
     bounds: &'a JointBounds,
@@ -335,10 +341,8 @@ pub(crate) struct Collector<'a> {
     /// singular band, where the closed form loses digits.
     polish_all: bool,
     target: &'a Se3,
-    /// The angles of the candidates.
-    pub angles: Angles,
-    candidates: [Candidate; MAX_SOLUTIONS],
-    len: usize,
+    exact: usize,
+    least_squares: Option<([f64; 6], f64)>,
 }
 
 impl<'a> Collector<'a> {
@@ -359,86 +363,61 @@ impl<'a> Collector<'a> {
             chain,
             polish_all,
             target,
-            angles: Angles {
-                y: [0.0; MAX_ANGLES],
-                x: [0.0; MAX_ANGLES],
-            },
-            candidates: [Candidate::default(); MAX_SOLUTIONS],
-            len: 0,
+            exact: 0,
+            least_squares: None,
         }
     }
 
-    /// A candidate: its roots at the three branching levels, its flags, and the residual of its
-    /// failing subproblem (0 for an exact solution).
-    #[inline]
-    pub fn candidate(&mut self, branch: [usize; 3], singular: Singularity, residual: f64) {
-        self.candidates[self.len] = Candidate {
-            branch,
-            singular,
-            residual,
+    /// A candidate: joint values [rad] in `(−3π, 3π)` (wrapped here into `(−π, π]`), its
+    /// flags, and the residual of its failing subproblem (0 for an exact solution).
+    #[inline(always)]
+    pub fn emit(&mut self, q: [f64; 6], singular: Singularity, residual: f64) {
+        // Built in place in the next free entry of `out` (the solvers emit at most
+        // MAX_SOLUTIONS candidates), element by element: no copy of the configuration.
+        let n = self.out.len;
+        let q = {
+            let slot = &mut self.out.q[n];
+            *slot = q.map(subproblem::wrap_turn);
+            slot
         };
-        self.len += 1;
+        if residual > 0.0 {
+            match self.least_squares {
+                Some((_, r)) if r <= residual => {}
+                _ => self.least_squares = Some((*q, residual)),
+            }
+            return;
+        }
+        if self.polish_all || singular.any() {
+            self.chain.refine(self.target, q, 4);
+        }
+        self.exact += 1;
+        if self.wrap {
+            let b = self.bounds;
+            let inside = (0..6).all(|i| {
+                match limits::closest_equivalent(q[i], 0.0, b.lower[i], b.upper[i]) {
+                    Some(v) => {
+                        q[i] = v;
+                        true
+                    }
+                    None => false,
+                }
+            });
+            if !inside {
+                return;
+            }
+        }
+        self.out.singular[n] = singular;
+        self.out.len = n + 1;
     }
 
-    /// Evaluates the first `slots` angles (in place), turns each candidate into a
-    /// configuration with `assemble` (angle values, the candidate's roots; each joint value in
-    /// `(−3π, 3π)`, wrapped here into `(−π, π]`), and gives the typed result.
-    pub fn finish(
-        mut self,
-        slots: usize,
-        assemble: impl Fn(&[f64; MAX_ANGLES], [usize; 3]) -> [f64; 6],
-    ) -> Result<(), IkError> {
-        crate::spatial::trig::atan2_slice(&mut self.angles.y[..slots], &self.angles.x[..slots]);
-        let values = &self.angles.y;
-        let mut exact = 0;
-        let mut least_squares: Option<([f64; 6], f64)> = None;
-        for k in 0..self.len {
-            let Candidate {
-                branch,
-                singular,
-                residual,
-            } = &self.candidates[k];
-            let (singular, residual) = (*singular, *residual);
-            // Built in place in the next free entry of `out` (at most MAX_SOLUTIONS
-            // candidates), element by element: no copy of the configuration.
-            let n = self.out.len;
-            let q = &mut self.out.q[n];
-            *q = assemble(values, *branch).map(subproblem::wrap_turn);
-            if residual > 0.0 {
-                match least_squares {
-                    Some((_, r)) if r <= residual => {}
-                    _ => least_squares = Some((*q, residual)),
-                }
-                continue;
-            }
-            if self.polish_all || singular.any() {
-                self.chain.refine(self.target, q, 4);
-            }
-            exact += 1;
-            if self.wrap {
-                let b = self.bounds;
-                let inside = (0..6).all(|i| {
-                    match limits::closest_equivalent(q[i], 0.0, b.lower[i], b.upper[i]) {
-                        Some(v) => {
-                            q[i] = v;
-                            true
-                        }
-                        None => false,
-                    }
-                });
-                if !inside {
-                    continue;
-                }
-            }
-            self.out.singular[n] = singular;
-            self.out.len = n + 1;
-        }
+    /// The typed result.
+    pub fn finish(self) -> Result<(), IkError> {
         if !self.out.is_empty() {
             Ok(())
-        } else if exact > 0 {
-            Err(IkError::OutsideLimits { count: exact })
+        } else if self.exact > 0 {
+            Err(IkError::OutsideLimits { count: self.exact })
         } else {
-            let (nearest, residual) = match least_squares {
+            let (nearest, residual) = match self.least_squares {
                 Some((q, r)) => (Some(q), r),
                 None => (None, f64::INFINITY),
             };

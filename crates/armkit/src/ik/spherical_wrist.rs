@@ -30,7 +30,9 @@ use super::detect::{spherical_pattern, ChainKey, DEFAULT_TOLERANCE, POLISH_ABOVE
 use super::frames::{rotate_z, Shoulder};
 use super::poe::Chain6;
 use super::subproblem::{rotate, sp1, sp1_z, SinCos, Sp2, Sp2Roots, Sp3};
-use super::{branches, root_angle, Collector, IkError, JointBounds, Singularity, Solutions};
+use super::{
+    branches, root_angle, Angles, Branches, Collector, IkError, JointBounds, Singularity, Solutions,
+};
 use crate::spatial::Se3;
 use crate::Model;
 
@@ -167,8 +169,9 @@ impl SphericalWristSolver {
             target,
         );
         let shoulder_near = e1.x * e1.x + e1.y * e1.y < tol * tol; // |h1 × e1| < tol
-                                                                   // Angle slots: q1 = φ1 ± δ1, q3 = φ3 ± δ3 (φ3 constant), by the roots (a, k, w)
-                                                                   // taken at the three branching levels (q1, q3, wrist).
+        let mut angles = Angles::new();
+        // Angle slots: q1 = φ1 ± δ1, q3 = φ3 ± δ3 (φ3 constant), by the roots (a, k, w)
+        // taken at the three branching levels (q1, q3, wrist).
         const PHI1: usize = 0;
         const DELTA1: usize = 1;
         let delta3 = |a: usize| 2 + a;
@@ -176,18 +179,21 @@ impl SphericalWristSolver {
         let wrist_slot = |j: usize, a: usize, k: usize, w: usize| 8 * j + 4 * a + 2 * k + w;
         // 1. q1: e1ᵀ·rot(h1, q1)·h = offset.
         let s1 = self.shoulder.q1(&e1).solve(self.offset, TANGENT);
-        c.angles.set_sc(PHI1, s1.phi);
+        angles.set_sc(PHI1, s1.phi);
         let b1 = branches(s1, free[0], tol);
-        c.angles.set_sc(DELTA1, b1.delta);
+        angles.set_sc(DELTA1, b1.delta);
+        // Per (q1, q3): the elbow roots, and the wrist solutions with their flags.
+        let mut b3 = [Branches::default(); 2];
+        let mut wrist = [[(0, false, 0.0); 2]; 2]; // (count, singular, residual)
         for (a, &q1) in b1.roots[..b1.n].iter().enumerate() {
             // Arm-plane coordinates of R1ᵀ·(e − p01) − p12, R1ᵀ·R06·h6 and R1ᵀ·R06·perp6.
             let v = self.shoulder.unwind(q1, &e1) - p12;
             let (u1, w1) = (self.shoulder.unwind(q1, &u6), self.shoulder.unwind(q1, &w6));
             // 2. q3 (elbow up / down).
             let v2 = v.norm_squared();
-            let b3 = branches(self.sp3_q3.solve(v2, TANGENT), free[2], tol);
-            c.angles.set_sc(delta3(a), b3.delta);
-            for (k, &q3) in b3.roots[..b3.n].iter().enumerate() {
+            b3[a] = branches(self.sp3_q3.solve(v2, TANGENT), free[2], tol);
+            angles.set_sc(delta3(a), b3[a].delta);
+            for (k, &q3) in b3[a].roots[..b3[a].n].iter().enumerate() {
                 // 3. q2: rot(h, q2)·(p23 + R3·p34) = v, with R3 = rot(h, sign3·q3).
                 let turn3 = SinCos {
                     s: self.sign3 * q3.s,
@@ -197,11 +203,11 @@ impl SphericalWristSolver {
                     Some((y, x)) => SinCos::from_vector(y, x),
                     None => SinCos::of(free[1]),
                 };
-                c.angles.set_sc(q2_slot(a, k), q2);
+                angles.set_sc(q2_slot(a, k), q2);
                 // R36·h6 and R36·perp6, with R2·R3 = rot(h, q2 + sign3·q3).
                 let q23 = q2.add(turn3).neg();
                 let (a6, b6) = (rotate_z(q23, &u1), rotate_z(q23, &w1));
-                let wrist = h4.cross(&a6).norm_squared() < tol * tol;
+                let singular = h4.cross(&a6).norm_squared() < tol * tol;
                 // 4. (q4, q5), then q6.
                 let mut wrists = [(SinCos::ZERO, SinCos::ZERO); 2];
                 let mut res_w = 0.0;
@@ -231,30 +237,35 @@ impl SphericalWristSolver {
                 for (w, &(q4, q5)) in wrists[..nw].iter().enumerate() {
                     let x = rotate(h5, q5.neg(), &rotate(h4, q4.neg(), &b6)); // R45ᵀ·R36·perp6
                     match sp1(h6, &self.perp6, &x) {
-                        Some((y, x)) => c.angles.set(wrist_slot(3, a, k, w), y, x),
-                        None => c.angles.set_sc(wrist_slot(3, a, k, w), SinCos::ZERO),
+                        Some((y, x)) => angles.set(wrist_slot(3, a, k, w), y, x),
+                        None => angles.set_sc(wrist_slot(3, a, k, w), SinCos::ZERO),
                     }
-                    c.angles.set_sc(wrist_slot(1, a, k, w), q4);
-                    c.angles.set_sc(wrist_slot(2, a, k, w), q5);
-                    let singular = Singularity {
-                        wrist,
-                        shoulder: b1.singular || shoulder_near,
-                        elbow: b3.singular,
-                    };
-                    let residual = b1.residual.max(b3.residual).max(res_w);
-                    c.candidate([a, k, w], singular, residual);
+                    angles.set_sc(wrist_slot(1, a, k, w), q4);
+                    angles.set_sc(wrist_slot(2, a, k, w), q5);
+                }
+                wrist[a][k] = (nw, singular, res_w);
+            }
+        }
+        // The values, and the candidates.
+        let value = angles.evaluate(32);
+        for a in 0..b1.n {
+            let q1 = root_angle(value[PHI1], value[DELTA1], a);
+            for k in 0..b3[a].n {
+                let q3 = root_angle(self.phi3, value[delta3(a)], k);
+                let q2 = value[q2_slot(a, k)];
+                let (nw, singular, res_w) = wrist[a][k];
+                let singular = Singularity {
+                    wrist: singular,
+                    shoulder: b1.singular || shoulder_near,
+                    elbow: b3[a].singular,
+                };
+                let residual = b1.residual.max(b3[a].residual).max(res_w);
+                for w in 0..nw {
+                    let [q4, q5, q6] = [1, 2, 3].map(|j| value[wrist_slot(j, a, k, w)]);
+                    c.emit([q1, q2, q3, q4, q5, q6], singular, residual);
                 }
             }
         }
-        c.finish(32, |v, [a, k, w]| {
-            [
-                root_angle(v[PHI1], v[DELTA1], a),
-                v[q2_slot(a, k)],
-                root_angle(self.phi3, v[delta3(a)], k),
-                v[wrist_slot(1, a, k, w)],
-                v[wrist_slot(2, a, k, w)],
-                v[wrist_slot(3, a, k, w)],
-            ]
-        })
+        c.finish()
     }
 }

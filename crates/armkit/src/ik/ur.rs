@@ -32,7 +32,7 @@ use super::frames::{frame, rotate_z, Shoulder, Swing};
 use super::poe::Chain6;
 use super::subproblem::{sp1_z, wrap_turn, SinCos, Sp3, Sp4};
 use super::{
-    branches, root_angle, Branches, Collector, IkError, JointBounds, Singularity, Solutions,
+    branches, root_angle, Angles, Branches, Collector, IkError, JointBounds, Singularity, Solutions,
 };
 use crate::spatial::Se3;
 use crate::Model;
@@ -174,6 +174,7 @@ impl UrSolver {
             self.polish_all,
             target,
         );
+        let mut angles = Angles::new();
         // Angle slots: q1 = φ1 ± δ1, q5 = φ5 ± δ5, q3 = φ3 ± δ3 (φ5, φ3 constant), by the
         // roots (a, b, k) taken at the three branching levels.
         const PHI1: usize = 0;
@@ -187,9 +188,9 @@ impl UrSolver {
         // all elbows), so that the square roots and divisions of independent branches overlap.
         // 1. q1 from the constant row: e1ᵀ·rot(h1, q1)·h = offset.
         let s1 = self.shoulder.q1(&e1).solve(self.offset, TANGENT);
-        c.angles.set_sc(PHI1, s1.phi);
+        angles.set_sc(PHI1, s1.phi);
         let b1 = branches(s1, free[0], tol);
-        c.angles.set_sc(DELTA1, b1.delta);
+        angles.set_sc(DELTA1, b1.delta);
         // 2. Per q1: R1ᵀ·R06 on axis 6's frame in arm-plane coordinates (column j holds
         // (R1·perp, R1·(h × perp), R1·h)ᵀ·R06·f6_j), R1ᵀ·(e − p01) − p12, and q5 from
         // hᵀ·R5·h6 = (R1·h)ᵀ·R06·h6.
@@ -201,7 +202,7 @@ impl UrSolver {
             uj[a] = [0, 1, 2].map(|j| self.shoulder.unwind(q1, &u.column(j).into_owned()));
             e[a] = self.shoulder.unwind(q1, &e1) - p12;
             b5[a] = branches(self.sp4_q5.solve(uj[a][2].z, TANGENT), free[4], tol);
-            c.angles.set_sc(delta5(a), b5[a].delta);
+            angles.set_sc(delta5(a), b5[a].delta);
         }
         // 3–5. Per (q1, q5): q6, ψ, the planar target v and the elbow roots.
         let mut v = [[Vector3::zeros(); 2]; 2];
@@ -221,7 +222,7 @@ impl UrSolver {
                     Some((y, x)) => SinCos::from_vector(y, x),
                     None => SinCos::of(free[5]),
                 };
-                c.angles.set_sc(q6_slot(a, b), q6);
+                angles.set_sc(q6_slot(a, b), q6);
                 // 4. ψ = q2 + q3 + q4 (with the axis signs): R234 = R1ᵀ·R06·R6ᵀ·R5ᵀ is a
                 // rotation about h, read on perp.
                 let y = rotate_z(q6.neg(), &self.swing_perp.at(q5.neg()));
@@ -229,12 +230,12 @@ impl UrSolver {
                     s: y.x * uj[0].y + y.y * uj[1].y + y.z * uj[2].y,
                     c: y.x * uj[0].x + y.y * uj[1].x + y.z * uj[2].x,
                 };
-                c.angles.set_sc(psi_slot(a, b), psi);
+                angles.set_sc(psi_slot(a, b), psi);
                 // 5. Planar 3R: R2·(p23 + R3·p34) = v.
                 v[a][b] = e[a] - rotate_z(psi, p45);
                 v2[a][b] = v[a][b].norm_squared();
                 b3[a][b] = branches(self.sp3_q3.solve(v2[a][b], TANGENT), free[2], tol);
-                c.angles.set_sc(delta3(a, b), b3[a][b].delta);
+                angles.set_sc(delta3(a, b), b3[a][b].delta);
             }
         }
         // 5. Per (q1, q5, q3): q2.
@@ -250,27 +251,35 @@ impl UrSolver {
                     };
                     let y = p23 + rotate_z(turn3, p34);
                     match sp1_z(&y, &v[a][b], v2[a][b]) {
-                        Some((y, x)) => c.angles.set(q2_slot(a, b, k), y, x),
-                        None => c.angles.set_sc(q2_slot(a, b, k), SinCos::of(free[1])),
+                        Some((y, x)) => angles.set(q2_slot(a, b, k), y, x),
+                        None => angles.set_sc(q2_slot(a, b, k), SinCos::of(free[1])),
                     }
-                    let singular = Singularity {
-                        wrist: wrist[a][b],
-                        shoulder: b1.singular,
-                        elbow: b3.singular,
-                    };
-                    let residual = b1.residual.max(b5[a].residual).max(b3.residual);
-                    c.candidate([a, b, k], singular, residual);
                 }
             }
         }
-        // q4 = sign4·(ψ − q2 − sign3·q3), with q3 wrapped first so that q4 stays within 3π.
-        c.finish(24, |v, [a, b, k]| {
-            let q1 = root_angle(v[PHI1], v[DELTA1], a);
-            let q5 = root_angle(self.phi5, v[delta5(a)], b);
-            let q3 = wrap_turn(root_angle(self.phi3, v[delta3(a, b)], k));
-            let q2 = v[q2_slot(a, b, k)];
-            let q4 = self.sign4 * (v[psi_slot(a, b)] - q2 - self.sign3 * q3);
-            [q1, q2, q3, q4, q5, v[q6_slot(a, b)]]
-        })
+        // The values, and the candidates: q4 = sign4·(ψ − q2 − sign3·q3), with q3 wrapped
+        // first so that q4 stays within 3π.
+        let value = angles.evaluate(24);
+        for a in 0..b1.n {
+            let q1 = root_angle(value[PHI1], value[DELTA1], a);
+            for b in 0..b5[a].n {
+                let q5 = root_angle(self.phi5, value[delta5(a)], b);
+                let (q6, psi) = (value[q6_slot(a, b)], value[psi_slot(a, b)]);
+                let b3 = &b3[a][b];
+                let singular = Singularity {
+                    wrist: wrist[a][b],
+                    shoulder: b1.singular,
+                    elbow: b3.singular,
+                };
+                let residual = b1.residual.max(b5[a].residual).max(b3.residual);
+                for k in 0..b3.n {
+                    let q3 = wrap_turn(root_angle(self.phi3, value[delta3(a, b)], k));
+                    let q2 = value[q2_slot(a, b, k)];
+                    let q4 = self.sign4 * (psi - q2 - self.sign3 * q3);
+                    c.emit([q1, q2, q3, q4, q5, q6], singular, residual);
+                }
+            }
+        }
+        c.finish()
     }
 }
