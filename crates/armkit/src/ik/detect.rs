@@ -200,28 +200,37 @@ impl ChainKey {
                 .iter()
                 .map(|j| (j.parent, j.placement.translation, j.axis))
                 .collect(),
-            frame: Self::frame(model, frame),
+            frame: model
+                .frames
+                .get(frame)
+                .map(|f| (f.parent, f.placement.translation)),
         }
     }
 
-    fn frame(model: &Model, frame: usize) -> Option<(Option<usize>, Vector3<f64>)> {
-        model
-            .frames
-            .get(frame)
-            .map(|f| (f.parent, f.placement.translation))
-    }
-
-    /// Whether `frame`'s chain in `model` has this geometry.
+    /// Whether `frame`'s chain in `model` has this geometry (bit for bit; one branch per
+    /// joint rather than one per coordinate).
     #[inline]
     pub fn matches(&self, model: &Model, frame: usize) -> bool {
+        let same = |a: &Vector3<f64>, b: &Vector3<f64>| {
+            ((a.x.to_bits() ^ b.x.to_bits())
+                | (a.y.to_bits() ^ b.y.to_bits())
+                | (a.z.to_bits() ^ b.z.to_bits()))
+                == 0
+        };
         self.joints.len() == model.joints.len()
             && self
                 .joints
                 .iter()
                 .zip(&model.joints)
                 .all(|(&(parent, t, axis), j)| {
-                    parent == j.parent && t == j.placement.translation && axis == j.axis
+                    (parent == j.parent) & same(&t, &j.placement.translation) & (axis == j.axis)
                 })
-            && self.frame == Self::frame(model, frame)
+            && match (&self.frame, model.frames.get(frame)) {
+                (Some((parent, t)), Some(f)) => {
+                    (*parent == f.parent) & same(t, &f.placement.translation)
+                }
+                (None, None) => true,
+                _ => false,
+            }
     }
 }
