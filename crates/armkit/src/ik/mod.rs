@@ -442,7 +442,7 @@ pub(crate) struct Branches {
 }
 
 /// The branches of `roots`, with the seed's angle `free` [rad] when every angle solves it.
-#[inline]
+#[inline(always)]
 pub(crate) fn branches(roots: subproblem::Roots, free: f64, tol: f64) -> Branches {
     use subproblem::{RootKind, SinCos};
     let subproblem::Roots { phi, delta, kind } = roots;
