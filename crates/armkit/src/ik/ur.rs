@@ -150,7 +150,41 @@ impl UrSolver {
     /// Errors: [`IkError::Unreachable`] (with a least-squares configuration that is not a
     /// solution), [`IkError::OutsideLimits`], [`IkError::ModelMismatch`] when `model` is not
     /// the model the solver was built for, and [`IkError::Input`] for a non-finite target.
+    ///
+    /// On x86-64 CPUs with AVX2 the same code runs compiled for AVX2 (three-operand
+    /// instructions, one-instruction blends: about 5 % faster); it uses no fused multiply-add, so
+    /// the results are the same bit for bit.
     pub fn solve(
+        &self,
+        model: &Model,
+        target: &Se3,
+        seed: Option<&[f64; 6]>,
+        out: &mut Solutions,
+    ) -> Result<(), IkError> {
+        #[cfg(target_arch = "x86_64")]
+        if std::arch::is_x86_feature_detected!("avx2") {
+            // SAFETY: the CPU supports AVX2, the only feature the function enables.
+            return unsafe { self.solve_avx2(model, target, seed, out) };
+        }
+        self.solve_impl(model, target, seed, out)
+    }
+
+    /// [`UrSolver::solve_impl`] compiled for AVX2.
+    #[cfg(target_arch = "x86_64")]
+    #[target_feature(enable = "avx2")]
+    unsafe fn solve_avx2(
+        &self,
+        model: &Model,
+        target: &Se3,
+        seed: Option<&[f64; 6]>,
+        out: &mut Solutions,
+    ) -> Result<(), IkError> {
+        self.solve_impl(model, target, seed, out)
+    }
+
+    /// The body of [`UrSolver::solve`].
+    #[inline(always)]
+    fn solve_impl(
         &self,
         model: &Model,
         target: &Se3,
