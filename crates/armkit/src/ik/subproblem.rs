@@ -119,7 +119,8 @@ pub(crate) enum RootKind {
     /// One (double) solution `φ + δ` at a tangency (`|r/ρ|` in `[1 − 4ε, 1 + tangent_tol]`,
     /// `δ` = 0 or π).
     Tangent,
-    /// Every angle solves it (`p` on the axis and the equation holds); `φ + δ` is 0.
+    /// Every angle solves it (`p` on the axis and the equation holds); `δ` is 0 and the caller
+    /// picks the angle.
     Free,
     /// No exact solution: `φ + δ` is the least-squares angle (`δ` = 0 or π), with the residual
     /// of the equation.
