@@ -225,49 +225,57 @@ impl UrSolver {
         angles.set_sc(PHI1, s1.phi);
         let b1 = branches(s1, free[0], tol);
         angles.set_sc(DELTA1, b1.delta);
-        // 2. Per q1: R1ᵀ·R06 on axis 6's frame in arm-plane coordinates (column j holds
-        // (R1·perp, R1·(h × perp), R1·h)ᵀ·R06·f6_j), R1ᵀ·(e − p01) − p12, and q5 from
-        // hᵀ·R5·h6 = (R1·h)ᵀ·R06·h6.
+        // 2. Per q1 (both lanes, as in step 3): R1ᵀ·R06 on axis 6's frame in arm-plane
+        // coordinates (column j holds (R1·perp, R1·(h × perp), R1·h)ᵀ·R06·f6_j),
+        // R1ᵀ·(e − p01) − p12, and q5 from hᵀ·R5·h6 = (R1·h)ᵀ·R06·h6.
         let mut uj = [[Vector3::zeros(); 3]; 2];
         let mut e = [Vector3::zeros(); 2];
         let mut b5 = [Branches::default(); 2];
-        for a in 0..b1.n {
+        for a in 0..2 {
             let q1 = b1.roots[a];
             uj[a] = [0, 1, 2].map(|j| self.shoulder.unwind(q1, &u.column(j).into_owned()));
             e[a] = self.shoulder.unwind(q1, &e1) - p12;
+        }
+        for a in 0..b1.n {
             b5[a] = branches(self.sp4_q5.solve(uj[a][2].z, TANGENT), free[4], tol);
             angles.set_sc(delta5(a), b5[a].delta);
         }
-        // 3–5. Per (q1, q5): q6, ψ, the planar target v and the elbow roots.
+        // 3–5. Per (q1, q5): q6, ψ, the planar target v and the elbow roots. The arithmetic
+        // runs on all four lanes (a, b) = (i / 2, i % 2), roots or not (the lane of a missing
+        // root holds finite placeholder values, or NaN, and is never read), so that the
+        // compiler interleaves and pairs the lanes; the root finding follows per valid lane.
+        let seed6 = SinCos::of(free[5]);
         let mut v = [[Vector3::zeros(); 2]; 2];
         let mut v2 = [[0.0; 2]; 2];
         let mut wrist = [[false; 2]; 2];
+        for i in 0..4 {
+            let (a, b) = (i / 2, i % 2);
+            let (uj, q5) = (&uj[a], b5[a].roots[b]);
+            let v6 = Vector3::new(uj[0].z, uj[1].z, uj[2].z); // R6ᵀ·R5ᵀ·h in axis 6's frame
+                                                              // 3. q6: rot(h6, q6)·v6 = R5ᵀ·h, both unit (free when axis 6 lines up with axes
+                                                              // 2–4).
+            let r5t_h = self.swing_h.at(q5.neg());
+            wrist[a][b] = r5t_h.x * r5t_h.x + r5t_h.y * r5t_h.y < tol * tol;
+            let q6 = match sp1_z(&v6, &r5t_h, 1.0) {
+                Some((y, x)) => SinCos::from_vector(y, x),
+                None => seed6,
+            };
+            angles.set_sc(q6_slot(a, b), q6);
+            // 4. ψ = q2 + q3 + q4 (with the axis signs): R234 = R1ᵀ·R06·R6ᵀ·R5ᵀ is a rotation
+            // about h, read on perp.
+            let y = rotate_z(q6.neg(), &self.swing_perp.at(q5.neg()));
+            let psi = SinCos {
+                s: y.x * uj[0].y + y.y * uj[1].y + y.z * uj[2].y,
+                c: y.x * uj[0].x + y.y * uj[1].x + y.z * uj[2].x,
+            };
+            angles.set_sc(psi_slot(a, b), psi);
+            // 5. Planar 3R: R2·(p23 + R3·p34) = v.
+            v[a][b] = e[a] - rotate_z(psi, p45);
+            v2[a][b] = v[a][b].norm_squared();
+        }
         let mut b3 = [[Branches::default(); 2]; 2];
         for a in 0..b1.n {
-            let uj = &uj[a];
-            let v6 = Vector3::new(uj[0].z, uj[1].z, uj[2].z); // R6ᵀ·R5ᵀ·h in axis 6's frame
             for b in 0..b5[a].n {
-                let q5 = b5[a].roots[b];
-                // 3. q6: rot(h6, q6)·v6 = R5ᵀ·h, both unit (free when axis 6 lines up with
-                // axes 2–4).
-                let r5t_h = self.swing_h.at(q5.neg());
-                wrist[a][b] = r5t_h.x * r5t_h.x + r5t_h.y * r5t_h.y < tol * tol;
-                let q6 = match sp1_z(&v6, &r5t_h, 1.0) {
-                    Some((y, x)) => SinCos::from_vector(y, x),
-                    None => SinCos::of(free[5]),
-                };
-                angles.set_sc(q6_slot(a, b), q6);
-                // 4. ψ = q2 + q3 + q4 (with the axis signs): R234 = R1ᵀ·R06·R6ᵀ·R5ᵀ is a
-                // rotation about h, read on perp.
-                let y = rotate_z(q6.neg(), &self.swing_perp.at(q5.neg()));
-                let psi = SinCos {
-                    s: y.x * uj[0].y + y.y * uj[1].y + y.z * uj[2].y,
-                    c: y.x * uj[0].x + y.y * uj[1].x + y.z * uj[2].x,
-                };
-                angles.set_sc(psi_slot(a, b), psi);
-                // 5. Planar 3R: R2·(p23 + R3·p34) = v.
-                v[a][b] = e[a] - rotate_z(psi, p45);
-                v2[a][b] = v[a][b].norm_squared();
                 b3[a][b] = branches(self.sp3_q3.solve(v2[a][b], TANGENT), free[2], tol);
                 angles.set_sc(delta3(a, b), b3[a][b].delta);
             }
