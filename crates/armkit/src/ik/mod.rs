@@ -18,6 +18,7 @@
 //! solver is built.
 
 pub mod detect;
+mod frames;
 pub mod limits;
 pub mod numeric;
 mod poe;
@@ -208,17 +209,16 @@ pub enum IkError {
     Input(#[from] crate::Error),
 }
 
-/// Checks that a target pose is finite.
 /// Refuses a request made with another model than the one a solver was built for (compared by
-/// the geometry fingerprint of `frame`'s chain), or with a non-finite target.
+/// the geometry of `frame`'s chain), or with a non-finite target.
 pub(crate) fn check_request(
     model: &Model,
     frame: usize,
-    expected_fingerprint: u64,
+    key: &detect::ChainKey,
     expected_model: &str,
     target: &Se3,
 ) -> Result<(), IkError> {
-    if detect::fingerprint(model, frame) != expected_fingerprint {
+    if !key.matches(model, frame) {
         return Err(IkError::ModelMismatch {
             expected: expected_model.to_string(),
             actual: model.name.clone(),
@@ -227,13 +227,11 @@ pub(crate) fn check_request(
     check_target(target)
 }
 
+/// Checks that a target pose is finite: `v·0` is 0 for a finite `v` and NaN otherwise, so the
+/// sum over the twelve entries is 0 exactly when all are finite (no branch per entry).
 pub(crate) fn check_target(target: &Se3) -> Result<(), IkError> {
-    if target
-        .rotation
-        .iter()
-        .chain(target.translation.iter())
-        .any(|v| !v.is_finite())
-    {
+    let zeros = target.rotation.map(|v| v * 0.0).sum() + target.translation.map(|v| v * 0.0).sum();
+    if zeros != 0.0 {
         return Err(IkError::Input(crate::Error::NotFinite {
             what: "target pose",
         }));
@@ -285,53 +283,131 @@ impl IkSolver {
     }
 }
 
+/// Slots of one solve's [`Angles`].
+pub(crate) const MAX_ANGLES: usize = 32;
+
+/// The joint angles of one analytic solve, kept as `atan2` arguments (proportional to
+/// `(sin θ, cos θ)`) in slots that the solver assigns to the branches, and evaluated together
+/// in one vectorised [`atan2_slice`](crate::spatial::trig::atan2_slice) at the end. An angle
+/// shared by several solutions is evaluated once.
+pub(crate) struct Angles {
+    y: [f64; MAX_ANGLES],
+    x: [f64; MAX_ANGLES],
+}
+
+impl Angles {
+    /// Every slot at angle 0.
+    #[inline]
+    pub fn new() -> Self {
+        Self {
+            y: [0.0; MAX_ANGLES],
+            x: [0.0; MAX_ANGLES],
+        }
+    }
+
+    /// Sets slot `i` to the angle `atan2(y, x)`.
+    #[inline]
+    pub fn set(&mut self, i: usize, y: f64, x: f64) {
+        self.y[i] = y;
+        self.x[i] = x;
+    }
+
+    /// Sets slot `i` to the angle of a pair.
+    #[inline]
+    pub fn set_sc(&mut self, i: usize, a: subproblem::SinCos) {
+        self.set(i, a.s, a.c);
+    }
+
+    /// The values [rad] of the first `slots` angles (the others are not meaningful).
+    #[inline]
+    pub fn evaluate(&mut self, slots: usize) -> &[f64; MAX_ANGLES] {
+        crate::spatial::trig::atan2_slice(&mut self.y[..slots], &self.x[..slots]);
+        &self.y
+    }
+}
+
 /// Gathers the candidates of an analytic solver: wraps them into the limits, polishes them on
 /// the exact chain when the model is only nearly ideal, and keeps the best least-squares
 /// candidate for the `Unreachable` error.
 pub(crate) struct Collector<'a> {
-    pub out: &'a mut Solutions,
-    pub bounds: &'a JointBounds,
-    pub apply_limits: bool,
+    out: &'a mut Solutions,
+    bounds: &'a JointBounds,
+    /// Wrap into the limits (off when not asked for, or when the limits contain `[−π, π]`,
+    /// where the wrapped angles are already the equivalents closest to zero).
+    wrap: bool,
     /// The exact chain, for Newton polishing.
-    pub chain: &'a poe::Chain6,
+    chain: &'a poe::Chain6,
     /// Polish every solution (the model is only nearly ideal); otherwise only those in a
     /// singular band, where the closed form loses digits.
-    pub polish_all: bool,
-    pub target: &'a Se3,
-    pub exact: usize,
-    pub least_squares: Option<([f64; 6], f64)>,
+    polish_all: bool,
+    target: &'a Se3,
+    exact: usize,
+    least_squares: Option<([f64; 6], f64)>,
 }
 
-impl Collector<'_> {
-    /// An exact solution.
-    pub fn exact(&mut self, mut q: [f64; 6], singular: Singularity) {
-        for v in q.iter_mut() {
-            *v = subproblem::wrap_pi(*v);
+impl<'a> Collector<'a> {
+    /// An empty collection writing into `out` (cleared).
+    pub fn new(
+        out: &'a mut Solutions,
+        bounds: &'a JointBounds,
+        apply_limits: bool,
+        chain: &'a poe::Chain6,
+        polish_all: bool,
+        target: &'a Se3,
+    ) -> Self {
+        out.clear();
+        Self {
+            out,
+            bounds,
+            wrap: apply_limits && !bounds.contains_principal(),
+            chain,
+            polish_all,
+            target,
+            exact: 0,
+            least_squares: None,
         }
-        if self.polish_all || singular.any() {
-            self.chain.refine(self.target, &mut q, 4);
-        }
-        self.exact += 1;
-        let q = if self.apply_limits {
-            match self.bounds.wrap(&q) {
-                Some(q) => q,
-                None => return,
-            }
-        } else {
-            q
-        };
-        self.out.push(q, singular);
     }
 
-    /// A least-squares candidate with the residual of its failing subproblem.
-    pub fn least_squares(&mut self, mut q: [f64; 6], residual: f64) {
-        for v in q.iter_mut() {
-            *v = subproblem::wrap_pi(*v);
+    /// A candidate: joint values [rad] in `(−3π, 3π)` (wrapped here into `(−π, π]`), its
+    /// flags, and the residual of its failing subproblem (0 for an exact solution).
+    #[inline(always)]
+    pub fn emit(&mut self, q: [f64; 6], singular: Singularity, residual: f64) {
+        // Built in place in the next free entry of `out` (the solvers emit at most
+        // MAX_SOLUTIONS candidates), element by element: no copy of the configuration.
+        let n = self.out.len;
+        let q = {
+            let slot = &mut self.out.q[n];
+            *slot = q.map(subproblem::wrap_turn);
+            slot
+        };
+        if residual > 0.0 {
+            match self.least_squares {
+                Some((_, r)) if r <= residual => {}
+                _ => self.least_squares = Some((*q, residual)),
+            }
+            return;
         }
-        match self.least_squares {
-            Some((_, r)) if r <= residual => {}
-            _ => self.least_squares = Some((q, residual)),
+        if self.polish_all || singular.any() {
+            self.chain.refine(self.target, q, 4);
         }
+        self.exact += 1;
+        if self.wrap {
+            let b = self.bounds;
+            let inside = (0..6).all(|i| {
+                match limits::closest_equivalent(q[i], 0.0, b.lower[i], b.upper[i]) {
+                    Some(v) => {
+                        q[i] = v;
+                        true
+                    }
+                    None => false,
+                }
+            });
+            if !inside {
+                return;
+            }
+        }
+        self.out.singular[n] = singular;
+        self.out.len = n + 1;
     }
 
     /// The typed result.
@@ -350,17 +426,48 @@ impl Collector<'_> {
     }
 }
 
-/// The roots of a subproblem-4 outcome, whether they are exact, their residual, and whether
-/// they count as singular (merged or closer than `2·tol` [rad]).
-pub(crate) fn roots(s: subproblem::Sp4, free: f64, tol: f64) -> ([f64; 2], usize, f64, bool) {
-    use subproblem::Sp4;
-    match s {
-        Sp4::Two(a, b) => {
-            let near = subproblem::wrap_pi(a - b).abs() < 2.0 * tol;
-            ([a, b], 2, 0.0, near)
+/// The branches of a subproblem-4 (or 3) outcome (the default has none).
+#[derive(Clone, Copy, Debug, Default)]
+pub(crate) struct Branches {
+    /// The roots `φ + δ`, `φ − δ` as pairs; the first `n` count.
+    pub roots: [subproblem::SinCos; 2],
+    pub n: usize,
+    /// `δ`, for the angle table: root `i` is `φ + (1 − 2i)·δ`. When every angle solves the
+    /// equation, `φ + δ` is the seed's angle.
+    pub delta: subproblem::SinCos,
+    /// Residual of the equation (0 when exact).
+    pub residual: f64,
+    /// Whether the roots count as singular: merged, or closer than `2·tol` [rad].
+    pub singular: bool,
+}
+
+/// The branches of `roots`, with the seed's angle `free` [rad] when every angle solves it.
+#[inline(always)]
+pub(crate) fn branches(roots: subproblem::Roots, free: f64, tol: f64) -> Branches {
+    use subproblem::{RootKind, SinCos};
+    let subproblem::Roots { phi, delta, kind } = roots;
+    let (delta, n, residual, singular) = match kind {
+        RootKind::Two => {
+            // The roots differ by 2δ: sin 2δ = 2·sin δ·cos δ, cos 2δ = cos²δ − sin²δ.
+            let near = delta.c * delta.c > delta.s * delta.s && (delta.s * delta.c).abs() < tol;
+            (delta, 2, 0.0, near)
         }
-        Sp4::Tangent(a) => ([a, a], 1, 0.0, true),
-        Sp4::Free => ([free, free], 1, 0.0, true),
-        Sp4::LeastSquares(a, r) => ([a, a], 1, r, false),
+        RootKind::Tangent => (delta, 1, 0.0, true),
+        RootKind::Free => (SinCos::of(free).sub(phi), 1, 0.0, true),
+        RootKind::LeastSquares(r) => (delta, 1, r, false),
+    };
+    Branches {
+        roots: [phi.add(delta), phi.sub(delta)],
+        n,
+        delta,
+        residual,
+        singular,
     }
+}
+
+/// The angle [rad] of root `i` of a [`Branches`]: `φ + δ` for root 0, `φ − δ` for root 1 (by
+/// the sign bit, without a branch, which would be mispredicted half the time).
+#[inline]
+pub(crate) fn root_angle(phi: f64, delta: f64, i: usize) -> f64 {
+    phi + f64::from_bits(delta.to_bits() ^ (((i & 1) as u64) << 63))
 }
