@@ -178,6 +178,8 @@ fn mesh_benches(c: &mut Criterion) {
         "tori10k_interlocked_tilted",
         "tori10k_1k_overlap",
         "torus10k_box_tilted",
+        "ball_in_torus_hole",
+        "ball_in_torus10k_hole_tilted",
     ] {
         let case = cases["discrete"]
             .as_array()

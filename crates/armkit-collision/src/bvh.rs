@@ -1,11 +1,8 @@
-//! Axis-aligned bounding boxes and a balanced AABB tree with single-tree and two-tree
-//! (bounding-volume-test-tree) traversals that never allocate.
-//!
-//! The two-tree traversal is what mesh–mesh queries use instead of parry's composite
-//! traversal, which tests one mesh's BVH against the other's whole bounding box and becomes
-//! slow in tilted or interlocked poses.
+//! Axis-aligned bounding boxes and a balanced AABB tree with allocation-free traversals
+//! against one box: the broad phase over scene objects and the mesh–convex queries. Mesh–mesh
+//! queries use the OBB trees of [`crate::obb`] instead.
 
-use nalgebra::{Isometry3, Matrix3, Point3, Vector3};
+use nalgebra::{Isometry3, Point3, Vector3};
 
 /// An axis-aligned box [m], in whatever frame its owner states.
 #[derive(Clone, Copy, Debug, PartialEq)]
@@ -94,26 +91,13 @@ impl Aabb {
     /// The box, moved by `iso`, bounded again by an axis-aligned box.
     #[inline]
     pub fn transformed(&self, iso: &Isometry3<f64>) -> Aabb {
-        let r = iso.rotation.to_rotation_matrix().into_inner().abs();
-        self.transformed_with(iso, &r)
-    }
-
-    /// [`Aabb::transformed`] with the element-wise absolute rotation matrix precomputed.
-    #[inline]
-    pub(crate) fn transformed_with(&self, iso: &Isometry3<f64>, abs_rot: &Matrix3<f64>) -> Aabb {
+        let abs_rot = iso.rotation.to_rotation_matrix().into_inner().abs();
         let c = iso * self.center();
         let h = abs_rot * self.half_extents();
         Aabb {
             min: c - h,
             max: c + h,
         }
-    }
-
-    /// Surface-area proxy used to pick which node to descend.
-    #[inline]
-    fn size(&self) -> f64 {
-        let d = self.max - self.min;
-        d.x * d.y + d.y * d.z + d.z * d.x
     }
 }
 
@@ -129,8 +113,8 @@ struct Node {
 /// Most items per leaf.
 const LEAF_SIZE: usize = 1;
 /// Capacity of the fixed traversal stacks; the tree is balanced (median split), so its
-/// depth is at most ⌈log2(n)⌉ ≤ 32 and a two-tree traversal needs at most about 2·32 + 2.
-const STACK: usize = 160;
+/// depth is at most ⌈log2(n)⌉ ≤ 32 and a depth-first traversal holds at most 32 + 2 nodes.
+const STACK: usize = 64;
 
 /// A balanced AABB tree over items identified by `u32`.
 #[derive(Clone, Debug)]
@@ -236,140 +220,6 @@ impl Bvh {
                 stack[top + 1] = second;
                 top += 2;
             }
-        }
-        best
-    }
-
-    /// Two-tree traversal: calls `f(item_a, item_b)` for every pair whose boxes overlap, with
-    /// `b`'s boxes moved into `a`'s frame by `b_in_a`. Stops and returns `true` once `f` does.
-    pub fn any_pair_overlap(
-        a: &Bvh,
-        b: &Bvh,
-        b_in_a: &Isometry3<f64>,
-        mut f: impl FnMut(u32, u32) -> bool,
-    ) -> bool {
-        if a.items.is_empty() || b.items.is_empty() {
-            return false;
-        }
-        let abs_rot = b_in_a.rotation.to_rotation_matrix().into_inner().abs();
-        let a_in_b = b_in_a.inverse();
-        let abs_rot_t = abs_rot.transpose();
-        let mut stack = [(0u32, 0u32); STACK];
-        let mut top = 1;
-        while top > 0 {
-            top -= 1;
-            let (ia, ib) = stack[top];
-            let na = &a.nodes[ia as usize];
-            let nb = &b.nodes[ib as usize];
-            let bb = nb.aabb.transformed_with(b_in_a, &abs_rot);
-            if !na.aabb.intersects(&bb)
-                || !nb
-                    .aabb
-                    .intersects(&na.aabb.transformed_with(&a_in_b, &abs_rot_t))
-            {
-                continue;
-            }
-            match (na.count > 0, nb.count > 0) {
-                (true, true) => {
-                    let (sa, sb) = (na.start as usize, nb.start as usize);
-                    for &x in &a.items[sa..sa + na.count as usize] {
-                        for &y in &b.items[sb..sb + nb.count as usize] {
-                            if f(x, y) {
-                                return true;
-                            }
-                        }
-                    }
-                }
-                (false, true) => {
-                    stack[top] = (na.start, ib);
-                    stack[top + 1] = (na.start + 1, ib);
-                    top += 2;
-                }
-                (true, false) => {
-                    stack[top] = (ia, nb.start);
-                    stack[top + 1] = (ia, nb.start + 1);
-                    top += 2;
-                }
-                (false, false) => {
-                    if na.aabb.size() >= bb.size() {
-                        stack[top] = (na.start, ib);
-                        stack[top + 1] = (na.start + 1, ib);
-                    } else {
-                        stack[top] = (ia, nb.start);
-                        stack[top + 1] = (ia, nb.start + 1);
-                    }
-                    top += 2;
-                }
-            }
-        }
-        false
-    }
-
-    /// Two-tree distance traversal: the smallest `leaf(item_a, item_b, best)` over pairs whose
-    /// boxes are closer than the running best; stops once `best <= stop`.
-    pub fn min_pair_distance(
-        a: &Bvh,
-        b: &Bvh,
-        b_in_a: &Isometry3<f64>,
-        mut best: f64,
-        stop: f64,
-        mut leaf: impl FnMut(u32, u32, f64) -> f64,
-    ) -> f64 {
-        if a.items.is_empty() || b.items.is_empty() {
-            return best;
-        }
-        let abs_rot = b_in_a.rotation.to_rotation_matrix().into_inner().abs();
-        let a_in_b = b_in_a.inverse();
-        let abs_rot_t = abs_rot.transpose();
-        // Lower bound on the distance of two nodes: separation along A's axes and along B's.
-        let bound = |ia: u32, ib: u32| -> f64 {
-            let (na, nb) = (&a.nodes[ia as usize].aabb, &b.nodes[ib as usize].aabb);
-            let in_a = na.distance(&nb.transformed_with(b_in_a, &abs_rot));
-            let in_b = nb.distance(&na.transformed_with(&a_in_b, &abs_rot_t));
-            in_a.max(in_b)
-        };
-        let mut stack = [(0u32, 0u32, 0.0f64); STACK];
-        stack[0].2 = bound(0, 0);
-        let mut top = 1;
-        while top > 0 {
-            top -= 1;
-            let (ia, ib, lb) = stack[top];
-            if lb >= best {
-                continue;
-            }
-            let na = &a.nodes[ia as usize];
-            let nb = &b.nodes[ib as usize];
-            let split_a = match (na.count > 0, nb.count > 0) {
-                (true, true) => {
-                    let (sa, sb) = (na.start as usize, nb.start as usize);
-                    for &x in &a.items[sa..sa + na.count as usize] {
-                        for &y in &b.items[sb..sb + nb.count as usize] {
-                            best = best.min(leaf(x, y, best));
-                            if best <= stop {
-                                return best;
-                            }
-                        }
-                    }
-                    continue;
-                }
-                (false, true) => true,
-                (true, false) => false,
-                (false, false) => na.aabb.size() >= nb.aabb.size(),
-            };
-            let (p, q) = if split_a {
-                ((na.start, ib), (na.start + 1, ib))
-            } else {
-                ((ia, nb.start), (ia, nb.start + 1))
-            };
-            let (dp, dq) = (bound(p.0, p.1), bound(q.0, q.1));
-            let (far, near) = if dp <= dq {
-                ((q, dq), (p, dp))
-            } else {
-                ((p, dp), (q, dq))
-            };
-            stack[top] = (far.0 .0, far.0 .1, far.1);
-            stack[top + 1] = (near.0 .0, near.0 .1, near.1);
-            top += 2;
         }
         best
     }

@@ -5,12 +5,14 @@
 //!
 //! Units are SI (metres, radians); poses are `nalgebra::Isometry3<f64>` of a shape's frame in
 //! the world frame. parry3d-f64 answers convex–convex pairs; meshes use this crate's own
-//! balanced AABB tree with a two-tree traversal.
+//! trees: an AABB tree against convex shapes and OBB trees (Gottschalk et al. 1996) with a
+//! two-tree traversal in the meshes' relative frame for mesh–mesh pairs.
 
 mod adapter;
 pub mod bvh;
 pub mod error;
 pub mod mesh;
+mod obb;
 pub mod query;
 pub mod robot;
 pub mod scene;

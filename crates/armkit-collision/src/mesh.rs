@@ -1,5 +1,6 @@
 //! Triangle meshes: loading (STL, OBJ, DAE through mesh-loader), duplicate-vertex merging,
-//! URDF scale, and the per-mesh AABB tree used by mesh queries.
+//! URDF scale, and the per-mesh trees used by mesh queries: an AABB tree (mesh against convex
+//! shapes) and an OBB tree (mesh against mesh), both built once per mesh.
 
 use std::collections::HashMap;
 use std::path::Path;
@@ -8,8 +9,9 @@ use nalgebra::{Point3, Vector3};
 
 use crate::bvh::{Aabb, Bvh};
 use crate::error::{CollisionError, Result};
+use crate::obb::ObbTree;
 
-/// An indexed triangle mesh in its own frame [m], with its AABB tree over triangles.
+/// An indexed triangle mesh in its own frame [m], with its AABB and OBB trees over triangles.
 ///
 /// Meshes are surfaces: like FCL, a query reports contact when the surfaces touch, not when one
 /// mesh lies wholly inside another's closed volume.
@@ -18,6 +20,7 @@ pub struct TriangleMesh {
     vertices: Vec<Point3<f64>>,
     triangles: Vec<[u32; 3]>,
     bvh: Bvh,
+    obb: ObbTree,
     bounding_radius: f64,
 }
 
@@ -66,11 +69,13 @@ impl TriangleMesh {
             })
             .collect();
         let bvh = Bvh::build(&aabbs);
+        let obb = ObbTree::build(&vertices, &kept);
         let bounding_radius = vertices.iter().map(|v| v.coords.norm()).fold(0.0, f64::max);
         Ok(Self {
             vertices,
             triangles: kept,
             bvh,
+            obb,
             bounding_radius,
         })
     }
@@ -171,5 +176,9 @@ impl TriangleMesh {
 
     pub(crate) fn bvh(&self) -> &Bvh {
         &self.bvh
+    }
+
+    pub(crate) fn obb(&self) -> &ObbTree {
+        &self.obb
     }
 }

@@ -16,11 +16,25 @@ fn ticks() -> u64 {
     let f: Vec<&str> = s.rsplit(')').next().unwrap().split_whitespace().collect();
     f[11].parse::<u64>().unwrap() + f[12].parse::<u64>().unwrap()
 }
+/// Seconds of wall time per case: `CPU_TIME_BUDGET` or 4.
+fn budget() -> f64 {
+    std::env::var("CPU_TIME_BUDGET")
+        .ok()
+        .and_then(|s| s.parse().ok())
+        .unwrap_or(4.0)
+}
+/// Only the cases whose name contains `CPU_TIME_FILTER` (all when unset).
+fn selected(name: &str) -> bool {
+    std::env::var("CPU_TIME_FILTER").map_or(true, |f| name.contains(&f))
+}
 fn cpu<F: FnMut()>(name: &str, mut f: F) {
+    if !selected(name) {
+        return;
+    }
     let t0 = ticks();
     let w = std::time::Instant::now();
     let mut n = 0u64;
-    while w.elapsed().as_secs_f64() < 4.0 {
+    while w.elapsed().as_secs_f64() < budget() {
         for _ in 0..100 {
             f();
         }
@@ -123,7 +137,10 @@ fn cpu_time_report() {
             .unwrap();
     for c in cases["discrete"].as_array().unwrap() {
         let name = c["name"].as_str().unwrap();
-        if !(name.starts_with("tori") || name.starts_with("torus10k")) {
+        if !(name.starts_with("tori")
+            || name.starts_with("torus10k")
+            || name.starts_with("ball_in_torus"))
+        {
             continue;
         }
         let m = |k: &str| {

@@ -5,9 +5,9 @@ use parry3d_f64::math::Pose;
 use parry3d_f64::query;
 
 use super::{check_poses, convex_in_mesh, parry_triangle};
-use crate::bvh::Bvh;
 use crate::error::{CollisionError, Result};
 use crate::mesh::TriangleMesh;
+use crate::obb::ObbTree;
 use crate::shape::Shape;
 use crate::triangle;
 
@@ -114,7 +114,7 @@ fn mesh_convex(
     })
 }
 
-/// Triangle pairs of two meshes that touch (two-tree traversal); `f` returns `true` to stop.
+/// Triangle pairs of two meshes that touch (two-tree OBB traversal); `f` returns `true` to stop.
 fn mesh_mesh(
     ma: &TriangleMesh,
     pose_a: &Isometry3<f64>,
@@ -123,7 +123,7 @@ fn mesh_mesh(
     f: &mut dyn FnMut(u32, u32) -> bool,
 ) -> bool {
     let b_in_a = pose_a.inv_mul(pose_b);
-    Bvh::any_pair_overlap(ma.bvh(), mb.bvh(), &b_in_a, |i, j| {
+    ObbTree::any_pair_overlap(ma.obb(), mb.obb(), &b_in_a, |i, j| {
         let ta = ma.triangle(i);
         let tb = mb.triangle(j).map(|p| b_in_a * p);
         triangle::intersection_point(&ta, &tb).is_some() && f(i, j)

@@ -8,9 +8,9 @@ use parry3d_f64::query::{self, ClosestPoints};
 
 use super::{check_poses, convex_in_mesh, parry_triangle};
 use crate::adapter;
-use crate::bvh::Bvh;
 use crate::error::{CollisionError, Result};
 use crate::mesh::TriangleMesh;
+use crate::obb::ObbTree;
 use crate::shape::{Shape, ShapeKind};
 use crate::triangle;
 
@@ -176,7 +176,7 @@ fn mesh_mesh(
 ) -> Option<DistanceResult> {
     let b_in_a = pose_a.inv_mul(pose_b);
     let mut found: Option<(f64, Point3<f64>, Point3<f64>)> = None;
-    Bvh::min_pair_distance(ma.bvh(), mb.bvh(), &b_in_a, upper, stop, |i, j, best| {
+    ObbTree::min_pair_distance(ma.obb(), mb.obb(), &b_in_a, upper, stop, |i, j, best| {
         let ta = ma.triangle(i);
         let tb = mb.triangle(j).map(|p| b_in_a * p);
         match triangle::distance_below(&ta, &tb, best) {

@@ -1,8 +1,9 @@
 //! The five queries between two shapes, each at a world pose (FCL's set): collision,
 //! distance, tolerance verification, continuous collision and contact information.
 //!
-//! Dispatch: convex–convex pairs go to parry; pairs with a mesh walk our own AABB tree
-//! (one tree against the convex shape's box, or two trees against each other for mesh–mesh).
+//! Dispatch: convex–convex pairs go to parry; pairs with a mesh walk our own trees (the
+//! mesh's AABB tree against the convex shape's box, or the two meshes' OBB trees against each
+//! other for mesh–mesh).
 
 pub mod collision;
 pub mod contact;

@@ -1,0 +1,453 @@
+//! Oriented-bounding-box trees over a mesh's triangles and the two-tree traversals of
+//! mesh–mesh collision and distance.
+//!
+//! Method: the OBBTree of Gottschalk, Lin & Manocha, "OBBTree: A Hierarchical Structure for
+//! Rapid Interference Detection" (SIGGRAPH 1996). Each node's box is aligned with the
+//! principal axes (eigenvectors of the covariance) of its triangles' corners and fitted to
+//! their projections; the node is split at the median of the triangle centroids along its
+//! major axis, so the tree is balanced (depth ≤ ⌈log2 n⌉). Collision prunes node pairs with the
+//! paper's 15-axis separating-axis test. Distance prunes with a lower bound from the same
+//! axes plus the centre-to-centre direction: if the projections of two boxes on an axis `L`
+//! are apart by `g`, every pair of points of the boxes is at least `g / |L|` apart (the
+//! separating-slab argument behind the SAT; PQP and FCL use it for OBB distance bounds).
+//!
+//! Traversal is done in the relative frame of the two meshes (B's nodes moved into A's mesh
+//! frame by one rigid transform, then into A's node frame), depth first, splitting the larger
+//! node and, for distance, descending the child pair with the smaller bound first, so the
+//! first leaves reached give a small upper bound early.
+//!
+//! Units: metres. Boxes are stored in their mesh's frame.
+
+use nalgebra::{Isometry3, Matrix3, Point3, SymmetricEigen, Vector3};
+
+/// Added to every |R_ij| of the relative rotation, as in Gottschalk et al. (their 1e-6), so
+/// that near-parallel edge pairs, whose cross product is almost zero, cannot report a spurious
+/// separation through rounding.
+const ABS_R_EPS: f64 = 1e-6;
+/// Cross-product axes shorter than this squared length are skipped in distance bounds (the
+/// face axes cover those directions; dividing by a tiny length would amplify rounding).
+const MIN_AXIS_LEN2: f64 = 1e-6;
+/// Relative padding of a fitted box [m per m of box size and position], so that the triangles
+/// stay inside it despite rounding in the relative transforms.
+const PAD_REL: f64 = 1e-9;
+/// Capacity of the traversal stack: depth first with two pushes per expansion needs at most
+/// depth(A) + depth(B) + 2 ≤ 2·32 + 2 entries.
+const STACK: usize = 80;
+
+/// One node: a box and either one triangle (a leaf) or two children.
+#[derive(Clone, Copy, Debug)]
+struct Node {
+    /// Box axes as columns, mesh frame (orthonormal, right-handed).
+    axes: Matrix3<f64>,
+    /// Box centre, mesh frame [m].
+    center: Vector3<f64>,
+    /// Half extents along the axes [m].
+    half: Vector3<f64>,
+    /// Leaf: the triangle index; inner node: index of the first child (the second follows).
+    index: u32,
+    /// Whether the node is a leaf.
+    leaf: bool,
+}
+
+impl Node {
+    /// Squared half diagonal [m²], to choose which node of a pair to split.
+    #[inline]
+    fn size(&self) -> f64 {
+        self.half.norm_squared()
+    }
+}
+
+/// An OBB tree over a mesh's triangles, one triangle per leaf.
+#[derive(Clone, Debug)]
+pub(crate) struct ObbTree {
+    nodes: Vec<Node>,
+}
+
+/// B's node moved into A's mesh frame: its axes and its centre [m].
+type Moved = (Matrix3<f64>, Vector3<f64>);
+
+impl ObbTree {
+    /// Builds the tree over `triangles` (vertex indices into `vertices`, mesh frame [m]);
+    /// leaf indices are positions in `triangles`. `triangles` must not be empty.
+    pub(crate) fn build(vertices: &[Point3<f64>], triangles: &[[u32; 3]]) -> Self {
+        let centroids: Vec<Vector3<f64>> = triangles
+            .iter()
+            .map(|t| {
+                t.iter()
+                    .map(|&i| vertices[i as usize].coords)
+                    .sum::<Vector3<f64>>()
+                    / 3.0
+            })
+            .collect();
+        let mut items: Vec<u32> = (0..triangles.len() as u32).collect();
+        let mut tree = Self {
+            nodes: Vec::with_capacity(2 * triangles.len()),
+        };
+        let ctx = Fit {
+            vertices,
+            triangles,
+            centroids: &centroids,
+        };
+        tree.nodes.push(ctx.node(&items));
+        tree.split(0, &mut items, &ctx);
+        tree
+    }
+
+    fn split(&mut self, index: usize, items: &mut [u32], ctx: &Fit) {
+        if items.len() == 1 {
+            self.nodes[index].index = items[0];
+            self.nodes[index].leaf = true;
+            return;
+        }
+        let axis = self.nodes[index].axes.column(0).into_owned();
+        let mid = items.len() / 2;
+        items.select_nth_unstable_by(mid, |&p, &q| {
+            let kp = axis.dot(&ctx.centroids[p as usize]);
+            let kq = axis.dot(&ctx.centroids[q as usize]);
+            kp.total_cmp(&kq)
+        });
+        let (l, r) = items.split_at_mut(mid);
+        let first = self.nodes.len();
+        self.nodes.push(ctx.node(l));
+        self.nodes.push(ctx.node(r));
+        self.nodes[index].index = first as u32;
+        self.split(first, l, ctx);
+        self.split(first + 1, r, ctx);
+    }
+
+    /// B's node `ib` with its axes and centre moved into A's mesh frame by `b_in_a`.
+    #[inline]
+    fn moved(&self, ib: u32, rot: &Matrix3<f64>, b_in_a: &Isometry3<f64>) -> Moved {
+        let n = &self.nodes[ib as usize];
+        (rot * n.axes, rot * n.center + b_in_a.translation.vector)
+    }
+
+    /// Rotation and translation of a moved B box in the frame of A's box `na`.
+    #[inline]
+    fn relative(na: &Node, mb: &Moved) -> (Matrix3<f64>, Vector3<f64>) {
+        (na.axes.tr_mul(&mb.0), na.axes.tr_mul(&(mb.1 - na.center)))
+    }
+
+    /// Two-tree collision traversal: calls `f(triangle_a, triangle_b)` for every triangle pair
+    /// whose leaf boxes overlap, with B's mesh frame at `b_in_a` in A's. Stops and returns
+    /// `true` once `f` does.
+    pub(crate) fn any_pair_overlap(
+        a: &ObbTree,
+        b: &ObbTree,
+        b_in_a: &Isometry3<f64>,
+        mut f: impl FnMut(u32, u32) -> bool,
+    ) -> bool {
+        let rot = b_in_a.rotation.to_rotation_matrix().into_inner();
+        let mut stack = [(0u32, 0u32); STACK];
+        let mut top = 1;
+        while top > 0 {
+            top -= 1;
+            let (ia, ib) = stack[top];
+            let na = &a.nodes[ia as usize];
+            let nb = &b.nodes[ib as usize];
+            let (r, t) = Self::relative(na, &b.moved(ib, &rot, b_in_a));
+            if separated(&r, &t, &na.half, &nb.half) {
+                continue;
+            }
+            let split_a = match (na.leaf, nb.leaf) {
+                (true, true) => {
+                    if f(na.index, nb.index) {
+                        return true;
+                    }
+                    continue;
+                }
+                (false, true) => true,
+                (true, false) => false,
+                (false, false) => na.size() >= nb.size(),
+            };
+            if split_a {
+                stack[top] = (na.index, ib);
+                stack[top + 1] = (na.index + 1, ib);
+            } else {
+                stack[top] = (ia, nb.index);
+                stack[top + 1] = (ia, nb.index + 1);
+            }
+            top += 2;
+        }
+        false
+    }
+
+    /// Two-tree distance traversal: the smallest `leaf(triangle_a, triangle_b, best)` over
+    /// triangle pairs whose boxes may be closer than the running `best` [m] (start with the
+    /// given `best`, an upper bound), with B's mesh frame at `b_in_a` in A's. `leaf` returns
+    /// the pair's distance, or `best` when it is no smaller. Stops once `best <= stop`.
+    pub(crate) fn min_pair_distance(
+        a: &ObbTree,
+        b: &ObbTree,
+        b_in_a: &Isometry3<f64>,
+        mut best: f64,
+        stop: f64,
+        mut leaf: impl FnMut(u32, u32, f64) -> f64,
+    ) -> f64 {
+        let rot = b_in_a.rotation.to_rotation_matrix().into_inner();
+        let bound = |ia: u32, mb: &Moved, half_b: &Vector3<f64>, best: f64| -> f64 {
+            let na = &a.nodes[ia as usize];
+            let (r, t) = Self::relative(na, mb);
+            lower_bound(&r, &t, &na.half, half_b, best)
+        };
+        let mut stack = [(0u32, 0u32, 0.0f64); STACK];
+        stack[0].2 = bound(0, &b.moved(0, &rot, b_in_a), &b.nodes[0].half, best);
+        let mut top = 1;
+        while top > 0 {
+            top -= 1;
+            let (ia, ib, lb) = stack[top];
+            if lb >= best {
+                continue;
+            }
+            let na = &a.nodes[ia as usize];
+            let nb = &b.nodes[ib as usize];
+            let split_a = match (na.leaf, nb.leaf) {
+                (true, true) => {
+                    best = best.min(leaf(na.index, nb.index, best));
+                    if best <= stop {
+                        return best;
+                    }
+                    continue;
+                }
+                (false, true) => true,
+                (true, false) => false,
+                (false, false) => na.size() >= nb.size(),
+            };
+            let (p, q, dp, dq) = if split_a {
+                let mb = b.moved(ib, &rot, b_in_a);
+                let (p, q) = ((na.index, ib), (na.index + 1, ib));
+                (
+                    p,
+                    q,
+                    bound(p.0, &mb, &nb.half, best),
+                    bound(q.0, &mb, &nb.half, best),
+                )
+            } else {
+                let (p, q) = ((ia, nb.index), (ia, nb.index + 1));
+                let (hp, hq) = (&b.nodes[p.1 as usize].half, &b.nodes[q.1 as usize].half);
+                let dp = bound(ia, &b.moved(p.1, &rot, b_in_a), hp, best);
+                let dq = bound(ia, &b.moved(q.1, &rot, b_in_a), hq, best);
+                (p, q, dp, dq)
+            };
+            // Push the farther pair first so the nearer is expanded first; drop pruned ones.
+            let (far, near) = if dp <= dq {
+                ((q, dq), (p, dp))
+            } else {
+                ((p, dp), (q, dq))
+            };
+            for (pair, d) in [far, near] {
+                if d < best {
+                    stack[top] = (pair.0, pair.1, d);
+                    top += 1;
+                }
+            }
+        }
+        best
+    }
+}
+
+/// What fitting a node needs: the mesh and its triangle centroids.
+struct Fit<'a> {
+    vertices: &'a [Point3<f64>],
+    triangles: &'a [[u32; 3]],
+    centroids: &'a [Vector3<f64>],
+}
+
+impl Fit<'_> {
+    /// Corners of the listed triangles, mesh frame [m].
+    fn corners<'b>(&'b self, items: &'b [u32]) -> impl Iterator<Item = Vector3<f64>> + 'b {
+        items.iter().flat_map(move |&t| {
+            self.triangles[t as usize]
+                .iter()
+                .map(move |&i| self.vertices[i as usize].coords)
+        })
+    }
+
+    /// The box of a set of triangles: principal axes of the covariance of their corners
+    /// (sorted by decreasing variance, made right-handed), fitted to the corners and padded.
+    fn node(&self, items: &[u32]) -> Node {
+        let count = (3 * items.len()) as f64;
+        let mean = self.corners(items).sum::<Vector3<f64>>() / count;
+        let cov = self
+            .corners(items)
+            .map(|p| (p - mean) * (p - mean).transpose())
+            .sum::<Matrix3<f64>>()
+            / count;
+        let axes = principal_axes(cov);
+        let mut lo = Vector3::repeat(f64::INFINITY);
+        let mut hi = Vector3::repeat(f64::NEG_INFINITY);
+        for p in self.corners(items) {
+            let x = axes.tr_mul(&p);
+            lo = lo.inf(&x);
+            hi = hi.sup(&x);
+        }
+        let half = (hi - lo) * 0.5;
+        let center = axes * ((hi + lo) * 0.5);
+        let pad = PAD_REL * (half.norm() + center.norm()) + f64::MIN_POSITIVE;
+        Node {
+            axes,
+            center,
+            half: half.add_scalar(pad),
+            index: 0,
+            leaf: false,
+        }
+    }
+}
+
+/// Orthonormal right-handed eigenvector basis of a symmetric 3×3 matrix, columns sorted by
+/// decreasing eigenvalue (identity if the decomposition is not finite).
+fn principal_axes(cov: Matrix3<f64>) -> Matrix3<f64> {
+    let eig = SymmetricEigen::new(cov);
+    let mut order = [0usize, 1, 2];
+    order.sort_by(|&i, &j| eig.eigenvalues[j].total_cmp(&eig.eigenvalues[i]));
+    let e0 = eig.eigenvectors.column(order[0]).into_owned();
+    let e1 = eig.eigenvectors.column(order[1]).into_owned();
+    let (Some(a0), Some(a1)) = (
+        e0.try_normalize(1e-12),
+        (e1 - e0 * e0.dot(&e1)).try_normalize(1e-12),
+    ) else {
+        return Matrix3::identity();
+    };
+    let a1 = (a1 - a0 * a0.dot(&a1)).normalize();
+    Matrix3::from_columns(&[a0, a1, a0.cross(&a1)])
+}
+
+/// Gottschalk et al.'s separating-axis test: whether boxes with half extents `a` and `b` are
+/// disjoint, B's box at rotation `r` and centre `t` in A's box frame. Tests A's 3 face axes,
+/// B's 3 and the 9 edge cross products, exiting at the first separating one.
+#[inline]
+fn separated(r: &Matrix3<f64>, t: &Vector3<f64>, a: &Vector3<f64>, b: &Vector3<f64>) -> bool {
+    let ar = r.abs().add_scalar(ABS_R_EPS);
+    for i in 0..3 {
+        if t[i].abs() > a[i] + b.dot(&ar.row(i).transpose()) {
+            return true;
+        }
+    }
+    for j in 0..3 {
+        if t.dot(&r.column(j)).abs() > b[j] + a.dot(&ar.column(j)) {
+            return true;
+        }
+    }
+    for i in 0..3 {
+        let (i1, i2) = ((i + 1) % 3, (i + 2) % 3);
+        for j in 0..3 {
+            let (j1, j2) = ((j + 1) % 3, (j + 2) % 3);
+            let ra = a[i1] * ar[(i2, j)] + a[i2] * ar[(i1, j)];
+            let rb = b[j1] * ar[(i, j2)] + b[j2] * ar[(i, j1)];
+            if (t[i2] * r[(i1, j)] - t[i1] * r[(i2, j)]).abs() > ra + rb {
+                return true;
+            }
+        }
+    }
+    false
+}
+
+/// Lower bound [m] on the distance between boxes with half extents `a` and `b`, B's box at
+/// rotation `r` and centre `t` in A's box frame: the largest projection gap over the 15
+/// separating axes and the centre-to-centre direction, each divided by the axis length. It
+/// returns as soon as the bound reaches `best` (the caller prunes then), so a returned value
+/// `>= best` may be smaller than the full bound.
+#[inline]
+fn lower_bound(
+    r: &Matrix3<f64>,
+    t: &Vector3<f64>,
+    a: &Vector3<f64>,
+    b: &Vector3<f64>,
+    best: f64,
+) -> f64 {
+    let ar = r.abs().add_scalar(ABS_R_EPS);
+    let mut lb = 0.0f64;
+    for i in 0..3 {
+        lb = lb.max(t[i].abs() - a[i] - b.dot(&ar.row(i).transpose()));
+    }
+    for j in 0..3 {
+        lb = lb.max(t.dot(&r.column(j)).abs() - b[j] - a.dot(&ar.column(j)));
+    }
+    if lb >= best {
+        return lb;
+    }
+    // Centre to centre: the best single direction for boxes far apart.
+    let d2 = t.norm_squared();
+    if d2 > lb * lb {
+        let d = d2.sqrt();
+        let n = t / d;
+        let rb = b.dot(&r.tr_mul(&n).abs());
+        lb = lb.max(d - a.dot(&n.abs()) - rb - ABS_R_EPS * b.sum());
+        if lb >= best {
+            return lb;
+        }
+    }
+    for i in 0..3 {
+        let (i1, i2) = ((i + 1) % 3, (i + 2) % 3);
+        for j in 0..3 {
+            let len2 = r[(i1, j)] * r[(i1, j)] + r[(i2, j)] * r[(i2, j)];
+            if len2 < MIN_AXIS_LEN2 {
+                continue;
+            }
+            let (j1, j2) = ((j + 1) % 3, (j + 2) % 3);
+            let ra = a[i1] * ar[(i2, j)] + a[i2] * ar[(i1, j)];
+            let rb = b[j1] * ar[(i, j2)] + b[j2] * ar[(i, j1)];
+            let g = (t[i2] * r[(i1, j)] - t[i1] * r[(i2, j)]).abs() - ra - rb;
+            if g > 0.0 && g * g > lb * lb * len2 {
+                lb = g / len2.sqrt();
+                if lb >= best {
+                    return lb;
+                }
+            }
+        }
+    }
+    lb
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use nalgebra::{Translation3, UnitQuaternion};
+
+    /// Random boxes: the lower bound never exceeds the distance between their corners' hulls
+    /// estimated by dense sampling from above, and `separated` agrees with a positive bound.
+    #[test]
+    fn bound_is_below_sampled_distance() {
+        let mut s = 12345u64;
+        let mut rnd = move || {
+            s ^= s << 13;
+            s ^= s >> 7;
+            s ^= s << 17;
+            (s >> 11) as f64 / (1u64 << 53) as f64
+        };
+        for _ in 0..2000 {
+            let a = Vector3::new(rnd(), rnd(), rnd()) * 0.5;
+            let b = Vector3::new(rnd(), rnd(), rnd()) * 0.5;
+            let q = UnitQuaternion::from_euler_angles(rnd() * 6.0, rnd() * 6.0, rnd() * 6.0);
+            let t = Vector3::new(rnd() - 0.5, rnd() - 0.5, rnd() - 0.5) * 4.0;
+            let r = q.to_rotation_matrix().into_inner();
+            let lb = lower_bound(&r, &t, &a, &b, f64::INFINITY);
+            let iso = Isometry3::from_parts(Translation3::from(t), q);
+            // Upper estimate of the distance: closest pair of points on sampled grids.
+            let grid = |h: &Vector3<f64>| {
+                let mut v = Vec::new();
+                for x in 0..5 {
+                    for y in 0..5 {
+                        for z in 0..5 {
+                            let f = |k: i32, e: f64| (k as f64 / 2.0 - 1.0) * e;
+                            v.push(Point3::new(f(x, h.x), f(y, h.y), f(z, h.z)));
+                        }
+                    }
+                }
+                v
+            };
+            let pa = grid(&a);
+            let pb: Vec<_> = grid(&b).iter().map(|p| iso * p).collect();
+            let mut d = f64::INFINITY;
+            for p in &pa {
+                for q in &pb {
+                    d = d.min((p - q).norm());
+                }
+            }
+            assert!(lb <= d + 1e-12, "bound {lb} above distance {d}");
+            if lb > 1e-3 {
+                assert!(separated(&r, &t, &a, &b));
+            }
+        }
+    }
+}
