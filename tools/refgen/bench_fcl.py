@@ -1,8 +1,12 @@
 #!/usr/bin/env python3
 """Time FCL (python-fcl) and coal mesh-mesh collision and distance on the benchmark cases of
 crates/armkit-collision/benches/collision.rs (same meshes and poses, from collision_cases.json).
-Thread CPU time (time.thread_time), so a loaded machine does not inflate it; Python call
-overhead (~1-2 us) is included, negligible next to the mesh distance queries."""
+Thread CPU time (time.thread_time), so a loaded machine does not inflate it. The Python call
+overhead is measured on the same calls between two far-apart spheres (whose own FCL work is a
+few tens of ns) and reported beside the raw times; `*_net_s` = raw minus that overhead.
+
+Run: python3 -m venv ~/.cache/fcl-venv && ~/.cache/fcl-venv/bin/pip install python-fcl coal trimesh numpy scipy
+     ~/.cache/fcl-venv/bin/python tools/refgen/bench_fcl.py [out.json]"""
 import json
 import os
 import sys
@@ -35,6 +39,15 @@ def main():
     data = json.load(open(os.path.join(ref.FIX, "collision_cases.json")))
     meshes = {k: trimesh.load(os.path.join(ref.FIX, v["file"]), process=True) for k, v in data["meshes"].items()}
     out = {}
+    far = np.eye(4)
+    far[0, 3] = 10.0
+    sa, sb = fcl.CollisionObject(fcl.Sphere(0.01)), ref.fcl_obj(fcl.Sphere(0.01), far)
+    overhead = {
+        "collision": timeit(lambda: fcl.collide(sa, sb, fcl.CollisionRequest(), fcl.CollisionResult())),
+        "distance": timeit(lambda: fcl.distance(sa, sb, fcl.DistanceRequest(), fcl.DistanceResult())),
+    }
+    out["python_call_overhead_s"] = overhead
+    print(f"python call overhead: collision {overhead['collision'] * 1e6:.2f}us distance {overhead['distance'] * 1e6:.2f}us")
     for c in data["discrete"]:
         if c["name"] not in CASES:
             continue
@@ -49,6 +62,8 @@ def main():
             "coal_collision_s": timeit(lambda: coal.collide(ca, ta, cb, tb, coal.CollisionRequest(), coal.CollisionResult())),
             "coal_distance_s": timeit(lambda: coal.distance(ca, ta, cb, tb, coal.DistanceRequest(), coal.DistanceResult())),
         }
+        r["fcl_collision_net_s"] = r["fcl_collision_s"] - overhead["collision"]
+        r["fcl_distance_net_s"] = r["fcl_distance_s"] - overhead["distance"]
         out[c["name"]] = r
         print(f"{c['name']:32s} " + " ".join(f"{k}={v * 1e6:9.1f}us" for k, v in r.items()))
     json.dump(out, sys.stdout if len(sys.argv) < 2 else open(sys.argv[1], "w"), indent=1)

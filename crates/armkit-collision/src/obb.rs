@@ -63,9 +63,6 @@ pub(crate) struct ObbTree {
     nodes: Vec<Node>,
 }
 
-/// B's node moved into A's mesh frame: its axes and its centre [m].
-type Moved = (Matrix3<f64>, Vector3<f64>);
-
 impl ObbTree {
     /// Builds the tree over `triangles` (vertex indices into `vertices`, mesh frame [m]);
     /// leaf indices are positions in `triangles`. `triangles` must not be empty.
@@ -114,18 +111,95 @@ impl ObbTree {
         self.split(first, l, ctx);
         self.split(first + 1, r, ctx);
     }
+}
 
-    /// B's node `ib` with its axes and centre moved into A's mesh frame by `b_in_a`.
+/// A box frame (axes as columns, centre [m]) expressed in some mesh frame.
+type Frame = (Matrix3<f64>, Vector3<f64>);
+
+/// The relative rigid transform between the two meshes, both ways.
+struct Relative {
+    /// Rotation and translation of B's mesh frame in A's.
+    b_in_a: Frame,
+    /// Rotation and translation of A's mesh frame in B's.
+    a_in_b: Frame,
+}
+
+impl Relative {
+    fn new(b_in_a: &Isometry3<f64>) -> Self {
+        let frame = |iso: &Isometry3<f64>| {
+            (
+                iso.rotation.to_rotation_matrix().into_inner(),
+                iso.translation.vector,
+            )
+        };
+        Self {
+            b_in_a: frame(b_in_a),
+            a_in_b: frame(&b_in_a.inverse()),
+        }
+    }
+}
+
+/// Node `n`'s box frame moved by the rigid transform `by` into the other mesh's frame.
+#[inline]
+fn place(n: &Node, by: &Frame) -> Frame {
+    (by.0 * n.axes, by.0 * n.center + by.1)
+}
+
+/// Rotation and centre of box frame `b` in box frame `a`, both given in one mesh frame.
+#[inline]
+fn relative(a: &Frame, b: &Frame) -> Frame {
+    (a.0.tr_mul(&b.0), a.0.tr_mul(&(b.1 - a.1)))
+}
+
+/// Which node of an inner pair to split: A's (`true`) when B's is a leaf or A's is larger.
+#[inline]
+fn split_a(na: &Node, nb: &Node) -> bool {
+    match (na.leaf, nb.leaf) {
+        (false, true) => true,
+        (true, false) => false,
+        _ => na.size() >= nb.size(),
+    }
+}
+
+impl ObbTree {
     #[inline]
-    fn moved(&self, ib: u32, rot: &Matrix3<f64>, b_in_a: &Isometry3<f64>) -> Moved {
-        let n = &self.nodes[ib as usize];
-        (rot * n.axes, rot * n.center + b_in_a.translation.vector)
+    fn node(&self, i: u32) -> &Node {
+        &self.nodes[i as usize]
     }
 
-    /// Rotation and translation of a moved B box in the frame of A's box `na`.
+    /// Runs `test(r, t, half_a, half_b)` (B's box at rotation `r` and centre `t` in A's box
+    /// frame) on the two child pairs of the pair (`ia`, `ib`) after splitting the larger node. When A is split, B's box is moved into A's mesh frame once; when B is split, A's
+    /// box is moved into B's mesh frame once, so each child costs one 3×3 product.
     #[inline]
-    fn relative(na: &Node, mb: &Moved) -> (Matrix3<f64>, Vector3<f64>) {
-        (na.axes.tr_mul(&mb.0), na.axes.tr_mul(&(mb.1 - na.center)))
+    fn children<T>(
+        a: &ObbTree,
+        b: &ObbTree,
+        (ia, ib): (u32, u32),
+        rel: &Relative,
+        mut test: impl FnMut(&Matrix3<f64>, &Vector3<f64>, &Vector3<f64>, &Vector3<f64>) -> T,
+    ) -> [((u32, u32), T); 2] {
+        let (na, nb) = (a.node(ia), b.node(ib));
+        if split_a(na, nb) {
+            let fb = place(nb, &rel.b_in_a);
+            [na.index, na.index + 1].map(|c| {
+                let nc = a.node(c);
+                let (r, t) = relative(&(nc.axes, nc.center), &fb);
+                ((c, ib), test(&r, &t, &nc.half, &nb.half))
+            })
+        } else {
+            let fa = place(na, &rel.a_in_b);
+            [nb.index, nb.index + 1].map(|c| {
+                let nc = b.node(c);
+                let (r, t) = relative(&fa, &(nc.axes, nc.center));
+                ((ia, c), test(&r, &t, &na.half, &nc.half))
+            })
+        }
+    }
+
+    /// Rotation and centre of B's root box in A's root box frame.
+    fn roots(a: &ObbTree, b: &ObbTree, rel: &Relative) -> Frame {
+        let (na, nb) = (a.node(0), b.node(0));
+        relative(&(na.axes, na.center), &place(nb, &rel.b_in_a))
     }
 
     /// Two-tree collision traversal: calls `f(triangle_a, triangle_b)` for every triangle pair
@@ -137,37 +211,29 @@ impl ObbTree {
         b_in_a: &Isometry3<f64>,
         mut f: impl FnMut(u32, u32) -> bool,
     ) -> bool {
-        let rot = b_in_a.rotation.to_rotation_matrix().into_inner();
+        let rel = Relative::new(b_in_a);
+        let (r, t) = Self::roots(a, b, &rel);
+        if separated(&r, &t, &a.node(0).half, &b.node(0).half) {
+            return false;
+        }
         let mut stack = [(0u32, 0u32); STACK];
         let mut top = 1;
         while top > 0 {
             top -= 1;
             let (ia, ib) = stack[top];
-            let na = &a.nodes[ia as usize];
-            let nb = &b.nodes[ib as usize];
-            let (r, t) = Self::relative(na, &b.moved(ib, &rot, b_in_a));
-            if separated(&r, &t, &na.half, &nb.half) {
+            let (na, nb) = (a.node(ia), b.node(ib));
+            if na.leaf && nb.leaf {
+                if f(na.index, nb.index) {
+                    return true;
+                }
                 continue;
             }
-            let split_a = match (na.leaf, nb.leaf) {
-                (true, true) => {
-                    if f(na.index, nb.index) {
-                        return true;
-                    }
-                    continue;
+            for (pair, sep) in Self::children(a, b, (ia, ib), &rel, separated) {
+                if !sep {
+                    stack[top] = pair;
+                    top += 1;
                 }
-                (false, true) => true,
-                (true, false) => false,
-                (false, false) => na.size() >= nb.size(),
-            };
-            if split_a {
-                stack[top] = (na.index, ib);
-                stack[top + 1] = (na.index + 1, ib);
-            } else {
-                stack[top] = (ia, nb.index);
-                stack[top + 1] = (ia, nb.index + 1);
             }
-            top += 2;
         }
         false
     }
@@ -184,14 +250,10 @@ impl ObbTree {
         stop: f64,
         mut leaf: impl FnMut(u32, u32, f64) -> f64,
     ) -> f64 {
-        let rot = b_in_a.rotation.to_rotation_matrix().into_inner();
-        let bound = |ia: u32, mb: &Moved, half_b: &Vector3<f64>, best: f64| -> f64 {
-            let na = &a.nodes[ia as usize];
-            let (r, t) = Self::relative(na, mb);
-            lower_bound(&r, &t, &na.half, half_b, best)
-        };
+        let rel = Relative::new(b_in_a);
+        let (r, t) = Self::roots(a, b, &rel);
         let mut stack = [(0u32, 0u32, 0.0f64); STACK];
-        stack[0].2 = bound(0, &b.moved(0, &rot, b_in_a), &b.nodes[0].half, best);
+        stack[0].2 = lower_bound(&r, &t, &a.node(0).half, &b.node(0).half, best);
         let mut top = 1;
         while top > 0 {
             top -= 1;
@@ -199,36 +261,17 @@ impl ObbTree {
             if lb >= best {
                 continue;
             }
-            let na = &a.nodes[ia as usize];
-            let nb = &b.nodes[ib as usize];
-            let split_a = match (na.leaf, nb.leaf) {
-                (true, true) => {
-                    best = best.min(leaf(na.index, nb.index, best));
-                    if best <= stop {
-                        return best;
-                    }
-                    continue;
+            let (na, nb) = (a.node(ia), b.node(ib));
+            if na.leaf && nb.leaf {
+                best = best.min(leaf(na.index, nb.index, best));
+                if best <= stop {
+                    return best;
                 }
-                (false, true) => true,
-                (true, false) => false,
-                (false, false) => na.size() >= nb.size(),
-            };
-            let (p, q, dp, dq) = if split_a {
-                let mb = b.moved(ib, &rot, b_in_a);
-                let (p, q) = ((na.index, ib), (na.index + 1, ib));
-                (
-                    p,
-                    q,
-                    bound(p.0, &mb, &nb.half, best),
-                    bound(q.0, &mb, &nb.half, best),
-                )
-            } else {
-                let (p, q) = ((ia, nb.index), (ia, nb.index + 1));
-                let (hp, hq) = (&b.nodes[p.1 as usize].half, &b.nodes[q.1 as usize].half);
-                let dp = bound(ia, &b.moved(p.1, &rot, b_in_a), hp, best);
-                let dq = bound(ia, &b.moved(q.1, &rot, b_in_a), hq, best);
-                (p, q, dp, dq)
-            };
+                continue;
+            }
+            let [(p, dp), (q, dq)] = Self::children(a, b, (ia, ib), &rel, |r, t, ha, hb| {
+                lower_bound(r, t, ha, hb, best)
+            });
             // Push the farther pair first so the nearer is expanded first; drop pruned ones.
             let (far, near) = if dp <= dq {
                 ((q, dq), (p, dp))

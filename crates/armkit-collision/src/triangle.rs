@@ -213,20 +213,92 @@ pub(crate) fn distance_below(ta: &[P; 3], tb: &[P; 3], best: f64) -> Option<(f64
     for (x, y) in [(ta, tb), (tb, ta)] {
         let (n, s) = plane_sides(x, y);
         if one_side(&s) {
-            let nn = n.norm();
-            let lb = s[0].abs().min(s[1].abs()).min(s[2].abs()) / nn;
+            let lb = s[0].abs().min(s[1].abs()).min(s[2].abs()) / n.norm();
             if lb >= best {
                 return None;
             }
-            let r = separated_distance(ta, tb);
-            return (r.0 < best).then_some(r);
+            break;
         }
     }
-    if let Some(x) = intersection_point(ta, tb) {
-        return Some((0.0, x, x));
-    }
-    let r = separated_distance(ta, tb);
+    let r = match edge_face_distance(ta, tb) {
+        Some(r) => r,
+        None => match intersection_point(ta, tb) {
+            Some(x) => (0.0, x, x),
+            None => separated_distance(ta, tb),
+        },
+    };
     (r.0 < best).then_some(r)
+}
+
+/// Triangle–triangle distance after Larsen et al.'s PQP `TriDist` (Larsen, Gottschalk, Lin &
+/// Manocha 1999): the 9 edge pairs, each closest pair accepted at once when the two
+/// triangles lie on either side of the slab between the closest points; then the vertex–face
+/// cases (a triangle wholly on one side of the other's plane, its nearest corner projecting
+/// inside). Returns the distance and the closest points on `s` and `t`, or `None` when no
+/// separation was shown (the triangles intersect).
+fn edge_face_distance(s: &[P; 3], t: &[P; 3]) -> Option<(f64, P, P)> {
+    let mut best = (f64::INFINITY, s[0], t[0]);
+    let mut disjoint = false;
+    for i in 0..3 {
+        for j in 0..3 {
+            let (x, y) = closest_segment_segment(&s[i], &s[(i + 1) % 3], &t[j], &t[(j + 1) % 3]);
+            let v = y - x;
+            let dd = v.norm_squared();
+            if dd <= best.0 {
+                best = (dd, x, y);
+                // The third corners on the far sides of the planes through x and y normal to v
+                // prove (x, y) closest.
+                let a = (s[(i + 2) % 3] - x).dot(&v);
+                let b = (t[(j + 2) % 3] - y).dot(&v);
+                if a <= 0.0 && b >= 0.0 {
+                    return Some((dd.sqrt(), x, y));
+                }
+                if dd - a.max(0.0) + b.min(0.0) > 0.0 {
+                    disjoint = true;
+                }
+            }
+        }
+    }
+    for (first, (p, q)) in [(true, (s, t)), (false, (t, s))] {
+        let (n, side) = plane_sides(p, q);
+        if !one_side(&side) {
+            continue;
+        }
+        disjoint = true;
+        if let Some((d, on_p, corner)) = corner_over_face(p, q, &n, &side) {
+            return Some(if first {
+                (d, on_p, corner)
+            } else {
+                (d, corner, on_p)
+            });
+        }
+    }
+    disjoint.then(|| (best.0.sqrt(), best.1, best.2))
+}
+
+/// Triangle `q` lying strictly on one side of triangle `p`'s plane (normal `n`, `side` from
+/// [`plane_sides`]): if its corner nearest that plane projects inside `p`, the distance, the
+/// projection (on `p`) and the corner.
+fn corner_over_face(
+    p: &[P; 3],
+    q: &[P; 3],
+    n: &Vector3<f64>,
+    side: &[f64; 3],
+) -> Option<(f64, P, P)> {
+    let nn = n.norm_squared();
+    if nn <= 1e-300 {
+        return None;
+    }
+    let k = (0..3).min_by(|&a, &b| side[a].abs().total_cmp(&side[b].abs()))?;
+    let c = q[k];
+    for e in 0..3 {
+        let edge = p[(e + 1) % 3] - p[e];
+        if n.cross(&edge).dot(&(c - p[e])) <= 0.0 {
+            return None;
+        }
+    }
+    let on_p = c - n * (side[k] / nn);
+    Some(((c - on_p).norm(), on_p, c))
 }
 
 #[cfg(test)]
@@ -269,6 +341,34 @@ mod tests {
             P::new(0.1, 0.3, 0.0),
         ];
         assert!(intersection_point(&a, &c).is_some());
+    }
+
+    /// The early-exit distance agrees with the minimum over all 15 feature pairs on random
+    /// triangle pairs, and its closest points are that far apart.
+    #[test]
+    fn early_exit_distance_matches_all_features() {
+        let mut s = 88172645463325252u64;
+        let mut rnd = move || {
+            s ^= s << 13;
+            s ^= s >> 7;
+            s ^= s << 17;
+            (s >> 11) as f64 / (1u64 << 53) as f64
+        };
+        let mut tri = |offset: f64| {
+            let c = Vector3::new(rnd(), rnd(), rnd()) * offset;
+            [0; 3].map(|_| P::from(c + Vector3::new(rnd(), rnd(), rnd())))
+        };
+        for k in 0..20_000 {
+            let (a, b) = (tri(0.0), tri(if k % 2 == 0 { 1.0 } else { 2.5 }));
+            let (d, p, q) = distance_below(&a, &b, f64::INFINITY).unwrap();
+            if intersection_point(&a, &b).is_some() {
+                assert_eq!(d, 0.0);
+            } else {
+                let full = separated_distance(&a, &b).0;
+                assert!((d - full).abs() <= 1e-12, "{d} vs {full}");
+                assert!(((p - q).norm() - d).abs() <= 1e-12);
+            }
+        }
     }
 
     #[test]
