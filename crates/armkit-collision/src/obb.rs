@@ -6,10 +6,12 @@
 //! principal axes (eigenvectors of the covariance) of its triangles' corners and fitted to
 //! their projections; the node is split at the median of the triangle centroids along its
 //! major axis, so the tree is balanced (depth ≤ ⌈log2 n⌉). Collision prunes node pairs with the
-//! paper's 15-axis separating-axis test. Distance prunes with a lower bound from the same
-//! axes plus the centre-to-centre direction: if the projections of two boxes on an axis `L`
-//! are apart by `g`, every pair of points of the boxes is at least `g / |L|` apart (the
-//! separating-slab argument behind the SAT; PQP and FCL use it for OBB distance bounds).
+//! paper's 15-axis separating-axis test. Distance prunes with a lower bound on the distance
+//! between two boxes: if their projections on a direction `L` are apart by `g`, every pair of
+//! points of the boxes is at least `g / |L|` apart (the separating-slab argument behind the
+//! SAT), taken over the face normals and a direction close to the boxes' closest points (see
+//! [`lower_bound`]); it is nearly the exact box distance at a fraction of the cost of an
+//! exact box–box or RSS–RSS (Larsen et al. 1999) distance.
 //!
 //! Traversal is done in the relative frame of the two meshes (B's nodes moved into A's mesh
 //! frame by one rigid transform, then into A's node frame), depth first, splitting the larger
@@ -24,9 +26,6 @@ use nalgebra::{Isometry3, Matrix3, Point3, SymmetricEigen, Vector3};
 /// that near-parallel edge pairs, whose cross product is almost zero, cannot report a spurious
 /// separation through rounding.
 const ABS_R_EPS: f64 = 1e-6;
-/// Cross-product axes shorter than this squared length are skipped in distance bounds (the
-/// face axes cover those directions; dividing by a tiny length would amplify rounding).
-const MIN_AXIS_LEN2: f64 = 1e-6;
 /// Relative padding of a fitted box [m per m of box size and position], so that the triangles
 /// stay inside it despite rounding in the relative transforms.
 const PAD_REL: f64 = 1e-9;
@@ -167,39 +166,44 @@ impl ObbTree {
         &self.nodes[i as usize]
     }
 
-    /// Runs `test(r, t, half_a, half_b)` (B's box at rotation `r` and centre `t` in A's box
-    /// frame) on the two child pairs of the pair (`ia`, `ib`) after splitting the larger node. When A is split, B's box is moved into A's mesh frame once; when B is split, A's
-    /// box is moved into B's mesh frame once, so each child costs one 3×3 product.
+    /// Runs `test(frame_a, frame_b, half_a, half_b)` (the two boxes' frames in one mesh frame)
+    /// on the two child pairs of the pair (`ia`, `ib`) after splitting the larger node. When A
+    /// is split, B's box is moved into A's mesh frame once; when B is split, A's box is moved
+    /// into B's mesh frame once.
     #[inline]
     fn children<T>(
         a: &ObbTree,
         b: &ObbTree,
         (ia, ib): (u32, u32),
         rel: &Relative,
-        mut test: impl FnMut(&Matrix3<f64>, &Vector3<f64>, &Vector3<f64>, &Vector3<f64>) -> T,
+        mut test: impl FnMut(&Frame, &Frame, &Vector3<f64>, &Vector3<f64>) -> T,
     ) -> [((u32, u32), T); 2] {
         let (na, nb) = (a.node(ia), b.node(ib));
         if split_a(na, nb) {
             let fb = place(nb, &rel.b_in_a);
             [na.index, na.index + 1].map(|c| {
                 let nc = a.node(c);
-                let (r, t) = relative(&(nc.axes, nc.center), &fb);
-                ((c, ib), test(&r, &t, &nc.half, &nb.half))
+                (
+                    (c, ib),
+                    test(&(nc.axes, nc.center), &fb, &nc.half, &nb.half),
+                )
             })
         } else {
             let fa = place(na, &rel.a_in_b);
             [nb.index, nb.index + 1].map(|c| {
                 let nc = b.node(c);
-                let (r, t) = relative(&fa, &(nc.axes, nc.center));
-                ((ia, c), test(&r, &t, &na.half, &nc.half))
+                (
+                    (ia, c),
+                    test(&fa, &(nc.axes, nc.center), &na.half, &nc.half),
+                )
             })
         }
     }
 
-    /// Rotation and centre of B's root box in A's root box frame.
-    fn roots(a: &ObbTree, b: &ObbTree, rel: &Relative) -> Frame {
+    /// The root boxes' frames, both in A's mesh frame.
+    fn roots(a: &ObbTree, b: &ObbTree, rel: &Relative) -> (Frame, Frame) {
         let (na, nb) = (a.node(0), b.node(0));
-        relative(&(na.axes, na.center), &place(nb, &rel.b_in_a))
+        ((na.axes, na.center), place(nb, &rel.b_in_a))
     }
 
     /// Two-tree collision traversal: calls `f(triangle_a, triangle_b)` for every triangle pair
@@ -212,8 +216,8 @@ impl ObbTree {
         mut f: impl FnMut(u32, u32) -> bool,
     ) -> bool {
         let rel = Relative::new(b_in_a);
-        let (r, t) = Self::roots(a, b, &rel);
-        if separated(&r, &t, &a.node(0).half, &b.node(0).half) {
+        let (fa, fb) = Self::roots(a, b, &rel);
+        if separated(&fa, &fb, &a.node(0).half, &b.node(0).half) {
             return false;
         }
         let mut stack = [(0u32, 0u32); STACK];
@@ -251,9 +255,9 @@ impl ObbTree {
         mut leaf: impl FnMut(u32, u32, f64) -> f64,
     ) -> f64 {
         let rel = Relative::new(b_in_a);
-        let (r, t) = Self::roots(a, b, &rel);
+        let (fa, fb) = Self::roots(a, b, &rel);
         let mut stack = [(0u32, 0u32, 0.0f64); STACK];
-        stack[0].2 = lower_bound(&r, &t, &a.node(0).half, &b.node(0).half, best);
+        stack[0].2 = lower_bound(&fa, &fb, &a.node(0).half, &b.node(0).half, best);
         let mut top = 1;
         while top > 0 {
             top -= 1;
@@ -269,8 +273,8 @@ impl ObbTree {
                 }
                 continue;
             }
-            let [(p, dp), (q, dq)] = Self::children(a, b, (ia, ib), &rel, |r, t, ha, hb| {
-                lower_bound(r, t, ha, hb, best)
+            let [(p, dp), (q, dq)] = Self::children(a, b, (ia, ib), &rel, |fa, fb, ha, hb| {
+                lower_bound(fa, fb, ha, hb, best)
             });
             // Push the farther pair first so the nearer is expanded first; drop pruned ones.
             let (far, near) = if dp <= dq {
@@ -355,17 +359,25 @@ fn principal_axes(cov: Matrix3<f64>) -> Matrix3<f64> {
     Matrix3::from_columns(&[a0, a1, a0.cross(&a1)])
 }
 
-/// Gottschalk et al.'s separating-axis test: whether boxes with half extents `a` and `b` are
-/// disjoint, B's box at rotation `r` and centre `t` in A's box frame. Tests A's 3 face axes,
-/// B's 3 and the 9 edge cross products, exiting at the first separating one.
+/// Gottschalk et al.'s separating-axis test: whether boxes with half extents `a` and `b` and
+/// frames `fa` and `fb` (given in one mesh frame) are disjoint. Tests A's 3 face axes, B's 3
+/// and the 9 edge cross products, exiting at the first separating one; the relative rotation
+/// is built one row per A axis, so an early exit skips most of it.
 #[inline]
-fn separated(r: &Matrix3<f64>, t: &Vector3<f64>, a: &Vector3<f64>, b: &Vector3<f64>) -> bool {
-    let ar = r.abs().add_scalar(ABS_R_EPS);
+fn separated(fa: &Frame, fb: &Frame, a: &Vector3<f64>, b: &Vector3<f64>) -> bool {
+    let d = fb.1 - fa.1;
+    let mut r = Matrix3::zeros();
+    let mut t = Vector3::zeros();
     for i in 0..3 {
-        if t[i].abs() > a[i] + b.dot(&ar.row(i).transpose()) {
+        let axis = fa.0.column(i);
+        t[i] = axis.dot(&d);
+        let row = fb.0.tr_mul(&axis);
+        if t[i].abs() > a[i] + b.dot(&row.abs().add_scalar(ABS_R_EPS)) {
             return true;
         }
+        r.set_row(i, &row.transpose());
     }
+    let ar = r.abs().add_scalar(ABS_R_EPS);
     for j in 0..3 {
         if t.dot(&r.column(j)).abs() > b[j] + a.dot(&ar.column(j)) {
             return true;
@@ -385,59 +397,38 @@ fn separated(r: &Matrix3<f64>, t: &Vector3<f64>, a: &Vector3<f64>, b: &Vector3<f
     false
 }
 
-/// Lower bound [m] on the distance between boxes with half extents `a` and `b`, B's box at
-/// rotation `r` and centre `t` in A's box frame: the largest projection gap over the 15
-/// separating axes and the centre-to-centre direction, each divided by the axis length. It
-/// returns as soon as the bound reaches `best` (the caller prunes then), so a returned value
-/// `>= best` may be smaller than the full bound.
+/// Lower bound [m] on the distance between boxes with half extents `a` and `b` and frames
+/// `fa` and `fb` (given in one mesh frame): the largest gap between the boxes'
+/// projections on A's 3 and B's 3 face normals and on one more direction, `q − p`, where `q`
+/// is B's point nearest to A's point `p0` nearest B's centre and `p` is A's point nearest
+/// `q` (one round of alternating closest-point projections, Cheney & Goldstein 1959, which
+/// converge to the boxes' closest points, so this direction is close to the best one). Any
+/// direction's gap bounds the distance from below (the slab between the projections separates
+/// the boxes). Returns as soon as the bound reaches `best` (the caller prunes then), so a
+/// value `>= best` may be smaller than the full bound.
 #[inline]
-fn lower_bound(
-    r: &Matrix3<f64>,
-    t: &Vector3<f64>,
-    a: &Vector3<f64>,
-    b: &Vector3<f64>,
-    best: f64,
-) -> f64 {
-    let ar = r.abs().add_scalar(ABS_R_EPS);
-    let mut lb = 0.0f64;
+fn lower_bound(fa: &Frame, fb: &Frame, a: &Vector3<f64>, b: &Vector3<f64>, best: f64) -> f64 {
+    // B's box at rotation r and centre t in A's box frame.
+    let (r, t) = relative(fa, fb);
+    let (r, t) = (&r, &t);
+    let clamp = |v: Vector3<f64>, h: &Vector3<f64>| v.sup(&(-h)).inf(h);
+    let q = t + r * clamp(r.tr_mul(&(clamp(*t, a) - t)), b);
+    let n = q - clamp(q, a);
+    let len2 = n.norm_squared();
+    if len2 == 0.0 {
+        return 0.0; // a point of B inside A: the boxes overlap
+    }
+    let g = n.dot(t).abs() - a.dot(&n.abs()) - b.dot(&r.tr_mul(&n).abs());
+    let mut lb = if g > 0.0 { g / len2.sqrt() } else { 0.0 };
+    if lb >= best {
+        return lb;
+    }
+    let ar = r.abs();
     for i in 0..3 {
         lb = lb.max(t[i].abs() - a[i] - b.dot(&ar.row(i).transpose()));
     }
     for j in 0..3 {
         lb = lb.max(t.dot(&r.column(j)).abs() - b[j] - a.dot(&ar.column(j)));
-    }
-    if lb >= best {
-        return lb;
-    }
-    // Centre to centre: the best single direction for boxes far apart.
-    let d2 = t.norm_squared();
-    if d2 > lb * lb {
-        let d = d2.sqrt();
-        let n = t / d;
-        let rb = b.dot(&r.tr_mul(&n).abs());
-        lb = lb.max(d - a.dot(&n.abs()) - rb - ABS_R_EPS * b.sum());
-        if lb >= best {
-            return lb;
-        }
-    }
-    for i in 0..3 {
-        let (i1, i2) = ((i + 1) % 3, (i + 2) % 3);
-        for j in 0..3 {
-            let len2 = r[(i1, j)] * r[(i1, j)] + r[(i2, j)] * r[(i2, j)];
-            if len2 < MIN_AXIS_LEN2 {
-                continue;
-            }
-            let (j1, j2) = ((j + 1) % 3, (j + 2) % 3);
-            let ra = a[i1] * ar[(i2, j)] + a[i2] * ar[(i1, j)];
-            let rb = b[j1] * ar[(i, j2)] + b[j2] * ar[(i, j1)];
-            let g = (t[i2] * r[(i1, j)] - t[i1] * r[(i2, j)]).abs() - ra - rb;
-            if g > 0.0 && g * g > lb * lb * len2 {
-                lb = g / len2.sqrt();
-                if lb >= best {
-                    return lb;
-                }
-            }
-        }
     }
     lb
 }
@@ -464,7 +455,8 @@ mod tests {
             let q = UnitQuaternion::from_euler_angles(rnd() * 6.0, rnd() * 6.0, rnd() * 6.0);
             let t = Vector3::new(rnd() - 0.5, rnd() - 0.5, rnd() - 0.5) * 4.0;
             let r = q.to_rotation_matrix().into_inner();
-            let lb = lower_bound(&r, &t, &a, &b, f64::INFINITY);
+            let (fa, fb) = ((Matrix3::identity(), Vector3::zeros()), (r, t));
+            let lb = lower_bound(&fa, &fb, &a, &b, f64::INFINITY);
             let iso = Isometry3::from_parts(Translation3::from(t), q);
             // Upper estimate of the distance: closest pair of points on sampled grids.
             let grid = |h: &Vector3<f64>| {
@@ -489,7 +481,7 @@ mod tests {
             }
             assert!(lb <= d + 1e-12, "bound {lb} above distance {d}");
             if lb > 1e-3 {
-                assert!(separated(&r, &t, &a, &b));
+                assert!(separated(&fa, &fb, &a, &b));
             }
         }
     }
