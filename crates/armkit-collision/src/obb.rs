@@ -232,8 +232,16 @@ impl ObbTree {
                 }
                 continue;
             }
-            for (pair, sep) in Self::children(a, b, (ia, ib), &rel, separated) {
-                if !sep {
+            let [p, q] = Self::children(a, b, (ia, ib), &rel, |fa, fb, ha, hb| {
+                (!separated(fa, fb, ha, hb)).then(|| (fb.1 - fa.1).norm_squared())
+            });
+            // Visit first the overlapping pair whose centres are closer (push it last).
+            let (far, near) = match (p.1, q.1) {
+                (Some(dp), Some(dq)) if dq < dp => (p, q),
+                _ => (q, p),
+            };
+            for (pair, overlap) in [far, near] {
+                if overlap.is_some() {
                     stack[top] = pair;
                     top += 1;
                 }
