@@ -57,6 +57,9 @@ pub struct Shape {
     convex: Option<SharedShape>,
     /// Pose of parry's shape in our shape frame (turns parry's y-axis cylinder onto z).
     convex_offset: Option<Isometry3<f64>>,
+    /// For meshes built with [`Shape::mesh_with_hull`]: the convex hull of the vertices, which
+    /// contains the mesh, for conservative early-outs (never for a reported answer).
+    hull: Option<SharedShape>,
     local_aabb: Aabb,
     bounding_radius: f64,
 }
@@ -169,6 +172,20 @@ impl Shape {
             kind: ShapeKind::Mesh(mesh),
             convex: None,
             convex_offset: None,
+            hull: None,
+        }
+    }
+
+    /// Triangle mesh with the convex hull of its vertices computed once and kept: queries
+    /// against it first test the hull (which contains the mesh), and answer "no contact" /
+    /// "not closer than the bound" without walking the triangles when the hull is provably
+    /// farther than that. Answers are unchanged: only the exact mesh is ever reported. Robot
+    /// link meshes are built this way. A flat mesh (no 3-D hull) gets no hull.
+    pub fn mesh_with_hull(mesh: Arc<TriangleMesh>) -> Self {
+        let points: Vec<_> = mesh.vertices().iter().map(adapter::to_vector).collect();
+        Self {
+            hull: SharedShape::convex_hull(&points),
+            ..Self::mesh(mesh)
         }
     }
 
@@ -183,6 +200,7 @@ impl Shape {
             kind,
             convex: Some(convex),
             convex_offset,
+            hull: None,
             local_aabb,
             bounding_radius,
         }
@@ -213,6 +231,21 @@ impl Shape {
         match &self.kind {
             ShapeKind::Mesh(m) => Some(m),
             _ => None,
+        }
+    }
+
+    /// Whether a convex hull is cached (meshes built with [`Shape::mesh_with_hull`]).
+    pub fn has_hull(&self) -> bool {
+        self.hull.is_some()
+    }
+
+    /// A convex parry shape containing this one, with its pose, for a shape at `pose`: the
+    /// shape itself when convex, a mesh's cached hull, `None` for a mesh without one.
+    #[inline]
+    pub(crate) fn convex_bound(&self, pose: &Isometry3<f64>) -> Option<(&SharedShape, Pose)> {
+        match &self.hull {
+            Some(h) => Some((h, adapter::to_pose(pose))),
+            None => self.parry(pose),
         }
     }
 

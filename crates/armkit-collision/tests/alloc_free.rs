@@ -82,7 +82,10 @@ fn robot_checks_do_not_allocate() {
         )
         .unwrap(),
     );
-    let shape = armkit_collision::Shape::mesh(torus);
+    let shape = armkit_collision::Shape::mesh(torus.clone());
+    // The same mesh with its cached convex hull (as robot links have), and a box.
+    let hulled = armkit_collision::Shape::mesh_with_hull(torus);
+    let block = armkit_collision::Shape::cuboid(nalgebra::Vector3::new(0.05, 0.1, 0.2)).unwrap();
     let pa = Isometry3::identity();
     let pb = Isometry3::from_parts(
         nalgebra::Translation3::new(0.3, 0.0, 0.0),
@@ -92,6 +95,9 @@ fn robot_checks_do_not_allocate() {
     hits += armkit_collision::intersects(&shape, &pa, &shape, &pb).unwrap() as usize;
     let _ = armkit_collision::distance(&shape, &pa, &shape, &pb).unwrap();
     let _ = armkit_collision::within_distance(&shape, &pa, &shape, &pb, 0.2).unwrap();
+    hits += armkit_collision::intersects(&hulled, &pa, &hulled, &pb).unwrap() as usize;
+    hits += armkit_collision::intersects(&hulled, &pa, &block, &pb).unwrap() as usize;
+    let _ = armkit_collision::within_distance(&hulled, &pa, &hulled, &pb, 0.01).unwrap();
     assert_eq!(
         ALLOCS.load(Ordering::Relaxed) - before_mesh,
         0,

@@ -13,6 +13,7 @@ pub mod tolerance;
 
 use nalgebra::{Isometry3, Point3};
 use parry3d_f64::math::Pose;
+use parry3d_f64::query::{self, ClosestPoints};
 use parry3d_f64::shape::{SharedShape, Triangle};
 
 use crate::adapter;
@@ -57,4 +58,32 @@ pub(crate) fn convex_in_mesh<'a>(
         pose,
         aabb: shape.local_aabb().transformed(&rel),
     })
+}
+
+/// Slack [m] added to the gap in [`hulls_apart`], so that the rounding of the hull
+/// construction and of GJK can never turn a contact into an early-out.
+const HULL_SLACK: f64 = 1e-6;
+
+/// Whether a pair that involves a mesh with a cached convex hull is provably farther apart
+/// than `gap` [m] (≥ 0) through convex bounds (the hull for such a mesh, the shape itself when
+/// convex): the mesh lies inside its hull, so hulls farther apart than `gap` mean the shapes
+/// are too. `false` when there is no such bound or it proves nothing. Poses are world frame.
+#[inline]
+pub(crate) fn hulls_apart(
+    a: &Shape,
+    pose_a: &Isometry3<f64>,
+    b: &Shape,
+    pose_b: &Isometry3<f64>,
+    gap: f64,
+) -> bool {
+    if !(a.has_hull() || b.has_hull()) {
+        return false;
+    }
+    let (Some((sa, pa)), Some((sb, pb))) = (a.convex_bound(pose_a), b.convex_bound(pose_b)) else {
+        return false;
+    };
+    matches!(
+        query::closest_points(&pa, &**sa, &pb, &**sb, gap + HULL_SLACK),
+        Ok(ClosestPoints::Disjoint)
+    )
 }

@@ -126,9 +126,10 @@ impl RobotGeometry {
     }
 
     /// Robot from URDF-style element descriptions; mesh files are loaded once per
-    /// (path, scale).
+    /// (path, scale), with their trees and their convex hull ([`Shape::mesh_with_hull`]) built
+    /// then and shared by every element and query that uses them.
     pub fn from_elements(link_names: Vec<String>, elements: &[CollisionElement]) -> Result<Self> {
-        let mut meshes: HashMap<(PathBuf, [u64; 3]), Arc<TriangleMesh>> = HashMap::new();
+        let mut meshes: HashMap<(PathBuf, [u64; 3]), Arc<Shape>> = HashMap::new();
         let mut built = Vec::with_capacity(elements.len());
         for e in elements {
             let shape = match &e.geometry {
@@ -137,25 +138,29 @@ impl RobotGeometry {
                         path.clone(),
                         [scale.x.to_bits(), scale.y.to_bits(), scale.z.to_bits()],
                     );
-                    let mesh = match meshes.get(&key) {
+                    match meshes.get(&key) {
                         Some(m) => m.clone(),
                         None => {
-                            let m = Arc::new(TriangleMesh::load(path, *scale)?);
+                            let mesh = Arc::new(TriangleMesh::load(path, *scale)?);
+                            let m = Arc::new(Shape::mesh_with_hull(mesh));
                             meshes.insert(key, m.clone());
                             m
                         }
-                    };
-                    Shape::mesh(mesh)
+                    }
                 }
-                GeometrySpec::Box { half_extents } => Shape::cuboid(*half_extents)?,
-                GeometrySpec::Sphere { radius } => Shape::sphere(*radius)?,
-                GeometrySpec::Cylinder { radius, length } => Shape::cylinder(*radius, *length)?,
-                GeometrySpec::Capsule { radius, length } => Shape::capsule(*radius, *length)?,
+                GeometrySpec::Box { half_extents } => Arc::new(Shape::cuboid(*half_extents)?),
+                GeometrySpec::Sphere { radius } => Arc::new(Shape::sphere(*radius)?),
+                GeometrySpec::Cylinder { radius, length } => {
+                    Arc::new(Shape::cylinder(*radius, *length)?)
+                }
+                GeometrySpec::Capsule { radius, length } => {
+                    Arc::new(Shape::capsule(*radius, *length)?)
+                }
             };
             built.push(LinkShape {
                 link: e.link,
                 origin: e.origin,
-                shape: Arc::new(shape),
+                shape,
                 attached: None,
             });
         }
