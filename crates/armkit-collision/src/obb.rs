@@ -42,6 +42,8 @@ struct Node {
     center: Vector3<f64>,
     /// Half extents along the axes [m].
     half: Vector3<f64>,
+    /// Half diagonal, the radius of the box's circumscribed sphere [m].
+    radius: f64,
     /// Leaf: the triangle index; inner node: index of the first child (the second follows).
     index: u32,
     /// Whether the node is a leaf.
@@ -49,10 +51,10 @@ struct Node {
 }
 
 impl Node {
-    /// Squared half diagonal [m²], to choose which node of a pair to split.
+    /// Half diagonal [m], to choose which node of a pair to split.
     #[inline]
     fn size(&self) -> f64 {
-        self.half.norm_squared()
+        self.radius
     }
 }
 
@@ -125,15 +127,11 @@ struct Relative {
 
 impl Relative {
     fn new(b_in_a: &Isometry3<f64>) -> Self {
-        let frame = |iso: &Isometry3<f64>| {
-            (
-                iso.rotation.to_rotation_matrix().into_inner(),
-                iso.translation.vector,
-            )
-        };
+        let r = b_in_a.rotation.to_rotation_matrix().into_inner();
+        let t = b_in_a.translation.vector;
         Self {
-            b_in_a: frame(b_in_a),
-            a_in_b: frame(&b_in_a.inverse()),
+            b_in_a: (r, t),
+            a_in_b: (r.transpose(), -r.tr_mul(&t)),
         }
     }
 }
@@ -166,7 +164,7 @@ impl ObbTree {
         &self.nodes[i as usize]
     }
 
-    /// Runs `test(frame_a, frame_b, half_a, half_b)` (the two boxes' frames in one mesh frame)
+    /// Runs `test(frame_a, frame_b, node_a, node_b)` (the two boxes' frames in one mesh frame)
     /// on the two child pairs of the pair (`ia`, `ib`) after splitting the larger node. When A
     /// is split, B's box is moved into A's mesh frame once; when B is split, A's box is moved
     /// into B's mesh frame once.
@@ -176,26 +174,20 @@ impl ObbTree {
         b: &ObbTree,
         (ia, ib): (u32, u32),
         rel: &Relative,
-        mut test: impl FnMut(&Frame, &Frame, &Vector3<f64>, &Vector3<f64>) -> T,
+        mut test: impl FnMut(&Frame, &Frame, &Node, &Node) -> T,
     ) -> [((u32, u32), T); 2] {
         let (na, nb) = (a.node(ia), b.node(ib));
         if split_a(na, nb) {
             let fb = place(nb, &rel.b_in_a);
             [na.index, na.index + 1].map(|c| {
                 let nc = a.node(c);
-                (
-                    (c, ib),
-                    test(&(nc.axes, nc.center), &fb, &nc.half, &nb.half),
-                )
+                ((c, ib), test(&(nc.axes, nc.center), &fb, nc, nb))
             })
         } else {
             let fa = place(na, &rel.a_in_b);
             [nb.index, nb.index + 1].map(|c| {
                 let nc = b.node(c);
-                (
-                    (ia, c),
-                    test(&fa, &(nc.axes, nc.center), &na.half, &nc.half),
-                )
+                ((ia, c), test(&fa, &(nc.axes, nc.center), na, nc))
             })
         }
     }
@@ -217,7 +209,8 @@ impl ObbTree {
     ) -> bool {
         let rel = Relative::new(b_in_a);
         let (fa, fb) = Self::roots(a, b, &rel);
-        if separated(&fa, &fb, &a.node(0).half, &b.node(0).half) {
+        let (ra, rb) = (a.node(0), b.node(0));
+        if separated(&fa, &fb, &ra.half, &rb.half, ra.radius + rb.radius) {
             return false;
         }
         let mut stack = [(0u32, 0u32); STACK];
@@ -232,8 +225,9 @@ impl ObbTree {
                 }
                 continue;
             }
-            let [p, q] = Self::children(a, b, (ia, ib), &rel, |fa, fb, ha, hb| {
-                (!separated(fa, fb, ha, hb)).then(|| (fb.1 - fa.1).norm_squared())
+            let [p, q] = Self::children(a, b, (ia, ib), &rel, |fa, fb, na, nb| {
+                (!separated(fa, fb, &na.half, &nb.half, na.radius + nb.radius))
+                    .then(|| (fb.1 - fa.1).norm_squared())
             });
             // Visit first the overlapping pair whose centres are closer (push it last).
             let (far, near) = match (p.1, q.1) {
@@ -281,8 +275,8 @@ impl ObbTree {
                 }
                 continue;
             }
-            let [(p, dp), (q, dq)] = Self::children(a, b, (ia, ib), &rel, |fa, fb, ha, hb| {
-                lower_bound(fa, fb, ha, hb, best)
+            let [(p, dp), (q, dq)] = Self::children(a, b, (ia, ib), &rel, |fa, fb, na, nb| {
+                lower_bound(fa, fb, &na.half, &nb.half, best)
             });
             // Push the farther pair first so the nearer is expanded first; drop pruned ones.
             let (far, near) = if dp <= dq {
@@ -339,10 +333,12 @@ impl Fit<'_> {
         let half = (hi - lo) * 0.5;
         let center = axes * ((hi + lo) * 0.5);
         let pad = PAD_REL * (half.norm() + center.norm()) + f64::MIN_POSITIVE;
+        let half = half.add_scalar(pad);
         Node {
             axes,
             center,
-            half: half.add_scalar(pad),
+            half,
+            radius: half.norm(),
             index: 0,
             leaf: false,
         }
@@ -368,12 +364,17 @@ fn principal_axes(cov: Matrix3<f64>) -> Matrix3<f64> {
 }
 
 /// Gottschalk et al.'s separating-axis test: whether boxes with half extents `a` and `b` and
-/// frames `fa` and `fb` (given in one mesh frame) are disjoint. Tests A's 3 face axes, B's 3
+/// frames `fa` and `fb` (given in one mesh frame) are disjoint; `reach` is the sum of their
+/// half diagonals. Tests A's 3 face axes, B's 3
 /// and the 9 edge cross products, exiting at the first separating one; the relative rotation
 /// is built one row per A axis, so an early exit skips most of it.
 #[inline]
-fn separated(fa: &Frame, fb: &Frame, a: &Vector3<f64>, b: &Vector3<f64>) -> bool {
+fn separated(fa: &Frame, fb: &Frame, a: &Vector3<f64>, b: &Vector3<f64>, reach: f64) -> bool {
     let d = fb.1 - fa.1;
+    // Circumscribed spheres (radii summing to `reach`) apart: a quick exit before the axes.
+    if d.norm_squared() > reach * reach {
+        return true;
+    }
     let mut r = Matrix3::zeros();
     let mut t = Vector3::zeros();
     for i in 0..3 {
@@ -489,7 +490,7 @@ mod tests {
             }
             assert!(lb <= d + 1e-12, "bound {lb} above distance {d}");
             if lb > 1e-3 {
-                assert!(separated(&fa, &fb, &a, &b));
+                assert!(separated(&fa, &fb, &a, &b, a.norm() + b.norm()));
             }
         }
     }
