@@ -1,9 +1,11 @@
 #!/usr/bin/env python3
 """Time FCL (python-fcl) and coal mesh-mesh collision and distance on the benchmark cases of
 crates/armkit-collision/benches/collision.rs (same meshes and poses, from collision_cases.json).
-Thread CPU time (time.thread_time), so a loaded machine does not inflate it. The Python call
-overhead is measured on the same calls between two far-apart spheres (whose own FCL work is a
-few tens of ns) and reported beside the raw times; `*_net_s` = raw minus that overhead.
+Time per call is the minimum over 40 batches of ~2 ms (wall clock, time.perf_counter): on a
+shared, loaded machine the minimum is the stable estimate (the Rust side,
+crates/armkit-collision/tests/cpu_time.rs, measures the same way). The Python call overhead is
+measured on the same calls between two far-apart spheres (whose own FCL work is a few tens of
+ns); `*_net_s` = raw minus that overhead.
 
 Run: python3 -m venv ~/.cache/fcl-venv && ~/.cache/fcl-venv/bin/pip install python-fcl coal trimesh numpy scipy
      ~/.cache/fcl-venv/bin/python tools/refgen/bench_fcl.py [out.json]"""
@@ -26,13 +28,18 @@ CASES = ["tori_interlocked_free", "tori_interlocked_tilted_free", "tori_interloc
          "ball_in_torus_hole", "ball_in_torus10k_hole_tilted"]
 
 
-def timeit(f, budget=1.0):
+def timeit(f, batches=40, batch_s=2e-3):
+    """Minimum over `batches` batches of about `batch_s` seconds of the time per call [s]."""
+    t0 = time.perf_counter()
     f()
-    n, t0 = 0, time.thread_time()
-    while time.thread_time() - t0 < budget:
-        f()
-        n += 1
-    return (time.thread_time() - t0) / n
+    n = max(1, int(batch_s / (time.perf_counter() - t0)))
+    best = float("inf")
+    for _ in range(batches):
+        t0 = time.perf_counter()
+        for _ in range(n):
+            f()
+        best = min(best, (time.perf_counter() - t0) / n)
+    return best
 
 
 def main():

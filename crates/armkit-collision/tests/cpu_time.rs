@@ -1,6 +1,8 @@
 //! Thread-CPU-time report of the benchmark cases (`cargo test --release --test cpu_time --
 //! --ignored --nocapture`): on a shared, loaded machine criterion's wall-clock numbers are
-//! inflated, thread CPU time from /proc is not. Linux only.
+//! inflated, thread CPU time from /proc is not. Linux only. Mesh cases also print `MIN`: the
+//! minimum over 40 batches of ~2 ms of the wall time per call, the same method as
+//! tools/refgen/bench_fcl.py uses for FCL (the table in benches/README.md).
 
 mod common;
 use armkit_collision::robot::RobotState;
@@ -26,6 +28,24 @@ fn budget() -> f64 {
 /// Only the cases whose name contains `CPU_TIME_FILTER` (all when unset).
 fn selected(name: &str) -> bool {
     std::env::var("CPU_TIME_FILTER").map_or(true, |f| name.contains(&f))
+}
+/// Prints the minimum over 40 batches of about 2 ms of the wall time per call of `f`.
+fn min_batch<F: FnMut()>(name: &str, mut f: F) {
+    if !selected(name) {
+        return;
+    }
+    let t = std::time::Instant::now();
+    f();
+    let n = ((2e-3 / t.elapsed().as_secs_f64()) as usize).max(1);
+    let mut best = f64::INFINITY;
+    for _ in 0..40 {
+        let t = std::time::Instant::now();
+        for _ in 0..n {
+            f();
+        }
+        best = best.min(t.elapsed().as_secs_f64() / n as f64);
+    }
+    println!("MIN {name}: {:.3} us/iter", best * 1e6);
 }
 fn cpu<F: FnMut()>(name: &str, mut f: F) {
     if !selected(name) {
@@ -170,6 +190,12 @@ fn cpu_time_report() {
             std::hint::black_box(intersects(&a, &pa, &b, &pb).unwrap());
         });
         cpu(&format!("mesh_distance/{name}"), || {
+            std::hint::black_box(distance(&a, &pa, &b, &pb).unwrap());
+        });
+        min_batch(&format!("mesh_collision/{name}"), || {
+            std::hint::black_box(intersects(&a, &pa, &b, &pb).unwrap());
+        });
+        min_batch(&format!("mesh_distance/{name}"), || {
             std::hint::black_box(distance(&a, &pa, &b, &pb).unwrap());
         });
     }
