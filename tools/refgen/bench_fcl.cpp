@@ -53,9 +53,9 @@ static double min_batch_us(F f) {
   auto t0 = clk::now();
   f();
   double one = std::chrono::duration<double>(clk::now() - t0).count();
-  long n = std::max(1L, long(2e-3 / std::max(one, 1e-9)));
+  long n = std::max(1L, long(1e-3 / std::max(one, 1e-9)));
   double best = 1e30;
-  for (int b = 0; b < 40; ++b) {
+  for (int b = 0; b < 150; ++b) {
     auto s = clk::now();
     for (long i = 0; i < n; ++i) f();
     best = std::min(best, std::chrono::duration<double>(clk::now() - s).count() / n);

@@ -4,9 +4,14 @@
 //! Method: the OBBTree of Gottschalk, Lin & Manocha, "OBBTree: A Hierarchical Structure for
 //! Rapid Interference Detection" (SIGGRAPH 1996). Each node's box is aligned with the
 //! principal axes (eigenvectors of the covariance) of its triangles' corners and fitted to
-//! their projections; the node is split at the median of the triangle centroids along its
-//! major axis, so the tree is balanced (depth ≤ ⌈log2 n⌉). Collision prunes node pairs with the
-//! paper's 15-axis separating-axis test. Distance prunes with a lower bound on the distance
+//! their projections; the node is split at the median of the triangle centroids along one of
+//! its axes, the one whose two child boxes have the least total surface area (a surface-area
+//! heuristic restricted to balanced splits), so the tree is balanced (depth ≤ ⌈log2 n⌉).
+//! Collision prunes node pairs with the separating-axis test on the 6 face normals only, the
+//! "SAT-lite" of van den Bergen ("Efficient Collision Detection of Complex Deformable Models
+//! using AABB Trees", 1997): conservative (it may miss a separation that only an edge–edge
+//! axis shows, never report a false one) and cheaper per pair than the paper's 15 axes, which
+//! pays off overall on these trees. Distance prunes with a lower bound on the distance
 //! between two boxes: if their projections on a direction `L` are apart by `g`, every pair of
 //! points of the boxes is at least `g / |L|` apart (the separating-slab argument behind the
 //! SAT), taken over the face normals and a direction close to the boxes' closest points (see
@@ -22,10 +27,6 @@
 
 use nalgebra::{Isometry3, Matrix3, Point3, SymmetricEigen, Vector3};
 
-/// Added to every |R_ij| of the relative rotation, as in Gottschalk et al. (their 1e-6), so
-/// that near-parallel edge pairs, whose cross product is almost zero, cannot report a spurious
-/// separation through rounding.
-const ABS_R_EPS: f64 = 1e-6;
 /// Relative padding of a fitted box [m per m of box size and position], so that the triangles
 /// stay inside it despite rounding in the relative transforms.
 const PAD_REL: f64 = 1e-9;
@@ -97,17 +98,34 @@ impl ObbTree {
             self.nodes[index].leaf = true;
             return;
         }
-        let axis = self.nodes[index].axes.column(0).into_owned();
+        // Median split across each of the node's three axes; keep the one whose two child
+        // boxes have the least total surface area (a surface-area heuristic on balanced
+        // splits: smaller boxes are hit by fewer queries).
         let mid = items.len() / 2;
-        items.select_nth_unstable_by(mid, |&p, &q| {
-            let kp = axis.dot(&ctx.centroids[p as usize]);
-            let kq = axis.dot(&ctx.centroids[q as usize]);
-            kp.total_cmp(&kq)
-        });
+        let axes = self.nodes[index].axes;
+        let mut best: Option<(f64, Vec<u32>, Node, Node)> = None;
+        for k in 0..3 {
+            let axis = axes.column(k).into_owned();
+            items.select_nth_unstable_by(mid, |&p, &q| {
+                let kp = axis.dot(&ctx.centroids[p as usize]);
+                let kq = axis.dot(&ctx.centroids[q as usize]);
+                kp.total_cmp(&kq)
+            });
+            let (l, r) = items.split_at(mid);
+            let (nl, nr) = (ctx.node(l), ctx.node(r));
+            let cost = area(&nl.half) + area(&nr.half);
+            if best.as_ref().is_none_or(|b| cost < b.0) {
+                best = Some((cost, items.to_vec(), nl, nr));
+            }
+        }
+        let Some((_, order, nl, nr)) = best else {
+            unreachable!("three candidate splits")
+        };
+        items.copy_from_slice(&order);
         let (l, r) = items.split_at_mut(mid);
         let first = self.nodes.len();
-        self.nodes.push(ctx.node(l));
-        self.nodes.push(ctx.node(r));
+        self.nodes.push(nl);
+        self.nodes.push(nr);
         self.nodes[index].index = first as u32;
         self.split(first, l, ctx);
         self.split(first + 1, r, ctx);
@@ -199,7 +217,7 @@ impl ObbTree {
     }
 
     /// Two-tree collision traversal: calls `f(triangle_a, triangle_b)` for every triangle pair
-    /// whose leaf boxes overlap, with B's mesh frame at `b_in_a` in A's. Stops and returns
+    /// whose leaf boxes may overlap (no separating face axis), with B's mesh frame at `b_in_a` in A's. Stops and returns
     /// `true` once `f` does.
     pub(crate) fn any_pair_overlap(
         a: &ObbTree,
@@ -275,11 +293,14 @@ impl ObbTree {
                 }
                 continue;
             }
-            let [(p, dp), (q, dq)] = Self::children(a, b, (ia, ib), &rel, |fa, fb, na, nb| {
-                lower_bound(fa, fb, &na.half, &nb.half, best)
-            });
-            // Push the farther pair first so the nearer is expanded first; drop pruned ones.
-            let (far, near) = if dp <= dq {
+            let [(p, (dp, cp)), (q, (dq, cq))] =
+                Self::children(a, b, (ia, ib), &rel, |fa, fb, na, nb| {
+                    let lb = lower_bound(fa, fb, &na.half, &nb.half, best);
+                    (lb, (fb.1 - fa.1).norm_squared())
+                });
+            // Push the farther pair first so the nearer is expanded first (closer box centres
+            // break ties, e.g. two overlapping pairs); drop pruned ones.
+            let (far, near) = if (dp, cp) <= (dq, cq) {
                 ((q, dq), (p, dp))
             } else {
                 ((p, dp), (q, dq))
@@ -345,6 +366,11 @@ impl Fit<'_> {
     }
 }
 
+/// Surface area of a box with half extents `h`, up to the factor 8 [m²].
+fn area(h: &Vector3<f64>) -> f64 {
+    h.x * h.y + h.y * h.z + h.z * h.x
+}
+
 /// Orthonormal right-handed eigenvector basis of a symmetric 3×3 matrix, columns sorted by
 /// decreasing eigenvalue (identity if the decomposition is not finite).
 fn principal_axes(cov: Matrix3<f64>) -> Matrix3<f64> {
@@ -363,11 +389,12 @@ fn principal_axes(cov: Matrix3<f64>) -> Matrix3<f64> {
     Matrix3::from_columns(&[a0, a1, a0.cross(&a1)])
 }
 
-/// Gottschalk et al.'s separating-axis test: whether boxes with half extents `a` and `b` and
-/// frames `fa` and `fb` (given in one mesh frame) are disjoint; `reach` is the sum of their
-/// half diagonals. Tests A's 3 face axes, B's 3
-/// and the 9 edge cross products, exiting at the first separating one; the relative rotation
-/// is built one row per A axis, so an early exit skips most of it.
+/// Separating-axis test on the face normals ("SAT-lite"): whether boxes with half extents `a`
+/// and `b` and frames `fa` and `fb` (given in one mesh frame) are provably disjoint; `reach`
+/// is the sum of their half diagonals. Tests the circumscribed spheres, then A's 3 face axes
+/// and B's 3, exiting at the first separating one; the relative rotation is built one row per
+/// A axis, so an early exit skips most of it. Face axes are unit vectors, so no epsilon is
+/// needed (the boxes' padding covers rounding).
 #[inline]
 fn separated(fa: &Frame, fb: &Frame, a: &Vector3<f64>, b: &Vector3<f64>, reach: f64) -> bool {
     let d = fb.1 - fa.1;
@@ -381,26 +408,15 @@ fn separated(fa: &Frame, fb: &Frame, a: &Vector3<f64>, b: &Vector3<f64>, reach: 
         let axis = fa.0.column(i);
         t[i] = axis.dot(&d);
         let row = fb.0.tr_mul(&axis);
-        if t[i].abs() > a[i] + b.dot(&row.abs().add_scalar(ABS_R_EPS)) {
+        if t[i].abs() > a[i] + b.dot(&row.abs()) {
             return true;
         }
         r.set_row(i, &row.transpose());
     }
-    let ar = r.abs().add_scalar(ABS_R_EPS);
+    let ar = r.abs();
     for j in 0..3 {
         if t.dot(&r.column(j)).abs() > b[j] + a.dot(&ar.column(j)) {
             return true;
-        }
-    }
-    for i in 0..3 {
-        let (i1, i2) = ((i + 1) % 3, (i + 2) % 3);
-        for j in 0..3 {
-            let (j1, j2) = ((j + 1) % 3, (j + 2) % 3);
-            let ra = a[i1] * ar[(i2, j)] + a[i2] * ar[(i1, j)];
-            let rb = b[j1] * ar[(i, j2)] + b[j2] * ar[(i, j1)];
-            if (t[i2] * r[(i1, j)] - t[i1] * r[(i2, j)]).abs() > ra + rb {
-                return true;
-            }
         }
     }
     false
@@ -447,8 +463,9 @@ mod tests {
     use super::*;
     use nalgebra::{Translation3, UnitQuaternion};
 
-    /// Random boxes: the lower bound never exceeds the distance between their corners' hulls
-    /// estimated by dense sampling from above, and `separated` agrees with a positive bound.
+    /// Random boxes: the lower bound never exceeds the distance between sampled points of the
+    /// boxes (an upper estimate of their distance), and boxes shown to overlap by a sampled
+    /// point are never separated and have a zero bound.
     #[test]
     fn bound_is_below_sampled_distance() {
         let mut s = 12345u64;
@@ -489,8 +506,11 @@ mod tests {
                 }
             }
             assert!(lb <= d + 1e-12, "bound {lb} above distance {d}");
-            if lb > 1e-3 {
-                assert!(separated(&fa, &fb, &a, &b, a.norm() + b.norm()));
+            // A point of B inside A: the boxes overlap, so no test may separate them.
+            let inside = |p: &Point3<f64>| (0..3).all(|k| p[k].abs() <= a[k]);
+            if pb.iter().any(inside) {
+                assert!(!separated(&fa, &fb, &a, &b, a.norm() + b.norm()));
+                assert_eq!(lb, 0.0);
             }
         }
     }
