@@ -5,13 +5,13 @@
 //! Rapid Interference Detection" (SIGGRAPH 1996). Each node's box is aligned with the
 //! principal axes (eigenvectors of the covariance) of its triangles' corners and fitted to
 //! their projections; the node is split at the median of the triangle centroids along one of
-//! its axes, the one whose two child boxes have the least total surface area (a surface-area
-//! heuristic restricted to balanced splits), so the tree is balanced (depth ≤ ⌈log2 n⌉).
-//! Collision prunes node pairs with the separating-axis test on the 6 face normals only, the
-//! "SAT-lite" of van den Bergen ("Efficient Collision Detection of Complex Deformable Models
-//! using AABB Trees", 1997): conservative (it may miss a separation that only an edge–edge
-//! axis shows, never report a false one) and cheaper per pair than the paper's 15 axes, which
-//! pays off overall on these trees. Distance prunes with a lower bound on the distance
+//! its axes, the one whose two child boxes have the least total volume (a cost heuristic on
+//! balanced splits), so the tree is balanced (depth ≤ ⌈log2 n⌉). Collision prunes inner node
+//! pairs with the separating-axis test on the 6 face normals only, the "SAT-lite" of van den
+//! Bergen ("Efficient Collision Detection of Complex Deformable Models using AABB Trees",
+//! 1997): conservative (it may miss a separation that only an edge–edge axis shows, never
+//! report a false one) and cheaper per pair; pairs of leaf boxes get the paper's full 15 axes,
+//! which is cheaper than the triangle–triangle test it saves. Distance prunes with a lower bound on the distance
 //! between two boxes: if their projections on a direction `L` are apart by `g`, every pair of
 //! points of the boxes is at least `g / |L|` apart (the separating-slab argument behind the
 //! SAT), taken over the face normals and a direction close to the boxes' closest points (see
@@ -27,6 +27,10 @@
 
 use nalgebra::{Isometry3, Matrix3, Point3, SymmetricEigen, Vector3};
 
+/// Added to every |R_ij| of the relative rotation in the edge–edge axes, as in Gottschalk et
+/// al. (their 1e-6), so that near-parallel edge pairs, whose cross product is almost zero,
+/// cannot report a spurious separation through rounding.
+const ABS_R_EPS: f64 = 1e-6;
 /// Relative padding of a fitted box [m per m of box size and position], so that the triangles
 /// stay inside it despite rounding in the relative transforms.
 const PAD_REL: f64 = 1e-9;
@@ -99,8 +103,8 @@ impl ObbTree {
             return;
         }
         // Median split across each of the node's three axes; keep the one whose two child
-        // boxes have the least total surface area (a surface-area heuristic on balanced
-        // splits: smaller boxes are hit by fewer queries).
+        // boxes have the least total volume (a cost heuristic in the spirit of the
+        // surface-area heuristic, on balanced splits: smaller boxes are hit by fewer queries).
         let mid = items.len() / 2;
         let axes = self.nodes[index].axes;
         let mut best: Option<(f64, Vec<u32>, Node, Node)> = None;
@@ -113,7 +117,7 @@ impl ObbTree {
             });
             let (l, r) = items.split_at(mid);
             let (nl, nr) = (ctx.node(l), ctx.node(r));
-            let cost = area(&nl.half) + area(&nr.half);
+            let cost = volume(&nl.half) + volume(&nr.half);
             if best.as_ref().is_none_or(|b| cost < b.0) {
                 best = Some((cost, items.to_vec(), nl, nr));
             }
@@ -228,7 +232,7 @@ impl ObbTree {
         let rel = Relative::new(b_in_a);
         let (fa, fb) = Self::roots(a, b, &rel);
         let (ra, rb) = (a.node(0), b.node(0));
-        if separated(&fa, &fb, &ra.half, &rb.half, ra.radius + rb.radius) {
+        if separated(&fa, &fb, &ra.half, &rb.half, ra.radius + rb.radius, false) {
             return false;
         }
         let mut stack = [(0u32, 0u32); STACK];
@@ -244,8 +248,15 @@ impl ObbTree {
                 continue;
             }
             let [p, q] = Self::children(a, b, (ia, ib), &rel, |fa, fb, na, nb| {
-                (!separated(fa, fb, &na.half, &nb.half, na.radius + nb.radius))
-                    .then(|| (fb.1 - fa.1).norm_squared())
+                (!separated(
+                    fa,
+                    fb,
+                    &na.half,
+                    &nb.half,
+                    na.radius + nb.radius,
+                    na.leaf && nb.leaf,
+                ))
+                .then(|| (fb.1 - fa.1).norm_squared())
             });
             // Visit first the overlapping pair whose centres are closer (push it last).
             let (far, near) = match (p.1, q.1) {
@@ -366,9 +377,9 @@ impl Fit<'_> {
     }
 }
 
-/// Surface area of a box with half extents `h`, up to the factor 8 [m²].
-fn area(h: &Vector3<f64>) -> f64 {
-    h.x * h.y + h.y * h.z + h.z * h.x
+/// Volume of a box with half extents `h`, up to the factor 8 [m³].
+fn volume(h: &Vector3<f64>) -> f64 {
+    h.x * h.y * h.z
 }
 
 /// Orthonormal right-handed eigenvector basis of a symmetric 3×3 matrix, columns sorted by
@@ -389,14 +400,22 @@ fn principal_axes(cov: Matrix3<f64>) -> Matrix3<f64> {
     Matrix3::from_columns(&[a0, a1, a0.cross(&a1)])
 }
 
-/// Separating-axis test on the face normals ("SAT-lite"): whether boxes with half extents `a`
-/// and `b` and frames `fa` and `fb` (given in one mesh frame) are provably disjoint; `reach`
-/// is the sum of their half diagonals. Tests the circumscribed spheres, then A's 3 face axes
-/// and B's 3, exiting at the first separating one; the relative rotation is built one row per
-/// A axis, so an early exit skips most of it. Face axes are unit vectors, so no epsilon is
-/// needed (the boxes' padding covers rounding).
+/// Separating-axis test: whether boxes with half extents `a` and `b` and frames `fa` and `fb`
+/// (given in one mesh frame) are provably disjoint; `reach` is the sum of their half
+/// diagonals. Tests the circumscribed spheres, then A's 3 face axes and B's 3 and, with
+/// `edges`, the 9 edge cross products of Gottschalk et al.; it exits at the first separating
+/// one, and the relative rotation is built one row per A axis, so an early exit skips most of
+/// it. Face axes are unit vectors and need no epsilon (the boxes' padding covers rounding);
+/// edge axes get [`ABS_R_EPS`].
 #[inline]
-fn separated(fa: &Frame, fb: &Frame, a: &Vector3<f64>, b: &Vector3<f64>, reach: f64) -> bool {
+fn separated(
+    fa: &Frame,
+    fb: &Frame,
+    a: &Vector3<f64>,
+    b: &Vector3<f64>,
+    reach: f64,
+    edges: bool,
+) -> bool {
     let d = fb.1 - fa.1;
     // Circumscribed spheres (radii summing to `reach`) apart: a quick exit before the axes.
     if d.norm_squared() > reach * reach {
@@ -417,6 +436,21 @@ fn separated(fa: &Frame, fb: &Frame, a: &Vector3<f64>, b: &Vector3<f64>, reach: 
     for j in 0..3 {
         if t.dot(&r.column(j)).abs() > b[j] + a.dot(&ar.column(j)) {
             return true;
+        }
+    }
+    if !edges {
+        return false;
+    }
+    let ar = ar.add_scalar(ABS_R_EPS);
+    for i in 0..3 {
+        let (i1, i2) = ((i + 1) % 3, (i + 2) % 3);
+        for j in 0..3 {
+            let (j1, j2) = ((j + 1) % 3, (j + 2) % 3);
+            let ra = a[i1] * ar[(i2, j)] + a[i2] * ar[(i1, j)];
+            let rb = b[j1] * ar[(i, j2)] + b[j2] * ar[(i, j1)];
+            if (t[i2] * r[(i1, j)] - t[i1] * r[(i2, j)]).abs() > ra + rb {
+                return true;
+            }
         }
     }
     false
@@ -509,7 +543,7 @@ mod tests {
             // A point of B inside A: the boxes overlap, so no test may separate them.
             let inside = |p: &Point3<f64>| (0..3).all(|k| p[k].abs() <= a[k]);
             if pb.iter().any(inside) {
-                assert!(!separated(&fa, &fb, &a, &b, a.norm() + b.norm()));
+                assert!(!separated(&fa, &fb, &a, &b, a.norm() + b.norm(), true));
                 assert_eq!(lb, 0.0);
             }
         }
