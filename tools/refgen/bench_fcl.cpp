@@ -4,7 +4,7 @@
 // Run:   ~/.cache/fcl-venv/bin/python tools/refgen/fcl_cases.py > /tmp/fcl_cases.txt
 //        taskset -c 0 /tmp/bench_fcl /tmp/fcl_cases.txt
 // Models are BVHModel<OBBRSS> (python-fcl's default), as in tools/refgen/bench_fcl.py. Time per
-// call: minimum over 40 batches of ~2 ms (wall clock), the method of the Rust side
+// call: minimum over 150 batches of ~1 ms (wall clock), the method of the Rust side
 // (crates/armkit-collision/tests/cpu_time.rs).
 #include <fcl/fcl.h>
 

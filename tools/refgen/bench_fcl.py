@@ -1,7 +1,7 @@
 #!/usr/bin/env python3
 """Time FCL (python-fcl) and coal mesh-mesh collision and distance on the benchmark cases of
 crates/armkit-collision/benches/collision.rs (same meshes and poses, from collision_cases.json).
-Time per call is the minimum over 40 batches of ~2 ms (wall clock, time.perf_counter): on a
+Time per call is the minimum over 150 batches of ~1 ms (wall clock, time.perf_counter): on a
 shared, loaded machine the minimum is the stable estimate (the Rust side,
 crates/armkit-collision/tests/cpu_time.rs, measures the same way). The Python call overhead is
 measured on the same calls between two far-apart spheres (whose own FCL work is a few tens of
@@ -28,7 +28,7 @@ CASES = ["tori_interlocked_free", "tori_interlocked_tilted_free", "tori_interloc
          "ball_in_torus_hole", "ball_in_torus10k_hole_tilted"]
 
 
-def timeit(f, batches=40, batch_s=2e-3):
+def timeit(f, batches=150, batch_s=1e-3):
     """Minimum over `batches` batches of about `batch_s` seconds of the time per call [s]."""
     t0 = time.perf_counter()
     f()

@@ -1,8 +1,8 @@
 //! Thread-CPU-time report of the benchmark cases (`cargo test --release --test cpu_time --
 //! --ignored --nocapture`): on a shared, loaded machine criterion's wall-clock numbers are
 //! inflated, thread CPU time from /proc is not. Linux only. Mesh cases also print `MIN`: the
-//! minimum over 40 batches of ~2 ms of the wall time per call, the same method as
-//! tools/refgen/bench_fcl.py uses for FCL (the table in benches/README.md).
+//! minimum over 150 batches of ~1 ms of the wall time per call, the method of
+//! tools/refgen/bench_fcl.cpp and bench_fcl.py for FCL (the table in benches/README.md).
 
 mod common;
 use armkit_collision::robot::RobotState;
@@ -29,16 +29,16 @@ fn budget() -> f64 {
 fn selected(name: &str) -> bool {
     std::env::var("CPU_TIME_FILTER").map_or(true, |f| name.contains(&f))
 }
-/// Prints the minimum over 40 batches of about 2 ms of the wall time per call of `f`.
+/// Prints the minimum over 150 batches of about 1 ms of the wall time per call of `f`.
 fn min_batch<F: FnMut()>(name: &str, mut f: F) {
     if !selected(name) {
         return;
     }
     let t = std::time::Instant::now();
     f();
-    let n = ((2e-3 / t.elapsed().as_secs_f64()) as usize).max(1);
+    let n = ((1e-3 / t.elapsed().as_secs_f64()) as usize).max(1);
     let mut best = f64::INFINITY;
-    for _ in 0..40 {
+    for _ in 0..150 {
         let t = std::time::Instant::now();
         for _ in 0..n {
             f();
