@@ -25,7 +25,8 @@ import trimesh  # noqa: E402
 
 CASES = ["tori_interlocked_free", "tori_interlocked_tilted_free", "tori_interlocked_overlapping",
          "tori10k_interlocked_free", "tori10k_interlocked_tilted", "tori10k_1k_overlap", "torus10k_box_tilted",
-         "ball_in_torus_hole", "ball_in_torus10k_hole_tilted"]
+         "ball_in_torus_hole", "ball_in_torus10k_hole_tilted", "tori_interlocked_near_touching",
+         "tori10k_1k_separated_stacked"]
 
 
 def timeit(f, batches=150, batch_s=1e-3):

@@ -180,6 +180,8 @@ fn mesh_benches(c: &mut Criterion) {
         "torus10k_box_tilted",
         "ball_in_torus_hole",
         "ball_in_torus10k_hole_tilted",
+        "tori_interlocked_near_touching",
+        "tori10k_1k_separated_stacked",
     ] {
         let case = cases["discrete"]
             .as_array()
