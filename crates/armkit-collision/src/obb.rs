@@ -10,18 +10,19 @@
 //! pairs with the separating-axis test on the 6 face normals only, the "SAT-lite" of van den
 //! Bergen ("Efficient Collision Detection of Complex Deformable Models using AABB Trees",
 //! 1997): conservative (it may miss a separation that only an edge–edge axis shows, never
-//! report a false one) and cheaper per pair; pairs of leaf boxes get the paper's full 15 axes,
-//! which is cheaper than the triangle–triangle test it saves. Distance prunes with a lower bound on the distance
-//! between two boxes: if their projections on a direction `L` are apart by `g`, every pair of
-//! points of the boxes is at least `g / |L|` apart (the separating-slab argument behind the
-//! SAT), taken over the face normals and a direction close to the boxes' closest points (see
-//! [`lower_bound`]); it is nearly the exact box distance at a fraction of the cost of an
-//! exact box–box or RSS–RSS (Larsen et al. 1999) distance.
+//! report a false one) and cheaper per pair; pairs of leaf boxes get the paper's full 15
+//! axes, which is cheaper than the triangle–triangle test it saves. Distance prunes with a
+//! lower bound on the distance between two boxes: if their projections on a direction `L` are
+//! apart by `g`, every pair of points of the boxes is at least `g / |L|` apart (the
+//! separating-slab argument behind the SAT), taken over the face normals and a direction close
+//! to the boxes' closest points (see [`lower_bound`]); it is nearly the exact box distance at a
+//! fraction of the cost of an exact box–box or RSS–RSS (Larsen et al. 1999) distance.
 //!
-//! Traversal is done in the relative frame of the two meshes (B's nodes moved into A's mesh
-//! frame by one rigid transform, then into A's node frame), depth first, splitting the larger
-//! node and, for distance, descending the child pair with the smaller bound first, so the
-//! first leaves reached give a small upper bound early.
+//! Traversal is done in the relative frame of the two meshes (one box of a pair moved into the
+//! other mesh's frame by one rigid transform, then into the other box's frame), depth first,
+//! splitting the larger node. Collision visits the overlapping child pair with closer box
+//! centres first; distance descends the child pair with the smaller bound first (closer
+//! centres breaking ties), so the first leaves reached give a small upper bound early.
 //!
 //! Units: metres. Boxes are stored in their mesh's frame.
 
