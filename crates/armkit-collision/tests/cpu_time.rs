@@ -1,6 +1,8 @@
 //! Thread-CPU-time report of the benchmark cases (`cargo test --release --test cpu_time --
 //! --ignored --nocapture`): on a shared, loaded machine criterion's wall-clock numbers are
-//! inflated, thread CPU time from /proc is not. Linux only.
+//! inflated, thread CPU time from /proc is not. Linux only. Mesh cases also print `MIN`: the
+//! minimum over 150 batches of ~1 ms of the wall time per call, the method of
+//! tools/refgen/bench_fcl.cpp and bench_fcl.py for FCL (the table in benches/README.md).
 
 mod common;
 use armkit_collision::robot::RobotState;
@@ -16,11 +18,43 @@ fn ticks() -> u64 {
     let f: Vec<&str> = s.rsplit(')').next().unwrap().split_whitespace().collect();
     f[11].parse::<u64>().unwrap() + f[12].parse::<u64>().unwrap()
 }
+/// Seconds of wall time per case: `CPU_TIME_BUDGET` or 4.
+fn budget() -> f64 {
+    std::env::var("CPU_TIME_BUDGET")
+        .ok()
+        .and_then(|s| s.parse().ok())
+        .unwrap_or(4.0)
+}
+/// Only the cases whose name contains `CPU_TIME_FILTER` (all when unset).
+fn selected(name: &str) -> bool {
+    std::env::var("CPU_TIME_FILTER").map_or(true, |f| name.contains(&f))
+}
+/// Prints the minimum over 150 batches of about 1 ms of the wall time per call of `f`.
+fn min_batch<F: FnMut()>(name: &str, mut f: F) {
+    if !selected(name) {
+        return;
+    }
+    let t = std::time::Instant::now();
+    f();
+    let n = ((1e-3 / t.elapsed().as_secs_f64()) as usize).max(1);
+    let mut best = f64::INFINITY;
+    for _ in 0..150 {
+        let t = std::time::Instant::now();
+        for _ in 0..n {
+            f();
+        }
+        best = best.min(t.elapsed().as_secs_f64() / n as f64);
+    }
+    println!("MIN {name}: {:.3} us/iter", best * 1e6);
+}
 fn cpu<F: FnMut()>(name: &str, mut f: F) {
+    if !selected(name) {
+        return;
+    }
     let t0 = ticks();
     let w = std::time::Instant::now();
     let mut n = 0u64;
-    while w.elapsed().as_secs_f64() < 4.0 {
+    while w.elapsed().as_secs_f64() < budget() {
         for _ in 0..100 {
             f();
         }
@@ -123,7 +157,10 @@ fn cpu_time_report() {
             .unwrap();
     for c in cases["discrete"].as_array().unwrap() {
         let name = c["name"].as_str().unwrap();
-        if !(name.starts_with("tori") || name.starts_with("torus10k")) {
+        if !(name.starts_with("tori")
+            || name.starts_with("torus10k")
+            || name.starts_with("ball_in_torus"))
+        {
             continue;
         }
         let m = |k: &str| {
@@ -153,6 +190,12 @@ fn cpu_time_report() {
             std::hint::black_box(intersects(&a, &pa, &b, &pb).unwrap());
         });
         cpu(&format!("mesh_distance/{name}"), || {
+            std::hint::black_box(distance(&a, &pa, &b, &pb).unwrap());
+        });
+        min_batch(&format!("mesh_collision/{name}"), || {
+            std::hint::black_box(intersects(&a, &pa, &b, &pb).unwrap());
+        });
+        min_batch(&format!("mesh_distance/{name}"), || {
             std::hint::black_box(distance(&a, &pa, &b, &pb).unwrap());
         });
     }

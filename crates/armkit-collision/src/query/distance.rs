@@ -6,11 +6,11 @@ use parry3d_f64::math::Pose;
 use parry3d_f64::query::closest_points::closest_points_support_map_support_map;
 use parry3d_f64::query::{self, ClosestPoints};
 
-use super::{check_poses, convex_in_mesh, parry_triangle};
+use super::{check_poses, convex_in_mesh, hulls_apart, parry_triangle};
 use crate::adapter;
-use crate::bvh::Bvh;
 use crate::error::{CollisionError, Result};
 use crate::mesh::TriangleMesh;
+use crate::obb::ObbTree;
 use crate::shape::{Shape, ShapeKind};
 use crate::triangle;
 
@@ -51,6 +51,9 @@ pub(crate) fn distance_below(
     upper: f64,
     stop: f64,
 ) -> Result<Option<DistanceResult>> {
+    if upper.is_finite() && hulls_apart(a, pose_a, b, pose_b, upper) {
+        return Ok(None);
+    }
     match (a.as_mesh(), b.as_mesh()) {
         (None, None) => convex_convex(a, pose_a, b, pose_b, upper),
         (Some(m), None) => Ok(mesh_convex(m, pose_a, b, pose_b, upper, stop)),
@@ -176,7 +179,7 @@ fn mesh_mesh(
 ) -> Option<DistanceResult> {
     let b_in_a = pose_a.inv_mul(pose_b);
     let mut found: Option<(f64, Point3<f64>, Point3<f64>)> = None;
-    Bvh::min_pair_distance(ma.bvh(), mb.bvh(), &b_in_a, upper, stop, |i, j, best| {
+    ObbTree::min_pair_distance(ma.obb(), mb.obb(), &b_in_a, upper, stop, |i, j, best| {
         let ta = ma.triangle(i);
         let tb = mb.triangle(j).map(|p| b_in_a * p);
         match triangle::distance_below(&ta, &tb, best) {
