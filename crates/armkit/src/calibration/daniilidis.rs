@@ -15,12 +15,9 @@ use nalgebra::{
 use super::lie::skew;
 use super::{CalibrationError, Method, Motion};
 
-/// Real and dual part of the unit dual quaternion of rotation `q` and the translation of `m`.
-fn dual_quaternion(
-    q: &UnitQuaternion<f64>,
-    m: &Isometry3<f64>,
-) -> (Quaternion<f64>, Quaternion<f64>) {
-    let q = *q.quaternion();
+/// Real and dual part of the unit dual quaternion of `m` (the sign of `m`'s quaternion kept).
+fn dual_quaternion(m: &Isometry3<f64>) -> (Quaternion<f64>, Quaternion<f64>) {
+    let q = *m.rotation.quaternion();
     let t = m.translation.vector;
     let dual = Quaternion::new(0.0, t.x, t.y, t.z) * q * 0.5;
     (q, dual)
@@ -33,8 +30,8 @@ pub fn daniilidis(motions: &[Motion]) -> Result<Isometry3<f64>, CalibrationError
     // three 4×4 sums suffice.
     let (mut s11, mut s22, mut s21) = (Matrix4::zeros(), Matrix4::zeros(), Matrix4::zeros());
     for m in motions {
-        let (qa, da) = dual_quaternion(&m.q_a, &m.a);
-        let (qb, db) = dual_quaternion(&m.q_b, &m.b);
+        let (qa, da) = dual_quaternion(&m.a);
+        let (qb, db) = dual_quaternion(&m.b);
         let (a, b, a_, b_) = (qa.imag(), qb.imag(), da.imag(), db.imag());
         let block = |d: Vector3<f64>, s: Vector3<f64>| {
             let mut out = SMatrix::<f64, 3, 4>::zeros();

@@ -17,14 +17,19 @@ pub fn check_motions(
     min_rotation: f64,
     min_axis_spread: f64,
 ) -> Result<(), CalibrationError> {
-    let max_angle = motions.iter().map(|m| m.log_a.norm()).fold(0.0, f64::max);
+    let mut max_angle = 0.0_f64;
+    let mut scatter = Matrix3::zeros();
+    for m in motions {
+        let log_a = m.log_a();
+        max_angle = max_angle.max(log_a.norm());
+        scatter += log_a * log_a.transpose();
+    }
     if max_angle < min_rotation {
         return Err(CalibrationError::RotationsTooSmall {
             max_deg: max_angle.to_degrees(),
             min_deg: min_rotation.to_degrees(),
         });
     }
-    let scatter: Matrix3<f64> = motions.iter().map(|m| m.log_a * m.log_a.transpose()).sum();
     let eig = SymmetricEigen::new(scatter);
     let mut idx = [0usize, 1, 2];
     idx.sort_by(|&i, &j| eig.eigenvalues[j].total_cmp(&eig.eigenvalues[i]));

@@ -11,21 +11,17 @@ use super::{lie, CalibrationError, Method};
 /// `b = T_target2cam[j] · T_target2cam[i]⁻¹` (motion of the camera), so that `a·X = X·b` with
 /// `X = T_cam2gripper`. Eye-to-hand uses `T_base2gripper = T_gripper2base⁻¹` in place of the
 /// robot poses and then `X = T_cam2base`.
+///
+/// The rotation angles are not stored: [`Motion::log_a`] and [`Motion::log_b`] compute them for
+/// the solvers that need them (Tsai and Daniilidis work on the quaternions alone).
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct Motion {
-    /// Robot-side motion `A` (translation [m]).
+    /// Robot-side motion `A` (translation [m]); its rotation quaternion has scalar part ≥ 0.
     pub a: Isometry3<f64>,
-    /// Camera-side motion `B` (translation [m]).
+    /// Camera-side motion `B` (translation [m]); the sign of its rotation quaternion is
+    /// consistent with that of `A` (`q_A = q_X·q_B·q_X⁻¹`, not `−`). This matters for rotations
+    /// near 180°, where noise flips the naive sign.
     pub b: Isometry3<f64>,
-    /// Rotation quaternion of `A`, scalar part ≥ 0.
-    pub q_a: UnitQuaternion<f64>,
-    /// Rotation quaternion of `B`, its sign consistent with `q_a` (`q_a = q_X·q_B·q_X⁻¹`, not
-    /// `−`); this matters for rotations near 180°, where noise flips the naive sign.
-    pub q_b: UnitQuaternion<f64>,
-    /// Rotation vector of `A` (axis · angle [rad], angle ≤ π).
-    pub log_a: Vector3<f64>,
-    /// Rotation vector of `B` consistent with `q_b` (angle may slightly exceed π).
-    pub log_b: Vector3<f64>,
 }
 
 impl Motion {
@@ -40,31 +36,32 @@ impl Motion {
         Self::from_parts(robot[j].inv_mul(&robot[i]), camera[j] * camera[i].inverse())
     }
 
-    fn from_parts(a: Isometry3<f64>, b: Isometry3<f64>) -> Self {
-        let canonical = |q: UnitQuaternion<f64>| {
+    fn from_parts(mut a: Isometry3<f64>, mut b: Isometry3<f64>) -> Self {
+        for q in [&mut a.rotation, &mut b.rotation] {
             if q.w < 0.0 {
-                UnitQuaternion::new_unchecked(-q.into_inner())
-            } else {
-                q
+                *q = UnitQuaternion::new_unchecked(-q.into_inner());
             }
-        };
-        let (q_a, q_b) = (canonical(a.rotation), canonical(b.rotation));
-        Motion {
-            a,
-            b,
-            q_a,
-            q_b,
-            log_a: lie::log_unwrapped(&q_a),
-            log_b: lie::log_unwrapped(&q_b),
         }
+        Motion { a, b }
     }
 
-    /// Flips the sign of `q_b` so that `r_x·q_b·r_x⁻¹` points the same way as `q_a`.
+    /// Rotation vector of `A` (axis · angle [rad], angle ≤ π).
+    pub fn log_a(&self) -> Vector3<f64> {
+        lie::log_unwrapped(&self.a.rotation)
+    }
+
+    /// Rotation vector of `B` consistent with its quaternion sign (the angle may slightly
+    /// exceed π).
+    pub fn log_b(&self) -> Vector3<f64> {
+        lie::log_unwrapped(&self.b.rotation)
+    }
+
+    /// Flips the sign of `B`'s quaternion so that `r_x·q_B·r_x⁻¹` points the same way as
+    /// `q_A`.
     fn align(&mut self, r_x: &UnitQuaternion<f64>) {
-        let rotated = (r_x * self.q_b * r_x.inverse()).into_inner();
-        if rotated.dot(self.q_a.quaternion()) < 0.0 {
-            self.q_b = UnitQuaternion::new_unchecked(-self.q_b.into_inner());
-            self.log_b = lie::log_unwrapped(&self.q_b);
+        let rotated = (r_x * self.b.rotation * r_x.inverse()).into_inner();
+        if rotated.dot(self.a.rotation.quaternion()) < 0.0 {
+            self.b.rotation = UnitQuaternion::new_unchecked(-self.b.rotation.into_inner());
         }
     }
 }
@@ -73,17 +70,19 @@ impl Motion {
 /// its camera quaternion cannot be trusted.
 const AMBIGUOUS_W: f64 = 0.2;
 
-/// Aligns the quaternion signs of near-180° motions using a rotation estimated (Procrustes on
-/// the rotation vectors) from the unambiguous motions.
+/// Aligns the quaternion signs of near-180° motions using a rotation estimated from the
+/// unambiguous motions: Procrustes on the quaternion vector parts `v = sin(θ/2)·axis`, which
+/// `R_X` maps onto each other (`v_A = R_X·v_B`) just as the rotation vectors, without an
+/// arctangent per motion.
 fn align_signs(motions: &mut [Motion]) {
-    let ambiguous = |m: &Motion| m.q_a.w < AMBIGUOUS_W || m.q_b.w < AMBIGUOUS_W;
+    let ambiguous = |m: &Motion| m.a.rotation.w < AMBIGUOUS_W || m.b.rotation.w < AMBIGUOUS_W;
     if !motions.iter().any(ambiguous) {
         return;
     }
     let m: Matrix3<f64> = motions
         .iter()
         .filter(|m| !ambiguous(m))
-        .map(|m| m.log_a * m.log_b.transpose())
+        .map(|m| m.a.rotation.imag() * m.b.rotation.imag().transpose())
         .sum();
     if let Some(r_x) = project_to_so3(&m) {
         for mo in motions.iter_mut().filter(|m| ambiguous(m)) {
@@ -93,7 +92,7 @@ fn align_signs(motions: &mut [Motion]) {
 }
 
 /// All `n(n−1)/2` motions `(i, j)`, `i < j`, of `n` pose pairs, with consistent quaternion
-/// signs (see [`Motion::q_b`]).
+/// signs (see [`Motion::b`]).
 ///
 /// All pairs rather than consecutive ones: every pose then enters with the same weight
 /// whatever the recording order, and the closed forms are measurably more accurate.
@@ -125,7 +124,7 @@ pub(crate) fn translation_least_squares(
     let mut lhs = Matrix3::zeros();
     let mut rhs = Vector3::zeros();
     for m in motions {
-        let v = m.q_a.imag();
+        let v = m.a.rotation.imag();
         let d = r_x * m.b.translation.vector - m.a.translation.vector;
         lhs += (Matrix3::identity() * v.norm_squared() - v * v.transpose()) * 4.0;
         rhs += m.a.rotation.inverse_transform_vector(&d) - d;

@@ -13,7 +13,7 @@ use super::{CalibrationError, Method, Motion};
 pub fn park(motions: &[Motion]) -> Result<Isometry3<f64>, CalibrationError> {
     let m: Matrix3<f64> = motions
         .iter()
-        .map(|mo| mo.log_b * mo.log_a.transpose())
+        .map(|mo| mo.log_b() * mo.log_a().transpose())
         .sum();
     let eig = SymmetricEigen::new(m.transpose() * m);
     let min_eig = eig.eigenvalues.min();

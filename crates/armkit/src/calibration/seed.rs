@@ -10,16 +10,18 @@ use nalgebra::{Isometry3, Matrix3};
 use super::motion::{project_to_so3, translation_least_squares};
 use super::{CalibrationError, Method, Motion};
 
-/// Motions whose rotation is below this angle [rad] have no usable axis and are skipped.
-const MIN_AXIS_ANGLE: f64 = 1e-6;
+/// Motions rotating by less than 1e-6 rad have no usable axis and are skipped. The test is on
+/// the quaternion vector part, `|v| = sin(θ/2) > sin(0.5e-6) = 5e-7`, so no angle is computed.
+const MIN_AXIS_SIN: f64 = 5e-7;
 
 /// Solves `A·X = X·B` by axis alignment (unit axes, equal weights) and linear translation.
 pub fn seed(motions: &[Motion]) -> Result<Isometry3<f64>, CalibrationError> {
     let mut m = Matrix3::zeros();
     for mo in motions {
-        let (na, nb) = (mo.log_a.norm(), mo.log_b.norm());
-        if na > MIN_AXIS_ANGLE && nb > MIN_AXIS_ANGLE {
-            m += (mo.log_a / na) * (mo.log_b / nb).transpose();
+        let (va, vb) = (mo.a.rotation.imag(), mo.b.rotation.imag());
+        let (na, nb) = (va.norm(), vb.norm());
+        if na > MIN_AXIS_SIN && nb > MIN_AXIS_SIN {
+            m += (va / na) * (vb / nb).transpose();
         }
     }
     let rotation = project_to_so3(&m).ok_or(CalibrationError::SolverFailed {

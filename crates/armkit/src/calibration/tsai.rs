@@ -18,7 +18,7 @@ pub fn tsai(motions: &[Motion]) -> Result<Isometry3<f64>, CalibrationError> {
     let mut lhs = Matrix3::zeros();
     let mut rhs = Vector3::zeros();
     for m in motions {
-        let (pa, pb) = (m.q_a.imag() * 2.0, m.q_b.imag() * 2.0);
+        let (pa, pb) = (m.a.rotation.imag() * 2.0, m.b.rotation.imag() * 2.0);
         let s = skew(&(pa + pb));
         lhs += s.transpose() * s;
         rhs += s.transpose() * (pb - pa);
