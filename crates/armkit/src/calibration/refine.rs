@@ -87,8 +87,96 @@ fn residual(
     (r, lever)
 }
 
-/// Residual of pose pair `(h, c)` and its Jacobian with respect to
-/// `(δφ_X, δp_X, δφ_Y, δp_Y)`.
+/// Residual of one pose pair and the nonzero 3×3 blocks of its Jacobian with respect to
+/// `(δφ_X, δp_X, δφ_Y, δp_Y)`, rotation rows over translation rows:
+/// `J = [[A, 0, B, 0], [C, R_H, 0, −I]]` with `A = J_l⁻¹(r_rot)·R_H`, `B = −J_l⁻¹(r_rot)ᵀ` and
+/// `C = −R_H·[R_X·p_C]×` (`p_C` the translation of the camera pose).
+struct Linearisation {
+    r: Vector6<f64>,
+    a: Matrix3<f64>,
+    b: Matrix3<f64>,
+    c: Matrix3<f64>,
+    rh: Matrix3<f64>,
+}
+
+impl Linearisation {
+    fn new(
+        h: &Isometry3<f64>,
+        c: &Isometry3<f64>,
+        x: &Isometry3<f64>,
+        y: &Isometry3<f64>,
+        setup: Setup,
+    ) -> Self {
+        let (r, _) = residual(h, c, x, y, setup);
+        let rh = h.rotation.to_rotation_matrix().into_inner();
+        let jl = left_jacobian_inv(&r.fixed_rows::<3>(0).into_owned());
+        Linearisation {
+            r,
+            a: jl * rh,
+            b: -jl.transpose(),
+            c: -rh * skew(&(x.rotation * c.translation.vector)),
+            rh,
+        }
+    }
+
+    /// Adds this pair's share of the Gauss–Newton system for the information `w` (weight
+    /// included): the upper 3×3 blocks of `JᵀWJ` to `hess` (the caller mirrors them into the
+    /// lower half) and `JᵀWr` to `grad`; returns `rᵀWr`.
+    ///
+    /// With the block columns `J_k` and `G_k = W·J_k` (split into rotation and translation rows
+    /// `G_kr`, `G_kt`), `H_kl = J_kᵀ·G_l`; the zero and `−I` blocks of `J` leave 17 products of
+    /// 3×3 matrices instead of a dense 12×6×12 product, and make `H_14 = −G_1tᵀ`,
+    /// `H_24 = −G_2tᵀ`, `H_34 = −G_3tᵀ` and `H_44 = W_tt` free.
+    fn accumulate(
+        &self,
+        w: &Matrix6<f64>,
+        hess: &mut SMatrix<f64, 12, 12>,
+        grad: &mut SVector<f64, 12>,
+    ) -> f64 {
+        let w_rr: Matrix3<f64> = w.fixed_view::<3, 3>(0, 0).into_owned();
+        let w_rt: Matrix3<f64> = w.fixed_view::<3, 3>(0, 3).into_owned();
+        let w_tr: Matrix3<f64> = w.fixed_view::<3, 3>(3, 0).into_owned();
+        let w_tt: Matrix3<f64> = w.fixed_view::<3, 3>(3, 3).into_owned();
+        let (a, b, c, rh) = (&self.a, &self.b, &self.c, &self.rh);
+        let (g1r, g1t) = (w_rr * a + w_rt * c, w_tr * a + w_tt * c);
+        let (g2r, g2t) = (w_rt * rh, w_tt * rh);
+        let (g3r, g3t) = (w_rr * b, w_tr * b);
+        let (a_t, b_t, c_t, rh_t) = (a.transpose(), b.transpose(), c.transpose(), rh.transpose());
+        let blocks = [
+            (0, 0, a_t * g1r + c_t * g1t),
+            (0, 3, a_t * g2r + c_t * g2t),
+            (0, 6, a_t * g3r + c_t * g3t),
+            (0, 9, -g1t.transpose()),
+            (3, 3, rh_t * g2t),
+            (3, 6, rh_t * g3t),
+            (3, 9, -g2t.transpose()),
+            (6, 6, b_t * g3r),
+            (6, 9, -g3t.transpose()),
+            (9, 9, w_tt),
+        ];
+        for (i, j, block) in blocks {
+            let mut view = hess.fixed_view_mut::<3, 3>(i, j);
+            view += block;
+        }
+        let u = w * self.r;
+        let (u_r, u_t) = (
+            u.fixed_rows::<3>(0).into_owned(),
+            u.fixed_rows::<3>(3).into_owned(),
+        );
+        for (k, g) in [a_t * u_r + c_t * u_t, rh_t * u_t, b_t * u_r, -u_t]
+            .iter()
+            .enumerate()
+        {
+            let mut view = grad.fixed_rows_mut::<3>(3 * k);
+            view += g;
+        }
+        self.r.dot(&u)
+    }
+}
+
+/// Residual of pose pair `(h, c)` and its dense 6×12 Jacobian, assembled from the blocks of
+/// [`Linearisation`] (for the finite-difference test).
+#[cfg(test)]
 fn linearise(
     h: &Isometry3<f64>,
     c: &Isometry3<f64>,
@@ -96,19 +184,15 @@ fn linearise(
     y: &Isometry3<f64>,
     setup: Setup,
 ) -> (Vector6<f64>, SMatrix<f64, 6, 12>) {
-    let (r, _) = residual(h, c, x, y, setup);
-    let rh = h.rotation.to_rotation_matrix().into_inner();
-    let jl = left_jacobian_inv(&r.fixed_rows::<3>(0).into_owned());
+    let lin = Linearisation::new(h, c, x, y, setup);
     let mut jac = SMatrix::<f64, 6, 12>::zeros();
-    jac.fixed_view_mut::<3, 3>(0, 0).copy_from(&(jl * rh));
-    jac.fixed_view_mut::<3, 3>(0, 6)
-        .copy_from(&(-jl.transpose()));
-    jac.fixed_view_mut::<3, 3>(3, 0)
-        .copy_from(&(-rh * skew(&(x.rotation * c.translation.vector))));
-    jac.fixed_view_mut::<3, 3>(3, 3).copy_from(&rh);
+    jac.fixed_view_mut::<3, 3>(0, 0).copy_from(&lin.a);
+    jac.fixed_view_mut::<3, 3>(0, 6).copy_from(&lin.b);
+    jac.fixed_view_mut::<3, 3>(3, 0).copy_from(&lin.c);
+    jac.fixed_view_mut::<3, 3>(3, 3).copy_from(&lin.rh);
     jac.fixed_view_mut::<3, 3>(3, 9)
         .copy_from(&(-Matrix3::identity()));
-    (r, jac)
+    (lin.r, jac)
 }
 
 /// Closed-form inverse of the residual covariance `[[a·I, b·L], [b·Lᵀ, b·LLᵀ + s·I]]`
@@ -285,15 +369,12 @@ impl Problem<'_> {
             let mut cost = 0.0;
             for (i, inf) in info.iter().enumerate() {
                 if self.weights[i] > 0.0 {
-                    let (r, j) = linearise(&self.robot[i], &self.camera[i], x, y, self.setup);
-                    let w_inf = inf * self.weights[i];
-                    let w_r = w_inf * r;
-                    let jtw = j.transpose() * w_inf;
-                    hess += jtw * j;
-                    grad += j.transpose() * w_r;
-                    cost += r.dot(&w_r);
+                    let lin =
+                        Linearisation::new(&self.robot[i], &self.camera[i], x, y, self.setup);
+                    cost += lin.accumulate(&(inf * self.weights[i]), &mut hess, &mut grad);
                 }
             }
+            hess.fill_lower_triangle_with_upper_triangle();
             let mut improved = false;
             while lambda < 1e12 {
                 let mut damped = hess;
