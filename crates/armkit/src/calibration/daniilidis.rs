@@ -8,42 +8,71 @@
 //! constraints `|q| = 1`, `q·q′ = 0`.
 
 use nalgebra::{
-    Isometry3, Matrix4, Quaternion, SMatrix, SVector, SymmetricEigen, UnitQuaternion, Vector3,
-    Vector4,
+    Isometry3, Matrix3, Matrix4, Quaternion, SMatrix, SVector, SymmetricEigen, UnitQuaternion,
+    Vector3, Vector4,
 };
 
-use super::lie::skew;
+use super::lie::rotation_minus_identity;
 use super::{CalibrationError, Method, Motion};
 
-/// Real and dual part of the unit dual quaternion of `m` (the sign of `m`'s quaternion kept).
-fn dual_quaternion(m: &Isometry3<f64>) -> (Quaternion<f64>, Quaternion<f64>) {
-    let q = *m.rotation.quaternion();
-    let t = m.translation.vector;
-    let dual = Quaternion::new(0.0, t.x, t.y, t.z) * q * 0.5;
-    (q, dual)
+/// Vector parts of the real and the dual part of the unit dual quaternion `q + ε·½·(0, p)·q` of
+/// `m` (the sign of `m`'s quaternion kept): `v` and `½·(w·p + p × v)`.
+fn dual_quaternion_vectors(m: &Isometry3<f64>) -> (Vector3<f64>, Vector3<f64>) {
+    let (w, v) = (m.rotation.w, m.rotation.imag());
+    let p = m.translation.vector;
+    (v, (p * w + p.cross(&v)) * 0.5)
+}
+
+/// Running sum of `S_iᵀ·S_j` for 3×4 blocks `S = [d, [s]×]`, kept as its parts:
+/// `S_iᵀ·S_j = [[d_i·d_j, (d_i × s_j)ᵀ], [d_j × s_i, (s_i·s_j)·I − s_j·s_iᵀ]]`.
+#[derive(Default)]
+struct BlockGram {
+    dd: f64,
+    di_sj: Vector3<f64>,
+    dj_si: Vector3<f64>,
+    sj_si: Matrix3<f64>,
+}
+
+impl BlockGram {
+    fn add(&mut self, (d_i, s_i): (&Vector3<f64>, &Vector3<f64>), (d_j, s_j): (&Vector3<f64>, &Vector3<f64>)) {
+        self.dd += d_i.dot(d_j);
+        self.di_sj += d_i.cross(s_j);
+        self.dj_si += d_j.cross(s_i);
+        self.sj_si += s_j * s_i.transpose();
+    }
+
+    fn matrix(&self) -> Matrix4<f64> {
+        let mut m = Matrix4::zeros();
+        m[(0, 0)] = self.dd;
+        m.fixed_view_mut::<1, 3>(0, 1)
+            .copy_from(&self.di_sj.transpose());
+        m.fixed_view_mut::<3, 1>(1, 0).copy_from(&self.dj_si);
+        m.fixed_view_mut::<3, 3>(1, 1)
+            .copy_from(&(Matrix3::identity() * self.sj_si.trace() - self.sj_si));
+        m
+    }
 }
 
 /// Solves `A·X = X·B` by Daniilidis' dual-quaternion method.
 pub fn daniilidis(motions: &[Motion]) -> Result<Isometry3<f64>, CalibrationError> {
     // With `S₁ = [a − b, [a + b]×]` and `S₂ = [a′ − b′, [a′ + b′]×]` (3×4) a block is
     // `[[S₁, 0], [S₂, S₁]]`, so its normal matrix is `[[S₁ᵀS₁ + S₂ᵀS₂, S₂ᵀS₁], [S₁ᵀS₂, S₁ᵀS₁]]`:
-    // three 4×4 sums suffice.
-    let (mut s11, mut s22, mut s21) = (Matrix4::zeros(), Matrix4::zeros(), Matrix4::zeros());
+    // three 4×4 sums, each from a few dot, cross and outer products per motion.
+    let (mut s11, mut s22, mut s21) = (
+        BlockGram::default(),
+        BlockGram::default(),
+        BlockGram::default(),
+    );
     for m in motions {
-        let (qa, da) = dual_quaternion(&m.a);
-        let (qb, db) = dual_quaternion(&m.b);
-        let (a, b, a_, b_) = (qa.imag(), qb.imag(), da.imag(), db.imag());
-        let block = |d: Vector3<f64>, s: Vector3<f64>| {
-            let mut out = SMatrix::<f64, 3, 4>::zeros();
-            out.set_column(0, &d);
-            out.fixed_view_mut::<3, 3>(0, 1).copy_from(&skew(&s));
-            out
-        };
-        let (s1, s2) = (block(a - b, a + b), block(a_ - b_, a_ + b_));
-        s11 += s1.transpose() * s1;
-        s22 += s2.transpose() * s2;
-        s21 += s2.transpose() * s1;
+        let (a, a_) = dual_quaternion_vectors(&m.a);
+        let (b, b_) = dual_quaternion_vectors(&m.b);
+        let one = (&(a - b), &(a + b));
+        let two = (&(a_ - b_), &(a_ + b_));
+        s11.add(one, one);
+        s22.add(two, two);
+        s21.add(two, one);
     }
+    let (s11, s22, s21) = (s11.matrix(), s22.matrix(), s21.matrix());
     let mut normal = SMatrix::<f64, 8, 8>::zeros();
     normal.fixed_view_mut::<4, 4>(0, 0).copy_from(&(s11 + s22));
     normal.fixed_view_mut::<4, 4>(0, 4).copy_from(&s21);
@@ -73,15 +102,7 @@ pub fn daniilidis(motions: &[Motion]) -> Result<Isometry3<f64>, CalibrationError
         let Some(x) = candidate(&(u1 * l1 + u2 * l2), &(w1 * l1 + w2 * l2)) else {
             continue;
         };
-        let misfit: f64 = motions
-            .iter()
-            .map(|m| {
-                let (ax, xb) = (m.a * x, x * m.b);
-                let cos = ax.rotation.coords.dot(&xb.rotation.coords);
-                8.0 * (1.0 - cos * cos)
-                    + (ax.translation.vector - xb.translation.vector).norm_squared()
-            })
-            .sum();
+        let misfit = misfit(motions, &x);
         if best.as_ref().is_none_or(|(b, _)| misfit < *b) {
             best = Some((misfit, x));
         }
@@ -90,6 +111,25 @@ pub fn daniilidis(motions: &[Motion]) -> Result<Isometry3<f64>, CalibrationError
         method: Method::Daniilidis,
         reason: "no unit dual quaternion in the null space",
     })
+}
+
+/// Squared Frobenius norm of `A·X − X·B` summed over the motions (metres and unitless rotation
+/// entries). For rotations `‖R₁ − R₂‖² = 8·(1 − (q₁·q₂)²)`, and for unit quaternions
+/// `(q_A·q_X)·(q_X·q_B) = q_A·(q_X·q_B·q_X⁻¹) = w_A·w_B + v_A·(R_X·v_B)`; the translation of
+/// `A·X − X·B` is `(R_A − I)·p_X + p_A − R_X·p_B`.
+fn misfit(motions: &[Motion], x: &Isometry3<f64>) -> f64 {
+    let r_x = x.rotation.to_rotation_matrix().into_inner();
+    let p_x = x.translation.vector;
+    motions
+        .iter()
+        .map(|m| {
+            let (qa, qb) = (&m.a.rotation, &m.b.rotation);
+            let cos = qa.w * qb.w + qa.imag().dot(&(r_x * qb.imag()));
+            let d = rotation_minus_identity(qa, &p_x) + m.a.translation.vector
+                - r_x * m.b.translation.vector;
+            8.0 * (1.0 - cos * cos) + d.norm_squared()
+        })
+        .sum()
 }
 
 /// `X` from the real part `q` and the dual part `d` of its dual quaternion.

@@ -26,6 +26,13 @@ pub(crate) fn log_unwrapped(q: &UnitQuaternion<f64>) -> Vector3<f64> {
     v * (2.0 * n.atan2(q.w) / n)
 }
 
+/// `(R − I)·p` for the rotation `R` of the unit quaternion `q = (w, v)`: `2·v × (w·p + v × p)`
+/// (Rodrigues' formula in quaternion form), without forming `R·p` and cancelling `p`.
+pub(crate) fn rotation_minus_identity(q: &UnitQuaternion<f64>, p: &Vector3<f64>) -> Vector3<f64> {
+    let v = q.imag();
+    v.cross(&(p * q.w + v.cross(p))) * 2.0
+}
+
 /// Skew-symmetric matrix `[v]×` with `[v]× u = v × u`.
 pub(crate) fn skew(v: &Vector3<f64>) -> Matrix3<f64> {
     Matrix3::new(0.0, -v.z, v.y, v.z, 0.0, -v.x, -v.y, v.x, 0.0)

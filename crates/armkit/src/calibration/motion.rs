@@ -114,21 +114,23 @@ pub fn all_pair_motions(robot: &[Isometry3<f64>], camera: &[Isometry3<f64>]) -> 
 
 /// Translation of `X` given its rotation: least squares over the stacked systems
 /// `(R_A − I)·p_X = R_X·p_B − p_A` (normal equations, 3×3). With `v` the vector part of the
-/// quaternion of `R_A`, `(R_A − I)ᵀ(R_A − I) = 2·I − R_A − R_Aᵀ = 4·(|v|²·I − v·vᵀ)`, so no
-/// rotation matrix is formed.
+/// quaternion of `R_A`, `(R_A − I)ᵀ(R_A − I) = 2·I − R_A − R_Aᵀ = 4·(|v|²·I − v·vᵀ)`, so the
+/// matrix is `4·(tr(V)·I − V)` with `V = Σ v·vᵀ`, and no rotation matrix is formed.
 pub(crate) fn translation_least_squares(
     motions: &[Motion],
     r_x: &UnitQuaternion<f64>,
     method: Method,
 ) -> Result<Vector3<f64>, CalibrationError> {
-    let mut lhs = Matrix3::zeros();
+    let rot_x = r_x.to_rotation_matrix().into_inner();
+    let mut vv = Matrix3::zeros();
     let mut rhs = Vector3::zeros();
     for m in motions {
         let v = m.a.rotation.imag();
-        let d = r_x * m.b.translation.vector - m.a.translation.vector;
-        lhs += (Matrix3::identity() * v.norm_squared() - v * v.transpose()) * 4.0;
-        rhs += m.a.rotation.inverse_transform_vector(&d) - d;
+        let d = rot_x * m.b.translation.vector - m.a.translation.vector;
+        vv += v * v.transpose();
+        rhs += lie::rotation_minus_identity(&m.a.rotation.inverse(), &d);
     }
+    let lhs = (Matrix3::identity() * vv.trace() - vv) * 4.0;
     lhs.cholesky()
         .map(|ch| ch.solve(&rhs))
         .ok_or(CalibrationError::SolverFailed {
