@@ -98,14 +98,37 @@ fn align_signs(motions: &mut [Motion]) {
 /// whatever the recording order, and the closed forms are measurably more accurate.
 pub fn all_pair_motions(robot: &[Isometry3<f64>], camera: &[Isometry3<f64>]) -> Vec<Motion> {
     let n = robot.len().min(camera.len());
-    let camera_inv: Vec<Isometry3<f64>> = camera[..n].iter().map(Isometry3::inverse).collect();
+    // Once per pose: `R_Hᵀ` and `R_C` as matrices (a pair then rotates its translations with 9
+    // multiplications each instead of a quaternion's 18) and `C⁻¹`.
+    let per_pose: Vec<(Matrix3<f64>, Matrix3<f64>, Isometry3<f64>)> = (0..n)
+        .map(|k| {
+            (
+                robot[k]
+                    .rotation
+                    .inverse()
+                    .to_rotation_matrix()
+                    .into_inner(),
+                camera[k].rotation.to_rotation_matrix().into_inner(),
+                camera[k].inverse(),
+            )
+        })
+        .collect();
     let mut out = Vec::with_capacity(n * n.saturating_sub(1) / 2);
     for i in 0..n {
+        let (h_i, c_i_inv) = (&robot[i], &per_pose[i].2);
         for j in i + 1..n {
-            out.push(Motion::from_parts(
-                robot[j].inv_mul(&robot[i]),
-                camera[j] * camera_inv[i],
-            ));
+            let (h_j, c_j) = (&robot[j], &camera[j]);
+            let (h_j_rt, c_j_r, _) = &per_pose[j];
+            // A = H_j⁻¹·H_i, B = C_j·C_i⁻¹.
+            let a = Isometry3::from_parts(
+                (h_j_rt * (h_i.translation.vector - h_j.translation.vector)).into(),
+                h_j.rotation.inverse() * h_i.rotation,
+            );
+            let b = Isometry3::from_parts(
+                (c_j.translation.vector + c_j_r * c_i_inv.translation.vector).into(),
+                c_j.rotation * c_i_inv.rotation,
+            );
+            out.push(Motion::from_parts(a, b));
         }
     }
     align_signs(&mut out);
