@@ -198,27 +198,68 @@ fn linearise(
 /// Closed-form inverse of the residual covariance `[[a·I, b·L], [b·Lᵀ, b·LLᵀ + s·I]]`
 /// (`L = [ℓ]×`, `a = σ_rR² + σ_rC²`, `b = σ_rR²`, `s` the summed translation variance), by the
 /// Schur complement `S = s·I + κ·(|ℓ|²·I − ℓℓᵀ)`, `κ = b·(a − b)/a`, whose inverse is
-/// `α·I + β·ℓℓᵀ` with `α = 1/(s + κ|ℓ|²)`, `β = κ·α/s`. `None` unless `a, s > 0`.
-fn covariance_inverse(a: f64, b: f64, s: f64, lever: &Vector3<f64>) -> Option<Matrix6<f64>> {
-    if !(a > 0.0 && s > 0.0 && a.is_finite() && s.is_finite()) {
-        return None;
+/// `α·I + β·ℓℓᵀ` with `α = 1/(s + κ|ℓ|²)`, `β = κ·α/s`:
+/// `Σ⁻¹ = [[I/a + c·(|ℓ|²·I − ℓℓᵀ), −g·L], [g·L, α·I + β·ℓℓᵀ]]` with `g = b·α/a`, `c = b·g/a`.
+struct InverseCovariance {
+    lever: Vector3<f64>,
+    l2: f64,
+    inv_a: f64,
+    c: f64,
+    g: f64,
+    alpha: f64,
+    beta: f64,
+}
+
+impl InverseCovariance {
+    /// `None` unless `a, s > 0` (and finite).
+    fn new(a: f64, b: f64, s: f64, lever: &Vector3<f64>) -> Option<Self> {
+        if !(a > 0.0 && s > 0.0 && a.is_finite() && s.is_finite()) {
+            return None;
+        }
+        let l2 = lever.norm_squared();
+        let kappa = b * (a - b) / a;
+        let alpha = 1.0 / (s + kappa * l2);
+        let g = b * alpha / a;
+        Some(InverseCovariance {
+            lever: *lever,
+            l2,
+            inv_a: 1.0 / a,
+            c: b * g / a,
+            g,
+            alpha,
+            beta: kappa * alpha / s,
+        })
     }
-    let l2 = lever.norm_squared();
-    let kappa = b * (a - b) / a;
-    let alpha = 1.0 / (s + kappa * l2);
-    let beta = kappa * alpha / s;
-    let ll = lever * lever.transpose();
-    let l = skew(lever);
-    let g = b * alpha / a;
-    let mut inv = Matrix6::zeros();
-    inv.fixed_view_mut::<3, 3>(0, 0).copy_from(
-        &(Matrix3::identity() * (1.0 / a) + (Matrix3::identity() * l2 - ll) * (b * g / a)),
-    );
-    inv.fixed_view_mut::<3, 3>(0, 3).copy_from(&(l * -g));
-    inv.fixed_view_mut::<3, 3>(3, 0).copy_from(&(l * g));
-    inv.fixed_view_mut::<3, 3>(3, 3)
-        .copy_from(&(Matrix3::identity() * alpha + ll * beta));
-    Some(inv)
+
+    fn matrix(&self) -> Matrix6<f64> {
+        let ll = self.lever * self.lever.transpose();
+        let l = skew(&self.lever);
+        let mut inv = Matrix6::zeros();
+        inv.fixed_view_mut::<3, 3>(0, 0).copy_from(
+            &(Matrix3::identity() * self.inv_a + (Matrix3::identity() * self.l2 - ll) * self.c),
+        );
+        inv.fixed_view_mut::<3, 3>(0, 3).copy_from(&(l * -self.g));
+        inv.fixed_view_mut::<3, 3>(3, 0).copy_from(&(l * self.g));
+        inv.fixed_view_mut::<3, 3>(3, 3)
+            .copy_from(&(Matrix3::identity() * self.alpha + ll * self.beta));
+        inv
+    }
+
+    /// Rotation and translation parts of `Σ⁻¹·r`, without forming `Σ⁻¹`.
+    fn apply(&self, r: &Vector6<f64>) -> (Vector3<f64>, Vector3<f64>) {
+        let l = &self.lever;
+        let (r_r, r_t): (Vector3<f64>, Vector3<f64>) =
+            (r.fixed_rows::<3>(0).into(), r.fixed_rows::<3>(3).into());
+        let u_r =
+            r_r * self.inv_a + (r_r * self.l2 - l * l.dot(&r_r)) * self.c - l.cross(&r_t) * self.g;
+        let u_t = l.cross(&r_r) * self.g + r_t * self.alpha + l * (l.dot(&r_t) * self.beta);
+        (u_r, u_t)
+    }
+}
+
+/// [`InverseCovariance`] as a matrix; `None` unless `a, s > 0`.
+fn covariance_inverse(a: f64, b: f64, s: f64, lever: &Vector3<f64>) -> Option<Matrix6<f64>> {
+    InverseCovariance::new(a, b, s, lever).map(|inv| inv.matrix())
 }
 
 /// Information matrix `Σ⁻¹` of one residual under `noise` (see the module doc).
@@ -228,21 +269,21 @@ fn information(noise: &NoiseModel, lever: &Vector3<f64>) -> Option<Matrix6<f64>>
     covariance_inverse(srr + src, srr, st, lever)
 }
 
-/// Residual covariance blocks for unit rotation / translation variance: `Σ = σ_r²·Q_r + σ_t²·Q_t`
-/// with robot and camera equally noisy (see the module doc).
-fn unit_covariances(lever: &Vector3<f64>) -> (Matrix6<f64>, Matrix6<f64>) {
-    let l = skew(lever);
-    let mut qr = Matrix6::zeros();
-    qr.fixed_view_mut::<3, 3>(0, 0)
-        .copy_from(&(Matrix3::identity() * 2.0));
-    qr.fixed_view_mut::<3, 3>(0, 3).copy_from(&l);
-    qr.fixed_view_mut::<3, 3>(3, 0).copy_from(&l.transpose());
-    qr.fixed_view_mut::<3, 3>(3, 3)
-        .copy_from(&(l * l.transpose()));
-    let mut qt = Matrix6::zeros();
-    qt.fixed_view_mut::<3, 3>(3, 3)
-        .copy_from(&(Matrix3::identity() * 2.0));
-    (qr, qt)
+/// The sums of one residual `r` in the variance-component fixed point of [`estimate_noise`]
+/// under `Σ⁻¹ = inv` (robot and camera equally noisy: `Σ = σ_r²·Q_r + σ_t²·Q_t` with
+/// `Q_r = [[2·I, L], [Lᵀ, LLᵀ]]`, `Q_t = [[0, 0], [0, 2·I]]`):
+/// `(rᵀΣ⁻¹Q_rΣ⁻¹r, tr(Σ⁻¹Q_r), rᵀΣ⁻¹Q_tΣ⁻¹r, tr(Σ⁻¹Q_t))`. With `u = Σ⁻¹r`,
+/// `uᵀQ_ru = |u_r|² + |u_r + ℓ × u_t|²`, `uᵀQ_tu = 2·|u_t|²`, and from the blocks of `Σ⁻¹`
+/// `tr(Σ⁻¹Q_r) = 6/a + 4·|ℓ|²·(c − g) + 2·α·|ℓ|²`, `tr(Σ⁻¹Q_t) = 6·α + 2·β·|ℓ|²`.
+fn variance_component_terms(inv: &InverseCovariance, r: &Vector6<f64>) -> [f64; 4] {
+    let (u_r, u_t) = inv.apply(r);
+    let l2 = inv.l2;
+    [
+        u_r.norm_squared() + (u_r + inv.lever.cross(&u_t)).norm_squared(),
+        6.0 * inv.inv_a + 4.0 * l2 * (inv.c - inv.g) + 2.0 * inv.alpha * l2,
+        2.0 * u_t.norm_squared(),
+        6.0 * inv.alpha + 2.0 * inv.beta * l2,
+    ]
 }
 
 /// Maximum-likelihood estimate of the noise scales `(σ_r², σ_t²)` from residuals (robot and
@@ -270,23 +311,17 @@ fn estimate_noise(
         (rot2 / wsum / 6.0).max(1e-30),
         (trans2 / wsum / 6.0).max(1e-30),
     ));
-    let blocks: Vec<_> = residuals
-        .iter()
-        .filter(|(_, _, w)| *w > 0.0)
-        .map(|(r, l, w)| (r, l, unit_covariances(l), *w))
-        .collect();
     for _ in 0..20 {
         let (mut num_r, mut den_r, mut num_t, mut den_t) = (0.0, 0.0, 0.0, 0.0);
-        for (r, l, (qr, qt), w) in &blocks {
-            let Some(inv) = covariance_inverse(2.0 * sr2, sr2, 2.0 * st2, l) else {
+        for (r, l, w) in residuals.iter().filter(|(_, _, w)| *w > 0.0) {
+            let Some(inv) = InverseCovariance::new(2.0 * sr2, sr2, 2.0 * st2, l) else {
                 continue;
             };
-            let u = inv * *r;
-            num_r += w * (u.transpose() * qr * u)[0];
-            num_t += w * (u.transpose() * qt * u)[0];
-            // tr(Σ⁻¹·Q) = Σ_jk Σ⁻¹_jk·Q_jk for symmetric Q.
-            den_r += w * inv.component_mul(qr).sum();
-            den_t += w * inv.component_mul(qt).sum();
+            let [qr, tr_r, qt, tr_t] = variance_component_terms(&inv, r);
+            num_r += w * qr;
+            den_r += w * tr_r;
+            num_t += w * qt;
+            den_t += w * tr_t;
         }
         if !(den_r > 0.0 && den_t > 0.0) {
             break;
@@ -369,8 +404,7 @@ impl Problem<'_> {
             let mut cost = 0.0;
             for (i, inf) in info.iter().enumerate() {
                 if self.weights[i] > 0.0 {
-                    let lin =
-                        Linearisation::new(&self.robot[i], &self.camera[i], x, y, self.setup);
+                    let lin = Linearisation::new(&self.robot[i], &self.camera[i], x, y, self.setup);
                     cost += lin.accumulate(&(inf * self.weights[i]), &mut hess, &mut grad);
                 }
             }
@@ -529,6 +563,46 @@ mod tests {
         let inv = covariance_inverse(srr + src, srr, st, &lever).unwrap();
         assert!((inv * cov - Matrix6::identity()).amax() < 1e-10);
         assert!(covariance_inverse(0.0, 0.0, st, &lever).is_none());
+    }
+
+    /// Residual covariance blocks for unit rotation / translation variance (dense `Q_r`, `Q_t`
+    /// of [`variance_component_terms`]).
+    fn unit_covariances(lever: &Vector3<f64>) -> (Matrix6<f64>, Matrix6<f64>) {
+        let l = skew(lever);
+        let mut qr = Matrix6::zeros();
+        qr.fixed_view_mut::<3, 3>(0, 0)
+            .copy_from(&(Matrix3::identity() * 2.0));
+        qr.fixed_view_mut::<3, 3>(0, 3).copy_from(&l);
+        qr.fixed_view_mut::<3, 3>(3, 0).copy_from(&l.transpose());
+        qr.fixed_view_mut::<3, 3>(3, 3)
+            .copy_from(&(l * l.transpose()));
+        let mut qt = Matrix6::zeros();
+        qt.fixed_view_mut::<3, 3>(3, 3)
+            .copy_from(&(Matrix3::identity() * 2.0));
+        (qr, qt)
+    }
+
+    #[test]
+    fn variance_component_terms_match_dense_products() {
+        let lever = Vector3::new(0.3, -0.5, 0.2);
+        let r = Vector6::new(1e-3, -2e-3, 5e-4, 2e-3, 1e-3, -3e-3);
+        let (sr2, st2) = (3e-6, 2e-6);
+        let inv = InverseCovariance::new(2.0 * sr2, sr2, 2.0 * st2, &lever).unwrap();
+        let dense = inv.matrix();
+        let (qr, qt) = unit_covariances(&lever);
+        let u = dense * r;
+        let expected = [
+            (u.transpose() * qr * u)[0],
+            dense.component_mul(&qr).sum(),
+            (u.transpose() * qt * u)[0],
+            dense.component_mul(&qt).sum(),
+        ];
+        let (u_r, u_t) = inv.apply(&r);
+        assert!((u.fixed_rows::<3>(0) - u_r).norm() < 1e-12 * u.norm());
+        assert!((u.fixed_rows::<3>(3) - u_t).norm() < 1e-12 * u.norm());
+        for (got, want) in variance_component_terms(&inv, &r).iter().zip(expected) {
+            assert!((got - want).abs() < 1e-12 * want.abs(), "{got} vs {want}");
+        }
     }
 
     #[test]
