@@ -1,6 +1,58 @@
 //! SO(3) helpers used by the hand-eye solvers: logarithm, skew matrix, inverse Jacobians.
 
+use std::f64::consts::{FRAC_PI_4, PI};
+
 use nalgebra::{Matrix3, UnitQuaternion, Vector3};
+
+/// Coefficients `a₀ … a₁₀` of `atan(u) ≈ u − u·(a₀u² + a₁u⁴ + … + a₁₀u²²)` for `|u| ≤ 7/16`,
+/// from fdlibm's `s_atan.c`, which carries this notice: "Copyright (C) 1993 by Sun
+/// Microsystems, Inc. All rights reserved. Developed at SunPro, a Sun Microsystems, Inc.
+/// business. Permission to use, copy, modify, and distribute this software is freely granted,
+/// provided that this notice is preserved."
+const ATAN_COEFFS: [f64; 11] = [
+    3.333_333_333_333_293_180_27e-1,
+    -1.999_999_999_987_648_324_76e-1,
+    1.428_571_427_250_346_637_11e-1,
+    -1.111_111_040_546_235_578_80e-1,
+    9.090_887_133_436_506_561_96e-2,
+    -7.691_876_205_044_829_994_95e-2,
+    6.661_073_137_387_531_206_69e-2,
+    -5.833_570_133_790_573_486_45e-2,
+    4.976_877_994_615_932_360_17e-2,
+    -3.653_157_274_421_691_552_70e-2,
+    1.628_582_011_536_578_236_23e-2,
+];
+
+/// `atan(u)` for `|u| ≤ 7/16` by the polynomial [`ATAN_COEFFS`] (split into two halves in
+/// `u⁴` as in fdlibm).
+fn atan_small(u: f64) -> f64 {
+    let a = &ATAN_COEFFS;
+    let z = u * u;
+    let w = z * z;
+    let odd = z * (a[0] + w * (a[2] + w * (a[4] + w * (a[6] + w * (a[8] + w * a[10])))));
+    let even = w * (a[1] + w * (a[3] + w * (a[5] + w * (a[7] + w * a[9]))));
+    u - u * (odd + even)
+}
+
+/// `atan2(n, w)` for `n > 0` [rad, in (0, π]]: half the rotation angle of a quaternion `(w, v)`
+/// with `n = |v|`. Agrees with `f64::atan2` to a few ulp (see the test) at about a third of the
+/// instructions of the general library call, which dominated the motion logarithms. With
+/// `ρ = √(n² + w²)`, `t = n/(ρ + |w|) = tan(φ/2) ∈ (0, 1]` for `φ = atan2(n, |w|) ∈ (0, π/2]`;
+/// `atan(t)` is reduced to `|u| ≤ tan(π/8)` by `atan(t) = π/4 + atan((t − 1)/(t + 1))`.
+fn half_angle(n: f64, w: f64) -> f64 {
+    const TAN_PI_8: f64 = 0.414_213_562_373_095_05;
+    let t = n / ((n * n + w * w).sqrt() + w.abs());
+    let quarter = if t <= TAN_PI_8 {
+        atan_small(t)
+    } else {
+        FRAC_PI_4 + atan_small((t - 1.0) / (t + 1.0))
+    };
+    if w < 0.0 {
+        PI - 2.0 * quarter
+    } else {
+        2.0 * quarter
+    }
+}
 
 /// Rotation vector (axis · angle [rad], angle in [0, π]) of a unit quaternion; accurate for
 /// tiny angles and near π (atan2 form, no acos).
@@ -11,7 +63,7 @@ pub(crate) fn log(q: &UnitQuaternion<f64>) -> Vector3<f64> {
     if n < 1e-300 {
         return Vector3::zeros();
     }
-    let angle = 2.0 * n.atan2(w);
+    let angle = 2.0 * half_angle(n, w);
     v * (angle / n)
 }
 
@@ -23,7 +75,7 @@ pub(crate) fn log_unwrapped(q: &UnitQuaternion<f64>) -> Vector3<f64> {
     if n < 1e-300 {
         return Vector3::zeros();
     }
-    v * (2.0 * n.atan2(q.w) / n)
+    v * (2.0 * half_angle(n, q.w) / n)
 }
 
 /// `(R − I)·p` for the rotation `R` of the unit quaternion `q = (w, v)`: `2·v × (w·p + v × p)`
@@ -54,6 +106,26 @@ pub(crate) fn left_jacobian_inv(r: &Vector3<f64>) -> Matrix3<f64> {
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    #[test]
+    fn half_angle_matches_atan2() {
+        let mut angles: Vec<f64> = (0..=4000).map(|k| PI * f64::from(k) / 4000.0).collect();
+        angles.extend([1e-300, 1e-200, 1e-12, 1e-6, PI - 1e-6, PI - 1e-12]);
+        for phi in angles {
+            // Unit and non-unit quaternions: the result is atan2 of any (n, w).
+            for scale in [1.0, 1.0 + 1e-12, 0.5, 3.0] {
+                let (n, w) = (phi.sin() * scale, phi.cos() * scale);
+                if n <= 0.0 {
+                    continue;
+                }
+                let (got, want) = (half_angle(n, w), n.atan2(w));
+                assert!(
+                    (got - want).abs() <= 4.0 * f64::EPSILON * want,
+                    "phi {phi:e} scale {scale}: {got:e} vs {want:e}"
+                );
+            }
+        }
+    }
 
     #[test]
     fn log_inverts_exp_and_jacobian_matches_finite_difference() {
