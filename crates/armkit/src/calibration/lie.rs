@@ -37,15 +37,15 @@ fn atan_small(u: f64) -> f64 {
 /// `atan2(n, w)` for `n > 0` [rad, in (0, π]]: half the rotation angle of a quaternion `(w, v)`
 /// with `n = |v|`. Agrees with `f64::atan2` to a few ulp (see the test) at about a third of the
 /// instructions of the general library call, which dominated the motion logarithms. With
-/// `ρ = √(n² + w²)`, `t = n/(ρ + |w|) = tan(φ/2) ∈ (0, 1]` for `φ = atan2(n, |w|) ∈ (0, π/2]`;
-/// `atan(t)` is reduced to `|u| ≤ tan(π/8)` by `atan(t) = π/4 + atan((t − 1)/(t + 1))`.
+/// `d = √(n² + w²) + |w|`, `t = n/d = tan(φ/2) ∈ (0, 1]` for `φ = atan2(n, |w|) ∈ (0, π/2]`;
+/// beyond `tan(π/8)`, `atan(t) = π/4 + atan(u)` with `u = (t − 1)/(t + 1) = (n − d)/(n + d)`.
 fn half_angle(n: f64, w: f64) -> f64 {
     const TAN_PI_8: f64 = 0.414_213_562_373_095_05;
-    let t = n / ((n * n + w * w).sqrt() + w.abs());
-    let quarter = if t <= TAN_PI_8 {
-        atan_small(t)
+    let d = (n * n + w * w).sqrt() + w.abs();
+    let quarter = if n <= TAN_PI_8 * d {
+        atan_small(n / d)
     } else {
-        FRAC_PI_4 + atan_small((t - 1.0) / (t + 1.0))
+        FRAC_PI_4 + atan_small((n - d) / (n + d))
     };
     if w < 0.0 {
         PI - 2.0 * quarter
