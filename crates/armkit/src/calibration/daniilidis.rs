@@ -34,11 +34,24 @@ struct BlockGram {
 }
 
 impl BlockGram {
-    fn add(&mut self, (d_i, s_i): (&Vector3<f64>, &Vector3<f64>), (d_j, s_j): (&Vector3<f64>, &Vector3<f64>)) {
+    fn add(
+        &mut self,
+        (d_i, s_i): (&Vector3<f64>, &Vector3<f64>),
+        (d_j, s_j): (&Vector3<f64>, &Vector3<f64>),
+    ) {
         self.dd += d_i.dot(d_j);
         self.di_sj += d_i.cross(s_j);
         self.dj_si += d_j.cross(s_i);
         self.sj_si += s_j * s_i.transpose();
+    }
+
+    /// `add((d, s), (d, s))`, with the one cross product formed once.
+    fn add_square(&mut self, (d, s): (&Vector3<f64>, &Vector3<f64>)) {
+        let d_s = d.cross(s);
+        self.dd += d.norm_squared();
+        self.di_sj += d_s;
+        self.dj_si += d_s;
+        self.sj_si += s * s.transpose();
     }
 
     fn matrix(&self) -> Matrix4<f64> {
@@ -68,8 +81,8 @@ pub fn daniilidis(motions: &[Motion]) -> Result<Isometry3<f64>, CalibrationError
         let (b, b_) = dual_quaternion_vectors(&m.b);
         let one = (&(a - b), &(a + b));
         let two = (&(a_ - b_), &(a_ + b_));
-        s11.add(one, one);
-        s22.add(two, two);
+        s11.add_square(one);
+        s22.add_square(two);
         s21.add(two, one);
     }
     let (s11, s22, s21) = (s11.matrix(), s22.matrix(), s21.matrix());
@@ -97,39 +110,42 @@ pub fn daniilidis(motions: &[Motion]) -> Result<Isometry3<f64>, CalibrationError
     // rule (larger real-part norm) can pick the spurious one, so keep the one that fits the
     // motions best (Frobenius norm of A·X − X·B: metres and unitless rotation entries; for
     // rotations `‖R₁ − R₂‖² = 8·(1 − (q₁·q₂)²)`).
-    let mut best: Option<(f64, Isometry3<f64>)> = None;
-    for (l1, l2) in null_space_weights(&u1, &w1, &u2, &w2).into_iter().flatten() {
-        let Some(x) = candidate(&(u1 * l1 + u2 * l2), &(w1 * l1 + w2 * l2)) else {
-            continue;
-        };
-        let misfit = misfit(motions, &x);
-        if best.as_ref().is_none_or(|(b, _)| misfit < *b) {
-            best = Some((misfit, x));
+    let candidates: Vec<Isometry3<f64>> = null_space_weights(&u1, &w1, &u2, &w2)
+        .into_iter()
+        .flatten()
+        .filter_map(|(l1, l2)| candidate(&(u1 * l1 + u2 * l2), &(w1 * l1 + w2 * l2)))
+        .collect();
+    match candidates[..] {
+        [x] => Ok(x),
+        [x1, x2] => {
+            let [m1, m2] = misfits(motions, [&x1, &x2]);
+            Ok(if m2 < m1 { x2 } else { x1 })
         }
+        _ => Err(CalibrationError::SolverFailed {
+            method: Method::Daniilidis,
+            reason: "no unit dual quaternion in the null space",
+        }),
     }
-    best.map(|(_, x)| x).ok_or(CalibrationError::SolverFailed {
-        method: Method::Daniilidis,
-        reason: "no unit dual quaternion in the null space",
-    })
 }
 
 /// Squared Frobenius norm of `A·X − X·B` summed over the motions (metres and unitless rotation
-/// entries). For rotations `‖R₁ − R₂‖² = 8·(1 − (q₁·q₂)²)`, and for unit quaternions
-/// `(q_A·q_X)·(q_X·q_B) = q_A·(q_X·q_B·q_X⁻¹) = w_A·w_B + v_A·(R_X·v_B)`; the translation of
-/// `A·X − X·B` is `(R_A − I)·p_X + p_A − R_X·p_B`.
-fn misfit(motions: &[Motion], x: &Isometry3<f64>) -> f64 {
-    let r_x = x.rotation.to_rotation_matrix().into_inner();
-    let p_x = x.translation.vector;
-    motions
-        .iter()
-        .map(|m| {
-            let (qa, qb) = (&m.a.rotation, &m.b.rotation);
-            let cos = qa.w * qb.w + qa.imag().dot(&(r_x * qb.imag()));
-            let d = rotation_minus_identity(qa, &p_x) + m.a.translation.vector
-                - r_x * m.b.translation.vector;
-            8.0 * (1.0 - cos * cos) + d.norm_squared()
-        })
-        .sum()
+/// entries) for two candidates `X`, in one pass. For rotations `‖R₁ − R₂‖² = 8·(1 − (q₁·q₂)²)`,
+/// and for unit quaternions `(q_A·q_X)·(q_X·q_B) = q_A·(q_X·q_B·q_X⁻¹) = w_A·w_B + v_A·(R_X·v_B)`;
+/// the translation of `A·X − X·B` is `(R_A − I)·p_X + p_A − R_X·p_B`.
+fn misfits(motions: &[Motion], xs: [&Isometry3<f64>; 2]) -> [f64; 2] {
+    let r_x = xs.map(|x| x.rotation.to_rotation_matrix().into_inner());
+    let p_x = xs.map(|x| x.translation.vector);
+    let mut sums = [0.0; 2];
+    for m in motions {
+        let (qa, qb) = (&m.a.rotation, &m.b.rotation);
+        for k in 0..2 {
+            let cos = qa.w * qb.w + qa.imag().dot(&(r_x[k] * qb.imag()));
+            let d = rotation_minus_identity(qa, &p_x[k]) + m.a.translation.vector
+                - r_x[k] * m.b.translation.vector;
+            sums[k] += 8.0 * (1.0 - cos * cos) + d.norm_squared();
+        }
+    }
+    sums
 }
 
 /// `X` from the real part `q` and the dual part `d` of its dual quaternion.
