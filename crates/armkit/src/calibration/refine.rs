@@ -124,9 +124,10 @@ impl Linearisation {
     /// lower half) and `JᵀWr` to `grad`; returns `rᵀWr`.
     ///
     /// With the block columns `J_k` and `G_k = W·J_k` (split into rotation and translation rows
-    /// `G_kr`, `G_kt`), `H_kl = J_kᵀ·G_l`; the zero and `−I` blocks of `J` leave 17 products of
-    /// 3×3 matrices instead of a dense 12×6×12 product, and make `H_14 = −G_1tᵀ`,
-    /// `H_24 = −G_2tᵀ`, `H_34 = −G_3tᵀ` and `H_44 = W_tt` free.
+    /// `G_kr`, `G_kt`), `H_kl = G_kᵀ·J_l = J_kᵀ·G_l`. The zero and `−I` blocks of `J` leave 14
+    /// products of 3×3 matrices instead of a dense 12×6×12 product: `H_12 = G_1tᵀ·R_H`,
+    /// `H_13 = G_1rᵀ·B`, `H_23 = R_Hᵀ·G_3t`, and `H_14 = −G_1tᵀ`, `H_24 = −G_2tᵀ`,
+    /// `H_34 = −G_3tᵀ`, `H_44 = W_tt` are free.
     fn accumulate(
         &self,
         w: &Matrix6<f64>,
@@ -139,13 +140,13 @@ impl Linearisation {
         let w_tt: Matrix3<f64> = w.fixed_view::<3, 3>(3, 3).into_owned();
         let (a, b, c, rh) = (&self.a, &self.b, &self.c, &self.rh);
         let (g1r, g1t) = (w_rr * a + w_rt * c, w_tr * a + w_tt * c);
-        let (g2r, g2t) = (w_rt * rh, w_tt * rh);
+        let g2t = w_tt * rh;
         let (g3r, g3t) = (w_rr * b, w_tr * b);
         let (a_t, b_t, c_t, rh_t) = (a.transpose(), b.transpose(), c.transpose(), rh.transpose());
         let blocks = [
             (0, 0, a_t * g1r + c_t * g1t),
-            (0, 3, a_t * g2r + c_t * g2t),
-            (0, 6, a_t * g3r + c_t * g3t),
+            (0, 3, g1t.transpose() * rh),
+            (0, 6, g1r.transpose() * b),
             (0, 9, -g1t.transpose()),
             (3, 3, rh_t * g2t),
             (3, 6, rh_t * g3t),
@@ -603,6 +604,27 @@ mod tests {
         for (got, want) in variance_component_terms(&inv, &r).iter().zip(expected) {
             assert!((got - want).abs() < 1e-12 * want.abs(), "{got} vs {want}");
         }
+    }
+
+    #[test]
+    fn block_accumulation_matches_dense_normal_equations() {
+        let h = Isometry3::new(Vector3::new(0.3, -0.2, 0.5), Vector3::new(0.4, 0.1, -0.7));
+        let c = Isometry3::new(Vector3::new(0.05, 0.02, 0.4), Vector3::new(-0.3, 0.8, 0.2));
+        let x = Isometry3::new(
+            Vector3::new(0.02, 0.07, -0.03),
+            Vector3::new(1.0, -0.5, 0.3),
+        );
+        let y = Isometry3::new(Vector3::new(0.6, 0.1, 0.2), Vector3::new(0.2, 0.3, -0.1));
+        let w = covariance_inverse(5e-6, 2e-6, 3e-6, &Vector3::new(0.3, -0.5, 0.2)).unwrap() * 0.7;
+        let (r, jac) = linearise(&h, &c, &x, &y, Setup::EyeInHand);
+        let (mut hess, mut grad) = (SMatrix::<f64, 12, 12>::zeros(), SVector::<f64, 12>::zeros());
+        let cost = Linearisation::new(&h, &c, &x, &y, Setup::EyeInHand)
+            .accumulate(&w, &mut hess, &mut grad);
+        hess.fill_lower_triangle_with_upper_triangle();
+        let dense = jac.transpose() * w * jac;
+        assert!((hess - dense).amax() < 1e-9 * dense.amax());
+        assert!((grad - jac.transpose() * w * r).amax() < 1e-9 * grad.amax());
+        assert!((cost - (r.transpose() * w * r)[0]).abs() < 1e-12 * cost);
     }
 
     #[test]
