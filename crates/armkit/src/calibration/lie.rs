@@ -23,29 +23,33 @@ const ATAN_COEFFS: [f64; 11] = [
     1.628_582_011_536_578_236_23e-2,
 ];
 
-/// `atan(u)` for `|u| ≤ 7/16` by the polynomial [`ATAN_COEFFS`] (split into two halves in
-/// `u⁴` as in fdlibm).
-fn atan_small(u: f64) -> f64 {
+/// `atan(u)/u` for `z = u²`, `|u| ≤ 7/16`, by the polynomial [`ATAN_COEFFS`] (split into two
+/// halves in `u⁴` as in fdlibm).
+fn atan_ratio(z: f64) -> f64 {
     let a = &ATAN_COEFFS;
-    let z = u * u;
     let w = z * z;
     let odd = z * (a[0] + w * (a[2] + w * (a[4] + w * (a[6] + w * (a[8] + w * a[10])))));
     let even = w * (a[1] + w * (a[3] + w * (a[5] + w * (a[7] + w * a[9]))));
-    u - u * (odd + even)
+    1.0 - (odd + even)
 }
 
-/// `atan2(n, w)` for `n > 0` [rad, in (0, π]]: half the rotation angle of a quaternion `(w, v)`
-/// with `n = |v|`. Agrees with `f64::atan2` to a few ulp (see the test) at about a third of the
-/// instructions of the general library call, which dominated the motion logarithms. With
-/// `d = √(n² + w²) + |w|`, `t = n/d = tan(φ/2) ∈ (0, 1]` for `φ = atan2(n, |w|) ∈ (0, π/2]`;
-/// beyond `tan(π/8)`, `atan(t) = π/4 + atan(u)` with `u = (t − 1)/(t + 1) = (n − d)/(n + d)`.
+/// `tan(π/8)`: the reduced arguments of [`atan_ratio`] stay below it.
+const TAN_PI_8: f64 = 0.414_213_562_373_095_05;
+
+/// `atan2(n, w)` for `n > 0` [rad, in (0, π]]: half the rotation angle of a unit quaternion
+/// `(w, v)` with `n = |v|` (`n² + w² = 1` to rounding). Agrees with `f64::atan2` to a few ulp
+/// (see the test) at about a third of the instructions of the general library call, which
+/// dominated the motion logarithms. With `d = 1 + |w|`, `t = n/d = tan(φ/2) ∈ (0, 1]` for
+/// `φ = atan2(n, |w|) ∈ (0, π/2]`; beyond `tan(π/8)`, `atan(t) = π/4 + atan(u)` with
+/// `u = (t − 1)/(t + 1) = (n − d)/(n + d)`.
 fn half_angle(n: f64, w: f64) -> f64 {
-    const TAN_PI_8: f64 = 0.414_213_562_373_095_05;
-    let d = (n * n + w * w).sqrt() + w.abs();
+    let d = 1.0 + w.abs();
     let quarter = if n <= TAN_PI_8 * d {
-        atan_small(n / d)
+        let t = n / d;
+        t * atan_ratio(t * t)
     } else {
-        FRAC_PI_4 + atan_small((n - d) / (n + d))
+        let u = (n - d) / (n + d);
+        FRAC_PI_4 + u * atan_ratio(u * u)
     };
     if w < 0.0 {
         PI - 2.0 * quarter
@@ -57,25 +61,32 @@ fn half_angle(n: f64, w: f64) -> f64 {
 /// Rotation vector (axis · angle [rad], angle in [0, π]) of a unit quaternion; accurate for
 /// tiny angles and near π (atan2 form, no acos).
 pub(crate) fn log(q: &UnitQuaternion<f64>) -> Vector3<f64> {
-    let (w, v) = (q.w, q.imag());
-    let (w, v) = if w < 0.0 { (-w, -v) } else { (w, v) };
-    let n = v.norm();
-    if n < 1e-300 {
-        return Vector3::zeros();
+    if q.w < 0.0 {
+        log_unwrapped(&UnitQuaternion::new_unchecked(-q.into_inner()))
+    } else {
+        log_unwrapped(q)
     }
-    let angle = 2.0 * half_angle(n, w);
-    v * (angle / n)
 }
 
 /// Rotation vector of a quaternion without choosing the short way round: the angle
-/// `2·atan2(|v|, w)` lies in [0, 2π], so `q` and `−q` give different (equivalent) vectors.
+/// `θ = 2·atan2(|v|, w)` lies in [0, 2π], so `q` and `−q` give different (equivalent) vectors.
+///
+/// Up to 90° (`w ≥ 0` and `t = |v|/(1 + w) = tan(θ/4) ≤ tan(π/8)`), the factor
+/// `θ/|v| = 4·(atan(t)/t)/(1 + w)` needs neither `|v|` nor a second division: the residuals of
+/// the refinement, and most motions, take this way.
 pub(crate) fn log_unwrapped(q: &UnitQuaternion<f64>) -> Vector3<f64> {
-    let v = q.imag();
-    let n = v.norm();
+    let (w, v) = (q.w, q.imag());
+    let n2 = v.norm_squared();
+    let d = 1.0 + w.abs();
+    if w >= 0.0 && n2 <= (TAN_PI_8 * d).powi(2) {
+        let inv_d = 1.0 / d;
+        return v * (4.0 * atan_ratio(n2 * inv_d * inv_d) * inv_d);
+    }
+    let n = n2.sqrt();
     if n < 1e-300 {
         return Vector3::zeros();
     }
-    v * (2.0 * half_angle(n, q.w) / n)
+    v * (2.0 * half_angle(n, w) / n)
 }
 
 /// `(R − I)·p` for the rotation `R` of the unit quaternion `q = (w, v)`: `2·v × (w·p + v × p)`
@@ -112,8 +123,8 @@ mod tests {
         let mut angles: Vec<f64> = (0..=4000).map(|k| PI * f64::from(k) / 4000.0).collect();
         angles.extend([1e-300, 1e-200, 1e-12, 1e-6, PI - 1e-6, PI - 1e-12]);
         for phi in angles {
-            // Unit and non-unit quaternions: the result is atan2 of any (n, w).
-            for scale in [1.0, 1.0 + 1e-12, 0.5, 3.0] {
+            // Unit quaternions, also off by a few rounding errors of their norm.
+            for scale in [1.0, 1.0 - 4.0 * f64::EPSILON, 1.0 + 4.0 * f64::EPSILON] {
                 let (n, w) = (phi.sin() * scale, phi.cos() * scale);
                 if n <= 0.0 {
                     continue;
@@ -124,6 +135,34 @@ mod tests {
                     "phi {phi:e} scale {scale}: {got:e} vs {want:e}"
                 );
             }
+        }
+    }
+
+    #[test]
+    fn log_unwrapped_matches_atan2_form() {
+        let axis = Vector3::new(0.3, -0.8, 0.5).normalize();
+        let mut angles: Vec<f64> = (1..4000)
+            .map(|k| 2.0 * PI * f64::from(k) / 4000.0)
+            .collect();
+        angles.extend([
+            1e-150,
+            1e-12,
+            PI / 2.0 - 1e-9,
+            PI / 2.0 + 1e-9,
+            2.0 * PI - 1e-9,
+        ]);
+        for theta in angles {
+            let q = UnitQuaternion::new_unchecked(nalgebra::Quaternion::from_parts(
+                (theta / 2.0).cos(),
+                axis * (theta / 2.0).sin(),
+            ));
+            let v = q.imag();
+            let want = v * (2.0 * v.norm().atan2(q.w) / v.norm());
+            let got = log_unwrapped(&q);
+            assert!(
+                (got - want).norm() <= 4.0 * f64::EPSILON * want.norm(),
+                "theta {theta:e}: {got} vs {want}"
+            );
         }
     }
 
