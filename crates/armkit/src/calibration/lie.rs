@@ -103,13 +103,22 @@ pub(crate) fn skew(v: &Vector3<f64>) -> Matrix3<f64> {
 
 /// Inverse left Jacobian of SO(3): `Log(Exp(δ) Exp(r)) ≈ r + J_l⁻¹(r) δ`.
 /// The inverse right Jacobian is its transpose (`J_r⁻¹(r) = J_l⁻¹(−r)`).
+///
+/// `J_l⁻¹ = I − ½·[r]× + c·[r]×²` with `c = (1 − (θ/2)·cot(θ/2))/θ² = Σ_{k≥1} |B_2k|·θ^(2k−2)/(2k)!`
+/// (Bernoulli numbers). Below θ = 0.1 rad (every refinement residual) five terms of the series
+/// are exact to rounding (the sixth is below 1e-18 of `c`), and need neither `θ` nor a sine.
 pub(crate) fn left_jacobian_inv(r: &Vector3<f64>) -> Matrix3<f64> {
-    let theta = r.norm();
+    let theta2 = r.norm_squared();
     let k = skew(r);
-    let c = if theta < 1e-4 {
-        1.0 / 12.0 + theta * theta / 720.0
+    let c = if theta2 < 1e-2 {
+        1.0 / 12.0
+            + theta2
+                * (1.0 / 720.0
+                    + theta2
+                        * (1.0 / 30_240.0 + theta2 * (1.0 / 1_209_600.0 + theta2 / 47_900_160.0)))
     } else {
-        (1.0 - theta * (theta / 2.0).cos() / (2.0 * (theta / 2.0).sin())) / (theta * theta)
+        let theta = theta2.sqrt();
+        (1.0 - theta * (theta / 2.0).cos() / (2.0 * (theta / 2.0).sin())) / theta2
     };
     Matrix3::identity() - 0.5 * k + c * k * k
 }

@@ -218,14 +218,15 @@ impl InverseCovariance {
             return None;
         }
         let l2 = lever.norm_squared();
-        let kappa = b * (a - b) / a;
+        let inv_a = 1.0 / a;
+        let kappa = b * (a - b) * inv_a;
         let alpha = 1.0 / (s + kappa * l2);
-        let g = b * alpha / a;
+        let g = b * alpha * inv_a;
         Some(InverseCovariance {
             lever: *lever,
             l2,
-            inv_a: 1.0 / a,
-            c: b * g / a,
+            inv_a,
+            c: b * g * inv_a,
             g,
             alpha,
             beta: kappa * alpha / s,
