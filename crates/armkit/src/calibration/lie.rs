@@ -5,22 +5,22 @@ use std::f64::consts::{FRAC_PI_4, PI};
 use nalgebra::{Matrix3, UnitQuaternion, Vector3};
 
 /// Coefficients `a₀ … a₁₀` of `atan(u) ≈ u − u·(a₀u² + a₁u⁴ + … + a₁₀u²²)` for `|u| ≤ 7/16`,
-/// from fdlibm's `s_atan.c`, which carries this notice: "Copyright (C) 1993 by Sun
-/// Microsystems, Inc. All rights reserved. Developed at SunPro, a Sun Microsystems, Inc.
-/// business. Permission to use, copy, modify, and distribute this software is freely granted,
-/// provided that this notice is preserved."
+/// fdlibm's `s_atan.c` values (bit for bit, in shortest decimal form). Its notice: "Copyright
+/// (C) 1993 by Sun Microsystems, Inc. All rights reserved. Developed at SunPro, a Sun
+/// Microsystems, Inc. business. Permission to use, copy, modify, and distribute this software
+/// is freely granted, provided that this notice is preserved."
 const ATAN_COEFFS: [f64; 11] = [
-    3.333_333_333_333_293_180_27e-1,
-    -1.999_999_999_987_648_324_76e-1,
-    1.428_571_427_250_346_637_11e-1,
-    -1.111_111_040_546_235_578_80e-1,
-    9.090_887_133_436_506_561_96e-2,
-    -7.691_876_205_044_829_994_95e-2,
-    6.661_073_137_387_531_206_69e-2,
-    -5.833_570_133_790_573_486_45e-2,
-    4.976_877_994_615_932_360_17e-2,
-    -3.653_157_274_421_691_552_70e-2,
-    1.628_582_011_536_578_236_23e-2,
+    0.333_333_333_333_329_3,
+    -0.199_999_999_998_764_83,
+    0.142_857_142_725_034_66,
+    -0.111_111_104_054_623_56,
+    0.090_908_871_334_365_07,
+    -0.076_918_762_050_448_3,
+    0.066_610_731_373_875_31,
+    -0.058_335_701_337_905_735,
+    0.049_768_779_946_159_324,
+    -0.036_531_572_744_216_916,
+    0.016_285_820_115_365_782,
 ];
 
 /// `atan(u)/u` for `z = u²`, `|u| ≤ 7/16`, by the polynomial [`ATAN_COEFFS`] (split into two
@@ -34,7 +34,7 @@ fn atan_ratio(z: f64) -> f64 {
 }
 
 /// `tan(π/8)`: the reduced arguments of [`atan_ratio`] stay below it.
-const TAN_PI_8: f64 = 0.414_213_562_373_095_05;
+const TAN_PI_8: f64 = 0.414_213_562_373_095;
 
 /// `atan2(n, w)` for `n > 0` [rad, in (0, π]]: half the rotation angle of a unit quaternion
 /// `(w, v)` with `n = |v|` (`n² + w² = 1` to rounding). Agrees with `f64::atan2` to a few ulp
