@@ -526,7 +526,13 @@ pub fn refine(
             break;
         }
     }
-    let cov = hess.cholesky().ok_or(failed)?.inverse();
+    // Only the variances of X are reported: with H = L·Lᵀ, (H⁻¹)_kk = |L⁻¹·e_k|², one forward
+    // substitution each instead of the whole inverse.
+    let l = hess.cholesky().ok_or(failed)?.l();
+    let variance = |k: usize| {
+        l.solve_lower_triangular(&SVector::<f64, 12>::ith(k, 1.0))
+            .map_or(f64::NAN, |u| u.norm_squared())
+    };
     let mahalanobis = (0..n)
         .map(|i| {
             let (r, l) = residual(&robot[i], &camera[i], &x, &y, setup);
@@ -534,13 +540,12 @@ pub fn refine(
             (r.transpose() * inf * r)[0].max(0.0).sqrt()
         })
         .collect();
-    let d = cov.diagonal();
     Ok(Refinement {
         x,
         target: y,
         noise: model,
-        x_rot_std: Vector3::new(d[0], d[1], d[2]).map(f64::sqrt),
-        x_trans_std: Vector3::new(d[3], d[4], d[5]).map(f64::sqrt),
+        x_rot_std: Vector3::new(variance(0), variance(1), variance(2)).map(f64::sqrt),
+        x_trans_std: Vector3::new(variance(3), variance(4), variance(5)).map(f64::sqrt),
         mahalanobis,
     })
 }
