@@ -21,7 +21,7 @@ pub fn seed(motions: &[Motion]) -> Result<Isometry3<f64>, CalibrationError> {
         let (va, vb) = (mo.a.rotation.imag(), mo.b.rotation.imag());
         let (na, nb) = (va.norm(), vb.norm());
         if na > MIN_AXIS_SIN && nb > MIN_AXIS_SIN {
-            m += (va / na) * (vb / nb).transpose();
+            m += va * vb.transpose() * (1.0 / (na * nb));
         }
     }
     let rotation = project_to_so3(&m).ok_or(CalibrationError::SolverFailed {

@@ -15,14 +15,17 @@ use super::{CalibrationError, Method, Motion};
 
 /// Solves `A·X = X·B` by the Tsai–Lenz closed form.
 pub fn tsai(motions: &[Motion]) -> Result<Isometry3<f64>, CalibrationError> {
-    let mut lhs = Matrix3::zeros();
+    // With `p = P_A + P_B`: `[p]×ᵀ[p]× = |p|²·I − p·pᵀ` and `[p]×ᵀ·x = x × p`, so the normal
+    // matrix is `tr(S)·I − S` with `S = Σ p·pᵀ`.
+    let mut pp = Matrix3::zeros();
     let mut rhs = Vector3::zeros();
     for m in motions {
         let (pa, pb) = (m.a.rotation.imag() * 2.0, m.b.rotation.imag() * 2.0);
-        let s = skew(&(pa + pb));
-        lhs += s.transpose() * s;
-        rhs += s.transpose() * (pb - pa);
+        let p = pa + pb;
+        pp += p * p.transpose();
+        rhs += (pb - pa).cross(&p);
     }
+    let lhs = Matrix3::identity() * pp.trace() - pp;
     let p_prime = lhs
         .cholesky()
         .map(|c| c.solve(&rhs))
