@@ -119,8 +119,8 @@ impl Linearisation {
         }
     }
 
-    /// Adds this pair's share of the Gauss–Newton system for the information `w` (weight
-    /// included): the upper 3×3 blocks of `JᵀWJ` to `hess` (the caller mirrors them into the
+    /// Adds this pair's share of the Gauss–Newton system for the (symmetric) information `w`,
+    /// weight included: the upper 3×3 blocks of `JᵀWJ` to `hess` (the caller mirrors them into the
     /// lower half) and `JᵀWr` to `grad`; returns `rᵀWr`.
     ///
     /// With the block columns `J_k` and `G_k = W·J_k` (split into rotation and translation rows
