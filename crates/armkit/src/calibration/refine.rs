@@ -87,8 +87,97 @@ fn residual(
     (r, lever)
 }
 
-/// Residual of pose pair `(h, c)` and its Jacobian with respect to
-/// `(δφ_X, δp_X, δφ_Y, δp_Y)`.
+/// Residual of one pose pair and the nonzero 3×3 blocks of its Jacobian with respect to
+/// `(δφ_X, δp_X, δφ_Y, δp_Y)`, rotation rows over translation rows:
+/// `J = [[A, 0, B, 0], [C, R_H, 0, −I]]` with `A = J_l⁻¹(r_rot)·R_H`, `B = −J_l⁻¹(r_rot)ᵀ` and
+/// `C = −R_H·[R_X·p_C]×` (`p_C` the translation of the camera pose).
+struct Linearisation {
+    r: Vector6<f64>,
+    a: Matrix3<f64>,
+    b: Matrix3<f64>,
+    c: Matrix3<f64>,
+    rh: Matrix3<f64>,
+}
+
+impl Linearisation {
+    fn new(
+        h: &Isometry3<f64>,
+        c: &Isometry3<f64>,
+        x: &Isometry3<f64>,
+        y: &Isometry3<f64>,
+        setup: Setup,
+    ) -> Self {
+        let (r, _) = residual(h, c, x, y, setup);
+        let rh = h.rotation.to_rotation_matrix().into_inner();
+        let jl = left_jacobian_inv(&r.fixed_rows::<3>(0).into_owned());
+        Linearisation {
+            r,
+            a: jl * rh,
+            b: -jl.transpose(),
+            c: -rh * skew(&(x.rotation * c.translation.vector)),
+            rh,
+        }
+    }
+
+    /// Adds this pair's share of the Gauss–Newton system for the (symmetric) information `w`,
+    /// weight included: the upper 3×3 blocks of `JᵀWJ` to `hess` (the caller mirrors them into the
+    /// lower half) and `JᵀWr` to `grad`; returns `rᵀWr`.
+    ///
+    /// With the block columns `J_k` and `G_k = W·J_k` (split into rotation and translation rows
+    /// `G_kr`, `G_kt`), `H_kl = G_kᵀ·J_l = J_kᵀ·G_l`. The zero and `−I` blocks of `J` leave 14
+    /// products of 3×3 matrices instead of a dense 12×6×12 product: `H_12 = G_1tᵀ·R_H`,
+    /// `H_13 = G_1rᵀ·B`, `H_23 = R_Hᵀ·G_3t`, and `H_14 = −G_1tᵀ`, `H_24 = −G_2tᵀ`,
+    /// `H_34 = −G_3tᵀ`, `H_44 = W_tt` are free.
+    fn accumulate(
+        &self,
+        w: &Matrix6<f64>,
+        hess: &mut SMatrix<f64, 12, 12>,
+        grad: &mut SVector<f64, 12>,
+    ) -> f64 {
+        let w_rr: Matrix3<f64> = w.fixed_view::<3, 3>(0, 0).into_owned();
+        let w_rt: Matrix3<f64> = w.fixed_view::<3, 3>(0, 3).into_owned();
+        let w_tr: Matrix3<f64> = w.fixed_view::<3, 3>(3, 0).into_owned();
+        let w_tt: Matrix3<f64> = w.fixed_view::<3, 3>(3, 3).into_owned();
+        let (a, b, c, rh) = (&self.a, &self.b, &self.c, &self.rh);
+        let (g1r, g1t) = (w_rr * a + w_rt * c, w_tr * a + w_tt * c);
+        let g2t = w_tt * rh;
+        let (g3r, g3t) = (w_rr * b, w_tr * b);
+        let (a_t, b_t, c_t, rh_t) = (a.transpose(), b.transpose(), c.transpose(), rh.transpose());
+        let blocks = [
+            (0, 0, a_t * g1r + c_t * g1t),
+            (0, 3, g1t.transpose() * rh),
+            (0, 6, g1r.transpose() * b),
+            (0, 9, -g1t.transpose()),
+            (3, 3, rh_t * g2t),
+            (3, 6, rh_t * g3t),
+            (3, 9, -g2t.transpose()),
+            (6, 6, b_t * g3r),
+            (6, 9, -g3t.transpose()),
+            (9, 9, w_tt),
+        ];
+        for (i, j, block) in blocks {
+            let mut view = hess.fixed_view_mut::<3, 3>(i, j);
+            view += block;
+        }
+        let u = w * self.r;
+        let (u_r, u_t) = (
+            u.fixed_rows::<3>(0).into_owned(),
+            u.fixed_rows::<3>(3).into_owned(),
+        );
+        for (k, g) in [a_t * u_r + c_t * u_t, rh_t * u_t, b_t * u_r, -u_t]
+            .iter()
+            .enumerate()
+        {
+            let mut view = grad.fixed_rows_mut::<3>(3 * k);
+            view += g;
+        }
+        self.r.dot(&u)
+    }
+}
+
+/// Residual of pose pair `(h, c)` and its dense 6×12 Jacobian, assembled from the blocks of
+/// [`Linearisation`] (for the finite-difference test).
+#[cfg(test)]
 fn linearise(
     h: &Isometry3<f64>,
     c: &Isometry3<f64>,
@@ -96,45 +185,83 @@ fn linearise(
     y: &Isometry3<f64>,
     setup: Setup,
 ) -> (Vector6<f64>, SMatrix<f64, 6, 12>) {
-    let (r, _) = residual(h, c, x, y, setup);
-    let rh = h.rotation.to_rotation_matrix().into_inner();
-    let jl = left_jacobian_inv(&r.fixed_rows::<3>(0).into_owned());
+    let lin = Linearisation::new(h, c, x, y, setup);
     let mut jac = SMatrix::<f64, 6, 12>::zeros();
-    jac.fixed_view_mut::<3, 3>(0, 0).copy_from(&(jl * rh));
-    jac.fixed_view_mut::<3, 3>(0, 6)
-        .copy_from(&(-jl.transpose()));
-    jac.fixed_view_mut::<3, 3>(3, 0)
-        .copy_from(&(-rh * skew(&(x.rotation * c.translation.vector))));
-    jac.fixed_view_mut::<3, 3>(3, 3).copy_from(&rh);
+    jac.fixed_view_mut::<3, 3>(0, 0).copy_from(&lin.a);
+    jac.fixed_view_mut::<3, 3>(0, 6).copy_from(&lin.b);
+    jac.fixed_view_mut::<3, 3>(3, 0).copy_from(&lin.c);
+    jac.fixed_view_mut::<3, 3>(3, 3).copy_from(&lin.rh);
     jac.fixed_view_mut::<3, 3>(3, 9)
         .copy_from(&(-Matrix3::identity()));
-    (r, jac)
+    (lin.r, jac)
 }
 
 /// Closed-form inverse of the residual covariance `[[a·I, b·L], [b·Lᵀ, b·LLᵀ + s·I]]`
 /// (`L = [ℓ]×`, `a = σ_rR² + σ_rC²`, `b = σ_rR²`, `s` the summed translation variance), by the
 /// Schur complement `S = s·I + κ·(|ℓ|²·I − ℓℓᵀ)`, `κ = b·(a − b)/a`, whose inverse is
-/// `α·I + β·ℓℓᵀ` with `α = 1/(s + κ|ℓ|²)`, `β = κ·α/s`. `None` unless `a, s > 0`.
-fn covariance_inverse(a: f64, b: f64, s: f64, lever: &Vector3<f64>) -> Option<Matrix6<f64>> {
-    if !(a > 0.0 && s > 0.0 && a.is_finite() && s.is_finite()) {
-        return None;
+/// `α·I + β·ℓℓᵀ` with `α = 1/(s + κ|ℓ|²)`, `β = κ·α/s`:
+/// `Σ⁻¹ = [[I/a + c·(|ℓ|²·I − ℓℓᵀ), −g·L], [g·L, α·I + β·ℓℓᵀ]]` with `g = b·α/a`, `c = b·g/a`.
+struct InverseCovariance {
+    lever: Vector3<f64>,
+    l2: f64,
+    inv_a: f64,
+    c: f64,
+    g: f64,
+    alpha: f64,
+    beta: f64,
+}
+
+impl InverseCovariance {
+    /// `None` unless `a, s > 0` (and finite).
+    fn new(a: f64, b: f64, s: f64, lever: &Vector3<f64>) -> Option<Self> {
+        if !(a > 0.0 && s > 0.0 && a.is_finite() && s.is_finite()) {
+            return None;
+        }
+        let l2 = lever.norm_squared();
+        let inv_a = 1.0 / a;
+        let kappa = b * (a - b) * inv_a;
+        let alpha = 1.0 / (s + kappa * l2);
+        let g = b * alpha * inv_a;
+        Some(InverseCovariance {
+            lever: *lever,
+            l2,
+            inv_a,
+            c: b * g * inv_a,
+            g,
+            alpha,
+            beta: kappa * alpha / s,
+        })
     }
-    let l2 = lever.norm_squared();
-    let kappa = b * (a - b) / a;
-    let alpha = 1.0 / (s + kappa * l2);
-    let beta = kappa * alpha / s;
-    let ll = lever * lever.transpose();
-    let l = skew(lever);
-    let g = b * alpha / a;
-    let mut inv = Matrix6::zeros();
-    inv.fixed_view_mut::<3, 3>(0, 0).copy_from(
-        &(Matrix3::identity() * (1.0 / a) + (Matrix3::identity() * l2 - ll) * (b * g / a)),
-    );
-    inv.fixed_view_mut::<3, 3>(0, 3).copy_from(&(l * -g));
-    inv.fixed_view_mut::<3, 3>(3, 0).copy_from(&(l * g));
-    inv.fixed_view_mut::<3, 3>(3, 3)
-        .copy_from(&(Matrix3::identity() * alpha + ll * beta));
-    Some(inv)
+
+    fn matrix(&self) -> Matrix6<f64> {
+        let ll = self.lever * self.lever.transpose();
+        let l = skew(&self.lever);
+        let mut inv = Matrix6::zeros();
+        inv.fixed_view_mut::<3, 3>(0, 0).copy_from(
+            &(Matrix3::identity() * self.inv_a + (Matrix3::identity() * self.l2 - ll) * self.c),
+        );
+        inv.fixed_view_mut::<3, 3>(0, 3).copy_from(&(l * -self.g));
+        inv.fixed_view_mut::<3, 3>(3, 0).copy_from(&(l * self.g));
+        inv.fixed_view_mut::<3, 3>(3, 3)
+            .copy_from(&(Matrix3::identity() * self.alpha + ll * self.beta));
+        inv
+    }
+
+    /// Rotation and translation parts of `Σ⁻¹·r`, without forming `Σ⁻¹`.
+    fn apply(&self, r: &Vector6<f64>) -> (Vector3<f64>, Vector3<f64>) {
+        let l = &self.lever;
+        let (r_r, r_t): (Vector3<f64>, Vector3<f64>) =
+            (r.fixed_rows::<3>(0).into(), r.fixed_rows::<3>(3).into());
+        let u_r =
+            r_r * self.inv_a + (r_r * self.l2 - l * l.dot(&r_r)) * self.c - l.cross(&r_t) * self.g;
+        let u_t = l.cross(&r_r) * self.g + r_t * self.alpha + l * (l.dot(&r_t) * self.beta);
+        (u_r, u_t)
+    }
+}
+
+/// [`InverseCovariance`] as a matrix; `None` unless `a, s > 0`.
+fn covariance_inverse(a: f64, b: f64, s: f64, lever: &Vector3<f64>) -> Option<Matrix6<f64>> {
+    InverseCovariance::new(a, b, s, lever).map(|inv| inv.matrix())
 }
 
 /// Information matrix `Σ⁻¹` of one residual under `noise` (see the module doc).
@@ -144,21 +271,21 @@ fn information(noise: &NoiseModel, lever: &Vector3<f64>) -> Option<Matrix6<f64>>
     covariance_inverse(srr + src, srr, st, lever)
 }
 
-/// Residual covariance blocks for unit rotation / translation variance: `Σ = σ_r²·Q_r + σ_t²·Q_t`
-/// with robot and camera equally noisy (see the module doc).
-fn unit_covariances(lever: &Vector3<f64>) -> (Matrix6<f64>, Matrix6<f64>) {
-    let l = skew(lever);
-    let mut qr = Matrix6::zeros();
-    qr.fixed_view_mut::<3, 3>(0, 0)
-        .copy_from(&(Matrix3::identity() * 2.0));
-    qr.fixed_view_mut::<3, 3>(0, 3).copy_from(&l);
-    qr.fixed_view_mut::<3, 3>(3, 0).copy_from(&l.transpose());
-    qr.fixed_view_mut::<3, 3>(3, 3)
-        .copy_from(&(l * l.transpose()));
-    let mut qt = Matrix6::zeros();
-    qt.fixed_view_mut::<3, 3>(3, 3)
-        .copy_from(&(Matrix3::identity() * 2.0));
-    (qr, qt)
+/// The sums of one residual `r` in the variance-component fixed point of [`estimate_noise`]
+/// under `Σ⁻¹ = inv` (robot and camera equally noisy: `Σ = σ_r²·Q_r + σ_t²·Q_t` with
+/// `Q_r = [[2·I, L], [Lᵀ, LLᵀ]]`, `Q_t = [[0, 0], [0, 2·I]]`):
+/// `(rᵀΣ⁻¹Q_rΣ⁻¹r, tr(Σ⁻¹Q_r), rᵀΣ⁻¹Q_tΣ⁻¹r, tr(Σ⁻¹Q_t))`. With `u = Σ⁻¹r`,
+/// `uᵀQ_ru = |u_r|² + |u_r + ℓ × u_t|²`, `uᵀQ_tu = 2·|u_t|²`, and from the blocks of `Σ⁻¹`
+/// `tr(Σ⁻¹Q_r) = 6/a + 4·|ℓ|²·(c − g) + 2·α·|ℓ|²`, `tr(Σ⁻¹Q_t) = 6·α + 2·β·|ℓ|²`.
+fn variance_component_terms(inv: &InverseCovariance, r: &Vector6<f64>) -> [f64; 4] {
+    let (u_r, u_t) = inv.apply(r);
+    let l2 = inv.l2;
+    [
+        u_r.norm_squared() + (u_r + inv.lever.cross(&u_t)).norm_squared(),
+        6.0 * inv.inv_a + 4.0 * l2 * (inv.c - inv.g) + 2.0 * inv.alpha * l2,
+        2.0 * u_t.norm_squared(),
+        6.0 * inv.alpha + 2.0 * inv.beta * l2,
+    ]
 }
 
 /// Maximum-likelihood estimate of the noise scales `(σ_r², σ_t²)` from residuals (robot and
@@ -186,23 +313,17 @@ fn estimate_noise(
         (rot2 / wsum / 6.0).max(1e-30),
         (trans2 / wsum / 6.0).max(1e-30),
     ));
-    let blocks: Vec<_> = residuals
-        .iter()
-        .filter(|(_, _, w)| *w > 0.0)
-        .map(|(r, l, w)| (r, l, unit_covariances(l), *w))
-        .collect();
     for _ in 0..20 {
         let (mut num_r, mut den_r, mut num_t, mut den_t) = (0.0, 0.0, 0.0, 0.0);
-        for (r, l, (qr, qt), w) in &blocks {
-            let Some(inv) = covariance_inverse(2.0 * sr2, sr2, 2.0 * st2, l) else {
+        for (r, l, w) in residuals.iter().filter(|(_, _, w)| *w > 0.0) {
+            let Some(inv) = InverseCovariance::new(2.0 * sr2, sr2, 2.0 * st2, l) else {
                 continue;
             };
-            let u = inv * *r;
-            num_r += w * (u.transpose() * qr * u)[0];
-            num_t += w * (u.transpose() * qt * u)[0];
-            // tr(Σ⁻¹·Q) = Σ_jk Σ⁻¹_jk·Q_jk for symmetric Q.
-            den_r += w * inv.component_mul(qr).sum();
-            den_t += w * inv.component_mul(qt).sum();
+            let [qr, tr_r, qt, tr_t] = variance_component_terms(&inv, r);
+            num_r += w * qr;
+            den_r += w * tr_r;
+            num_t += w * qt;
+            den_t += w * tr_t;
         }
         if !(den_r > 0.0 && den_t > 0.0) {
             break;
@@ -285,15 +406,11 @@ impl Problem<'_> {
             let mut cost = 0.0;
             for (i, inf) in info.iter().enumerate() {
                 if self.weights[i] > 0.0 {
-                    let (r, j) = linearise(&self.robot[i], &self.camera[i], x, y, self.setup);
-                    let w_inf = inf * self.weights[i];
-                    let w_r = w_inf * r;
-                    let jtw = j.transpose() * w_inf;
-                    hess += jtw * j;
-                    grad += j.transpose() * w_r;
-                    cost += r.dot(&w_r);
+                    let lin = Linearisation::new(&self.robot[i], &self.camera[i], x, y, self.setup);
+                    cost += lin.accumulate(&(inf * self.weights[i]), &mut hess, &mut grad);
                 }
             }
+            hess.fill_lower_triangle_with_upper_triangle();
             let mut improved = false;
             while lambda < 1e12 {
                 let mut damped = hess;
@@ -409,7 +526,13 @@ pub fn refine(
             break;
         }
     }
-    let cov = hess.cholesky().ok_or(failed)?.inverse();
+    // Only the variances of X are reported: with H = L·Lᵀ, (H⁻¹)_kk = |L⁻¹·e_k|², one forward
+    // substitution each instead of the whole inverse.
+    let l = hess.cholesky().ok_or(failed)?.l();
+    let variance = |k: usize| {
+        l.solve_lower_triangular(&SVector::<f64, 12>::ith(k, 1.0))
+            .map_or(f64::NAN, |u| u.norm_squared())
+    };
     let mahalanobis = (0..n)
         .map(|i| {
             let (r, l) = residual(&robot[i], &camera[i], &x, &y, setup);
@@ -417,13 +540,12 @@ pub fn refine(
             (r.transpose() * inf * r)[0].max(0.0).sqrt()
         })
         .collect();
-    let d = cov.diagonal();
     Ok(Refinement {
         x,
         target: y,
         noise: model,
-        x_rot_std: Vector3::new(d[0], d[1], d[2]).map(f64::sqrt),
-        x_trans_std: Vector3::new(d[3], d[4], d[5]).map(f64::sqrt),
+        x_rot_std: Vector3::new(variance(0), variance(1), variance(2)).map(f64::sqrt),
+        x_trans_std: Vector3::new(variance(3), variance(4), variance(5)).map(f64::sqrt),
         mahalanobis,
     })
 }
@@ -448,6 +570,67 @@ mod tests {
         let inv = covariance_inverse(srr + src, srr, st, &lever).unwrap();
         assert!((inv * cov - Matrix6::identity()).amax() < 1e-10);
         assert!(covariance_inverse(0.0, 0.0, st, &lever).is_none());
+    }
+
+    /// Residual covariance blocks for unit rotation / translation variance (dense `Q_r`, `Q_t`
+    /// of [`variance_component_terms`]).
+    fn unit_covariances(lever: &Vector3<f64>) -> (Matrix6<f64>, Matrix6<f64>) {
+        let l = skew(lever);
+        let mut qr = Matrix6::zeros();
+        qr.fixed_view_mut::<3, 3>(0, 0)
+            .copy_from(&(Matrix3::identity() * 2.0));
+        qr.fixed_view_mut::<3, 3>(0, 3).copy_from(&l);
+        qr.fixed_view_mut::<3, 3>(3, 0).copy_from(&l.transpose());
+        qr.fixed_view_mut::<3, 3>(3, 3)
+            .copy_from(&(l * l.transpose()));
+        let mut qt = Matrix6::zeros();
+        qt.fixed_view_mut::<3, 3>(3, 3)
+            .copy_from(&(Matrix3::identity() * 2.0));
+        (qr, qt)
+    }
+
+    #[test]
+    fn variance_component_terms_match_dense_products() {
+        let lever = Vector3::new(0.3, -0.5, 0.2);
+        let r = Vector6::new(1e-3, -2e-3, 5e-4, 2e-3, 1e-3, -3e-3);
+        let (sr2, st2) = (3e-6, 2e-6);
+        let inv = InverseCovariance::new(2.0 * sr2, sr2, 2.0 * st2, &lever).unwrap();
+        let dense = inv.matrix();
+        let (qr, qt) = unit_covariances(&lever);
+        let u = dense * r;
+        let expected = [
+            (u.transpose() * qr * u)[0],
+            dense.component_mul(&qr).sum(),
+            (u.transpose() * qt * u)[0],
+            dense.component_mul(&qt).sum(),
+        ];
+        let (u_r, u_t) = inv.apply(&r);
+        assert!((u.fixed_rows::<3>(0) - u_r).norm() < 1e-12 * u.norm());
+        assert!((u.fixed_rows::<3>(3) - u_t).norm() < 1e-12 * u.norm());
+        for (got, want) in variance_component_terms(&inv, &r).iter().zip(expected) {
+            assert!((got - want).abs() < 1e-12 * want.abs(), "{got} vs {want}");
+        }
+    }
+
+    #[test]
+    fn block_accumulation_matches_dense_normal_equations() {
+        let h = Isometry3::new(Vector3::new(0.3, -0.2, 0.5), Vector3::new(0.4, 0.1, -0.7));
+        let c = Isometry3::new(Vector3::new(0.05, 0.02, 0.4), Vector3::new(-0.3, 0.8, 0.2));
+        let x = Isometry3::new(
+            Vector3::new(0.02, 0.07, -0.03),
+            Vector3::new(1.0, -0.5, 0.3),
+        );
+        let y = Isometry3::new(Vector3::new(0.6, 0.1, 0.2), Vector3::new(0.2, 0.3, -0.1));
+        let w = covariance_inverse(5e-6, 2e-6, 3e-6, &Vector3::new(0.3, -0.5, 0.2)).unwrap() * 0.7;
+        let (r, jac) = linearise(&h, &c, &x, &y, Setup::EyeInHand);
+        let (mut hess, mut grad) = (SMatrix::<f64, 12, 12>::zeros(), SVector::<f64, 12>::zeros());
+        let cost = Linearisation::new(&h, &c, &x, &y, Setup::EyeInHand)
+            .accumulate(&w, &mut hess, &mut grad);
+        hess.fill_lower_triangle_with_upper_triangle();
+        let dense = jac.transpose() * w * jac;
+        assert!((hess - dense).amax() < 1e-9 * dense.amax());
+        assert!((grad - jac.transpose() * w * r).amax() < 1e-9 * grad.amax());
+        assert!((cost - (r.transpose() * w * r)[0]).abs() < 1e-12 * cost);
     }
 
     #[test]
