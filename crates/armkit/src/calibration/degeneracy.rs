@@ -6,8 +6,8 @@ use nalgebra::{Matrix3, SymmetricEigen};
 use super::{CalibrationError, Motion};
 
 /// Fails with [`CalibrationError::RotationsTooSmall`] when no robot motion rotates by at least
-/// `min_rotation` [rad], and with [`CalibrationError::ParallelRotationAxes`] when the axes of
-/// the robot motions spread by less than `min_axis_spread` [rad].
+/// `min_rotation` \[rad\], and with [`CalibrationError::ParallelRotationAxes`] when the axes of
+/// the robot motions spread by less than `min_axis_spread` \[rad\].
 ///
 /// The spread is `2·atan(√(λ₂/λ₁))` of the angle-weighted scatter `Σ log(R_A)·log(R_A)ᵀ`
 /// (λ₁ ≥ λ₂ its largest eigenvalues): for two equal motions it is the angle between their

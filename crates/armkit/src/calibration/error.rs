@@ -68,9 +68,9 @@ pub enum CalibrationError {
     /// No robot motion rotates enough for the rotation axes to be measured.
     #[error("the largest relative rotation between robot poses is {max_deg:.3}° (need ≥ {min_deg}°): add poses that tilt and turn the gripper by tens of degrees")]
     RotationsTooSmall {
-        /// Largest rotation angle among the relative robot motions [deg].
+        /// Largest rotation angle among the relative robot motions \[deg\].
         max_deg: f64,
-        /// Required minimum [deg].
+        /// Required minimum \[deg\].
         min_deg: f64,
     },
     /// All rotation axes are nearly parallel: rotation about that axis (and translation along
@@ -79,9 +79,9 @@ pub enum CalibrationError {
     ParallelRotationAxes {
         /// Common rotation axis (unit, in the gripper frame of the motions).
         axis: [f64; 3],
-        /// Largest angle of any motion axis from `axis` [deg].
+        /// Largest angle of any motion axis from `axis` \[deg\].
         spread_deg: f64,
-        /// Required minimum [deg].
+        /// Required minimum \[deg\].
         min_deg: f64,
     },
     /// Robust mode kept too few mutually consistent poses.

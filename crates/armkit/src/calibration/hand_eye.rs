@@ -84,9 +84,9 @@ pub struct HandEyeOptions {
     pub robust: bool,
     /// Known pose noise; `None` estimates it from the residuals (refinement only).
     pub noise: Option<NoiseModel>,
-    /// Smallest acceptable largest relative robot rotation [rad] (default 2°).
+    /// Smallest acceptable largest relative robot rotation \[rad\] (default 2°).
     pub min_rotation: f64,
-    /// Smallest acceptable spread of the robot rotation axes [rad] (default 3°).
+    /// Smallest acceptable spread of the robot rotation axes \[rad\] (default 3°).
     pub min_axis_spread: f64,
 }
 
@@ -109,9 +109,9 @@ impl Default for HandEyeOptions {
 pub struct PoseResidual {
     /// Index of the pose pair in the input lists.
     pub index: usize,
-    /// Rotation residual [deg].
+    /// Rotation residual \[deg\].
     pub rot_deg: f64,
-    /// Translation residual [mm].
+    /// Translation residual \[mm\].
     pub trans_mm: f64,
 }
 
@@ -121,14 +121,14 @@ pub struct PoseResidual {
 pub struct HandEyeReport {
     /// Per pose pair residuals (rejected pairs included).
     pub residuals: Vec<PoseResidual>,
-    /// RMS of the rotation residuals over the kept pairs [deg].
+    /// RMS of the rotation residuals over the kept pairs \[deg\].
     pub rot_rms_deg: f64,
-    /// RMS of the translation residuals over the kept pairs [mm].
+    /// RMS of the translation residuals over the kept pairs \[mm\].
     pub trans_rms_mm: f64,
-    /// Standard deviation of the rotation of `X` per axis of the robot-side frame [deg]
+    /// Standard deviation of the rotation of `X` per axis of the robot-side frame \[deg\]
     /// (refinement only).
     pub x_rot_std_deg: Option<[f64; 3]>,
-    /// Standard deviation of the translation of `X` per axis [mm] (refinement only).
+    /// Standard deviation of the translation of `X` per axis \[mm\] (refinement only).
     pub x_trans_std_mm: Option<[f64; 3]>,
     /// Noise scales used or estimated by the refinement.
     pub noise: Option<NoiseModel>,
@@ -142,10 +142,10 @@ pub struct HandEyeCalibration {
     pub method: Method,
     /// Camera mounting.
     pub setup: Setup,
-    /// `X`: `T_cam2gripper` (eye-in-hand) or `T_cam2base` (eye-to-hand), translation [m].
+    /// `X`: `T_cam2gripper` (eye-in-hand) or `T_cam2base` (eye-to-hand), translation \[m\].
     pub x: Isometry3<f64>,
     /// The fixed target pose: `T_target2base` (eye-in-hand) or `T_target2gripper`
-    /// (eye-to-hand), translation [m].
+    /// (eye-to-hand), translation \[m\].
     pub target: Isometry3<f64>,
     /// Residuals and uncertainty.
     pub report: HandEyeReport,
@@ -153,7 +153,7 @@ pub struct HandEyeCalibration {
     pub rejected: Vec<usize>,
 }
 
-/// A rigid pose from a row-major 4×4 homogeneous matrix (translation [m]); rejects NaN and
+/// A rigid pose from a row-major 4×4 homogeneous matrix (translation \[m\]); rejects NaN and
 /// matrices that are not rotations (tolerance 1e-6 on `RᵀR − I`, det and bottom row).
 pub fn pose_from_matrix(
     m: &Matrix4<f64>,
@@ -186,7 +186,7 @@ pub fn pose_from_matrix(
     ))
 }
 
-/// A rigid pose from a position [m] and a quaternion `[w, x, y, z]`; the quaternion must be
+/// A rigid pose from a position \[m\] and a quaternion `[w, x, y, z]`; the quaternion must be
 /// unit within 1e-3 (it is then normalised).
 pub fn pose_from_position_quaternion(
     position: [f64; 3],

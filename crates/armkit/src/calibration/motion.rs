@@ -16,9 +16,9 @@ use super::{lie, CalibrationError, Method};
 /// the solvers that need them (Tsai and Daniilidis work on the quaternions alone).
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct Motion {
-    /// Robot-side motion `A` (translation [m]); its rotation quaternion has scalar part ≥ 0.
+    /// Robot-side motion `A` (translation \[m\]); its rotation quaternion has scalar part ≥ 0.
     pub a: Isometry3<f64>,
-    /// Camera-side motion `B` (translation [m]); the sign of its rotation quaternion is
+    /// Camera-side motion `B` (translation \[m\]); the sign of its rotation quaternion is
     /// consistent with that of `A` (`q_A = q_X·q_B·q_X⁻¹`, not `−`). This matters for rotations
     /// near 180°, where noise flips the naive sign.
     pub b: Isometry3<f64>,
@@ -45,7 +45,7 @@ impl Motion {
         Motion { a, b }
     }
 
-    /// Rotation vector of `A` (axis · angle [rad], angle ≤ π).
+    /// Rotation vector of `A` (axis · angle \[rad\], angle ≤ π).
     pub fn log_a(&self) -> Vector3<f64> {
         lie::log_unwrapped(&self.a.rotation)
     }

@@ -32,13 +32,13 @@ use super::{CalibrationError, Method, Setup};
 /// Standard deviations of the pose noise, per axis.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct NoiseModel {
-    /// Robot pose rotation noise [rad].
+    /// Robot pose rotation noise \[rad\].
     pub robot_rot_std: f64,
-    /// Robot pose translation noise [m].
+    /// Robot pose translation noise \[m\].
     pub robot_trans_std: f64,
-    /// Camera (target detection) rotation noise [rad].
+    /// Camera (target detection) rotation noise \[rad\].
     pub camera_rot_std: f64,
-    /// Camera (target detection) translation noise [m].
+    /// Camera (target detection) translation noise \[m\].
     pub camera_trans_std: f64,
 }
 
@@ -52,9 +52,9 @@ pub struct Refinement {
     pub target: Isometry3<f64>,
     /// Noise scales used in the last round (given or estimated).
     pub noise: NoiseModel,
-    /// Standard deviation of the rotation of `X`, per axis of the robot-side frame [rad].
+    /// Standard deviation of the rotation of `X`, per axis of the robot-side frame \[rad\].
     pub x_rot_std: Vector3<f64>,
-    /// Standard deviation of the translation of `X`, per axis of the robot-side frame [m].
+    /// Standard deviation of the translation of `X`, per axis of the robot-side frame \[m\].
     pub x_trans_std: Vector3<f64>,
     /// Mahalanobis norm `√(r_iᵀ Σ_i⁻¹ r_i)` of every pose pair's residual (dimensionless).
     pub mahalanobis: Vec<f64>,
@@ -446,8 +446,8 @@ impl Problem<'_> {
 /// pose pairs; see the module documentation for the cost and the noise model.
 ///
 /// * `robot` — robot poses as they enter `A·X = X·B`: `T_gripper2base` for eye-in-hand,
-///   `T_base2gripper` for eye-to-hand (translation [m]).
-/// * `camera` — `T_target2cam` (translation [m]).
+///   `T_base2gripper` for eye-to-hand (translation \[m\]).
+/// * `camera` — `T_target2cam` (translation \[m\]).
 /// * `weights` — per pose-pair weight (`0` drops the pair; `None` = all `1`).
 /// * `noise` — known noise scales; `None` estimates them from the residuals.
 pub fn refine(

@@ -72,7 +72,7 @@ fn median(v: &mut [f64]) -> f64 {
 }
 
 /// Robust estimate over `robot` (as in [`refine`]) and `camera` poses. `min_rotation` and
-/// `min_axis_spread` [rad] are the degeneracy thresholds a minimal set must pass.
+/// `min_axis_spread` \[rad\] are the degeneracy thresholds a minimal set must pass.
 pub fn robust_refine(
     robot: &[Isometry3<f64>],
     camera: &[Isometry3<f64>],

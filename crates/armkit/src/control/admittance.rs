@@ -26,7 +26,7 @@ use crate::spatial::{so3, Se3};
 /// frame.
 #[derive(Clone, Debug, PartialEq)]
 pub struct AdmittanceParams {
-    /// Virtual mass [kg] (linear axes) and rotational inertia [kg·m²] (angular axes); > 0.
+    /// Virtual mass \[kg\] (linear axes) and rotational inertia [kg·m²] (angular axes); > 0.
     pub mass: [f64; 6],
     /// Damping [N·s/m] and [N·m·s/rad]; ≥ 0.
     pub damping: [f64; 6],
@@ -44,7 +44,7 @@ pub struct AdmittanceParams {
     pub max_linear_acceleration: f64,
     /// Maximum angular acceleration [rad/s²].
     pub max_angular_acceleration: f64,
-    /// Workspace box `(min, max)` of the goal position in the base frame [m].
+    /// Workspace box `(min, max)` of the goal position in the base frame \[m\].
     pub workspace: Option<(Vector3<f64>, Vector3<f64>)>,
 }
 
@@ -161,7 +161,7 @@ fn clamp_norm(v: &mut Vector3<f64>, max: f64) -> bool {
 }
 
 impl AdmittanceController {
-    /// A controller for cycles of `period` [s], at rest at the identity pose; call
+    /// A controller for cycles of `period` \[s\], at rest at the identity pose; call
     /// [`AdmittanceController::reset`] with the tool pose before the first step.
     pub fn new(params: AdmittanceParams, period: f64) -> Result<Self, ControlError> {
         check_positive("period", None, period, false)?;
@@ -197,7 +197,7 @@ impl AdmittanceController {
         &self.params
     }
 
-    /// The cycle period [s].
+    /// The cycle period \[s\].
     pub fn period(&self) -> f64 {
         self.period
     }

@@ -12,7 +12,7 @@ use crate::{Data, Model};
 
 /// Maps a goal pose of a frame to joint positions near a seed.
 pub trait CartesianToJoint {
-    /// Joint positions [rad] into `q_out` that put the mapped frame at `world_t_goal`, starting
+    /// Joint positions \[rad\] into `q_out` that put the mapped frame at `world_t_goal`, starting
     /// from (and staying near) `q_seed`. Allocation-free.
     fn solve(
         &mut self,

@@ -9,9 +9,9 @@ use super::ControlError;
 /// nothing.
 #[derive(Clone, Debug, PartialEq)]
 pub struct RobotState {
-    /// Time of the sample since the driver started [s].
+    /// Time of the sample since the driver started \[s\].
     pub time: f64,
-    /// Joint positions [rad].
+    /// Joint positions \[rad\].
     pub q: Vec<f64>,
     /// Joint velocities [rad/s].
     pub dq: Vec<f64>,
@@ -39,7 +39,7 @@ impl RobotState {
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
 #[non_exhaustive]
 pub enum CommandMode {
-    /// Joint positions [rad], followed by the robot's joint servo.
+    /// Joint positions \[rad\], followed by the robot's joint servo.
     Position,
     /// Joint velocities [rad/s].
     Velocity,
@@ -85,7 +85,7 @@ pub trait Driver {
     type Error: std::error::Error + Send + Sync + 'static;
     /// Number of joints.
     fn dof(&self) -> usize;
-    /// The cycle period [s].
+    /// The cycle period \[s\].
     fn period(&self) -> f64;
     /// Waits for the next cycle and reads the robot's state into `state`.
     fn read(&mut self, state: &mut RobotState) -> Result<(), Self::Error>;

@@ -94,9 +94,9 @@ pub struct HybridParams {
     pub feedforward_compliance: [f64; 6],
     /// Approach speed along the linear force axes before contact [m/s].
     pub approach_speed: f64,
-    /// Applied force along the target force at which contact counts as established [N].
+    /// Applied force along the target force at which contact counts as established \[N\].
     pub contact_force: f64,
-    /// Applied force below which contact counts as lost [N].
+    /// Applied force below which contact counts as lost \[N\].
     pub loss_force: f64,
     /// Consecutive cycles below `loss_force` that make a loss of contact.
     pub loss_cycles: u32,
@@ -182,7 +182,7 @@ pub enum ContactState {
 /// The reference of one cycle, in the task frame.
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct HybridTarget {
-    /// Reference pose of the tool in the task frame (followed on the position axes) [m].
+    /// Reference pose of the tool in the task frame (followed on the position axes) \[m\].
     pub task_t_reference: Se3,
     /// Target wrench the tool applies to the environment, task frame [N, N·m].
     pub wrench: Vector6<f64>,
@@ -219,7 +219,7 @@ fn coordinates_of(t: &Se3) -> Vector6<f64> {
 }
 
 impl HybridController {
-    /// A controller for cycles of `period` [s]; call [`HybridController::reset`] before the
+    /// A controller for cycles of `period` \[s\]; call [`HybridController::reset`] before the
     /// first step.
     pub fn new(params: HybridParams, period: f64) -> Result<Self, ControlError> {
         check_positive("period", None, period, false)?;

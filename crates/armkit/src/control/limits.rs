@@ -14,9 +14,9 @@ use crate::Model;
 pub enum StopReason {
     /// The external force exceeded its limit.
     ForceLimit {
-        /// Norm of the measured force [N].
+        /// Norm of the measured force \[N\].
         force: f64,
-        /// The limit [N].
+        /// The limit \[N\].
         limit: f64,
     },
     /// The external torque exceeded its limit.
@@ -57,7 +57,7 @@ impl std::fmt::Display for StopReason {
 /// Limits of a [`SafetyMonitor`].
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct SafetyLimits {
-    /// Maximum external force [N].
+    /// Maximum external force \[N\].
     pub max_force: f64,
     /// Maximum external torque [N·m].
     pub max_torque: f64,
@@ -153,7 +153,7 @@ impl SafetyMonitor {
     }
 }
 
-/// Limits the motion from `previous` to `goal` in one cycle of `period` [s] to `max_linear`
+/// Limits the motion from `previous` to `goal` in one cycle of `period` \[s\] to `max_linear`
 /// [m/s] of the frame origin and `max_angular` [rad/s], scaling both parts by the same factor
 /// so that the path keeps its direction. Returns whether it clamped.
 pub fn limit_pose_step(
@@ -214,7 +214,7 @@ impl JointLimiter {
         &self.max_velocity
     }
 
-    /// Clamps `q_command` [rad] in place so that moving from `q_previous` within `period` [s]
+    /// Clamps `q_command` \[rad\] in place so that moving from `q_previous` within `period` \[s\]
     /// respects the velocity limits (all joints scaled by one factor, keeping the direction)
     /// and the result lies within the position limits. Returns whether it clamped.
     pub fn clamp(

@@ -1,7 +1,7 @@
 //! Force control: wrench processing, admittance control, hybrid force/position control, safety
 //! limits, the Cartesian-to-joint mapping and the driver interface of the real-time loop.
 //!
-//! One cycle of a controller, at the driver's fixed period `T` [s]:
+//! One cycle of a controller, at the driver's fixed period `T` \[s\]:
 //!
 //! ```text
 //! Driver::read ─► WrenchProcessor::process ─► SafetyMonitor::check ─► AdmittanceController::step

@@ -17,15 +17,15 @@ use crate::spatial::{Force, Se3};
 /// Configuration of a [`WrenchProcessor`].
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct WrenchConfig {
-    /// Tool mass carried by the sensor [kg].
+    /// Tool mass carried by the sensor \[kg\].
     pub tool_mass: f64,
-    /// Tool centre of mass in the sensor frame [m].
+    /// Tool centre of mass in the sensor frame \[m\].
     pub tool_com: Vector3<f64>,
     /// Gravity in the world (base) frame [m/s²].
     pub gravity: Vector3<f64>,
-    /// Cut-off frequency of the first-order low-pass filter [Hz]; `f64::INFINITY` disables it.
+    /// Cut-off frequency of the first-order low-pass filter \[Hz\]; `f64::INFINITY` disables it.
     pub cutoff_frequency: f64,
-    /// Force deadband [N]: a force whose norm is below it reads as zero.
+    /// Force deadband \[N\]: a force whose norm is below it reads as zero.
     pub force_deadband: f64,
     /// Torque deadband [N·m]: a torque whose norm is below it reads as zero.
     pub torque_deadband: f64,
@@ -59,7 +59,7 @@ pub struct WrenchProcessor {
 }
 
 impl WrenchProcessor {
-    /// A processor for samples every `period` [s].
+    /// A processor for samples every `period` \[s\].
     pub fn new(config: WrenchConfig, period: f64) -> Result<Self, ControlError> {
         check_positive("period", None, period, false)?;
         check_positive("tool_mass", None, config.tool_mass, true)?;

@@ -4,7 +4,7 @@ use super::check_inputs;
 use crate::kinematics::{forward_kinematics, forward_kinematics_velocity};
 use crate::{Data, Error, Model};
 
-/// Kinetic energy `½·vᵀ·M(q)·v` [J], summed over bodies as `½·v_iᵀ·I_i·v_i`.
+/// Kinetic energy `½·vᵀ·M(q)·v` \[J\], summed over bodies as `½·v_iᵀ·I_i·v_i`.
 pub fn kinetic_energy(model: &Model, data: &mut Data, q: &[f64], v: &[f64]) -> Result<f64, Error> {
     check_inputs(model, &[("q", q), ("v", v)])?;
     forward_kinematics_velocity(model, data, q, v)?;
@@ -16,7 +16,7 @@ pub fn kinetic_energy(model: &Model, data: &mut Data, q: &[f64], v: &[f64]) -> R
         .sum())
 }
 
-/// Potential energy in the gravity field, `−Σ m_i·g·c_i` [J] (zero at the base origin).
+/// Potential energy in the gravity field, `−Σ m_i·g·c_i` \[J\] (zero at the base origin).
 pub fn potential_energy(model: &Model, data: &mut Data, q: &[f64]) -> Result<f64, Error> {
     check_inputs(model, &[("q", q)])?;
     forward_kinematics(model, data, q)?;

@@ -10,7 +10,7 @@
 //! - [`Family::Numeric`] otherwise (including 7-DOF arms and branched models).
 //!
 //! "Parallel" means `|hᵢ × hⱼ| ≤ tol` and "intersect" means a distance between the lines of at
-//! most `tol` [m]. From the pattern the analytic solvers take an idealised IK-Geo kinematic
+//! most `tol` \[m\]. From the pattern the analytic solvers take an idealised IK-Geo kinematic
 //! description ([`Ideal`]); when the model deviates from it by more than round-off their
 //! solutions are polished by Newton steps on the exact chain.
 

@@ -6,12 +6,12 @@ use std::f64::consts::TAU;
 
 use crate::model::{JointKind, Model};
 
-/// Position limits of a 6-joint chain [rad], and which joints may be shifted by 2π.
+/// Position limits of a 6-joint chain \[rad\], and which joints may be shifted by 2π.
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct JointBounds {
-    /// Lower limits [rad]; `-∞` for none.
+    /// Lower limits \[rad\]; `-∞` for none.
     pub lower: [f64; 6],
-    /// Upper limits [rad]; `+∞` for none.
+    /// Upper limits \[rad\]; `+∞` for none.
     pub upper: [f64; 6],
 }
 
@@ -163,7 +163,7 @@ impl Iterator for Equivalents {
     }
 }
 
-/// Weighted joint distance `sqrt(Σ wᵢ (aᵢ − bᵢ)²)` [rad]. Missing weights count as 1.
+/// Weighted joint distance `sqrt(Σ wᵢ (aᵢ − bᵢ)²)` \[rad\]. Missing weights count as 1.
 pub fn weighted_distance(a: &[f64], b: &[f64], weights: Option<&[f64]>) -> f64 {
     a.iter()
         .zip(b)
@@ -176,7 +176,7 @@ pub fn weighted_distance(a: &[f64], b: &[f64], weights: Option<&[f64]>) -> f64 {
         .sqrt()
 }
 
-/// Whether `a` and `b` are the same configuration modulo 2π on every joint, within `tol` [rad].
+/// Whether `a` and `b` are the same configuration modulo 2π on every joint, within `tol` \[rad\].
 pub fn same_modulo_tau(a: &[f64], b: &[f64], tol: f64) -> bool {
     a.len() == b.len()
         && a.iter().zip(b).all(|(x, y)| {
@@ -185,7 +185,7 @@ pub fn same_modulo_tau(a: &[f64], b: &[f64], tol: f64) -> bool {
         })
 }
 
-/// The number of distinct configurations in `solutions` (modulo 2π, within `tol` [rad] on
+/// The number of distinct configurations in `solutions` (modulo 2π, within `tol` \[rad\] on
 /// every joint): IK-Geo's count of exact solutions, where its least-squares results have been
 /// left out and coincident roots count once.
 pub fn count_distinct(solutions: &[[f64; 6]], tol: f64) -> usize {

@@ -59,7 +59,7 @@ impl Singularity {
     }
 }
 
-/// A fixed-capacity set of up to [`MAX_SOLUTIONS`] joint configurations [rad] of a 6-joint
+/// A fixed-capacity set of up to [`MAX_SOLUTIONS`] joint configurations \[rad\] of a 6-joint
 /// chain, each with its singularity flags. Lives on the stack; reuse one across calls.
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct Solutions {
@@ -98,7 +98,7 @@ impl Solutions {
         self.len == 0
     }
 
-    /// The configurations [rad].
+    /// The configurations \[rad\].
     pub fn as_slice(&self) -> &[[f64; 6]] {
         &self.q[..self.len]
     }
@@ -177,7 +177,7 @@ pub enum IkError {
     /// `residual` the residual of the first subproblem that failed [m or rad].
     #[error("pose is unreachable (residual {residual:.3e})")]
     Unreachable {
-        /// Least-squares configuration [rad]; not a solution.
+        /// Least-squares configuration \[rad\]; not a solution.
         nearest: Option<[f64; 6]>,
         /// Residual of the failing subproblem [m or rad].
         residual: f64,

@@ -33,9 +33,9 @@ pub struct NumericOptions {
     pub time_budget: Duration,
     /// Largest restarts of one call (beyond the first attempt).
     pub max_restarts: usize,
-    /// Position tolerance [m].
+    /// Position tolerance \[m\].
     pub position_tolerance: f64,
-    /// Orientation tolerance [rad].
+    /// Orientation tolerance \[rad\].
     pub rotation_tolerance: f64,
     /// Damping floor `λ` of `J·Jᵀ + λ·I` [m² or rad²].
     pub damping: f64,
@@ -95,9 +95,9 @@ pub struct NumericReport {
     pub iterations: usize,
     /// Random restarts used.
     pub restarts: usize,
-    /// Position error of the returned configuration [m].
+    /// Position error of the returned configuration \[m\].
     pub position_error: f64,
-    /// Orientation error of the returned configuration [rad].
+    /// Orientation error of the returned configuration \[rad\].
     pub rotation_error: f64,
 }
 

@@ -22,7 +22,7 @@
 //! `R06` on `h6` and on a perpendicular of it. The joint values are taken by one batch of
 //! `atan2` at the end.
 //!
-//! All vectors in the base frame at `q = 0`; angles [rad], lengths [m].
+//! All vectors in the base frame at `q = 0`; angles \[rad\], lengths \[m\].
 
 use nalgebra::Vector3;
 
@@ -72,7 +72,7 @@ pub struct SphericalWristSolver {
     polish_all: bool,
     bounds: JointBounds,
     /// A solution is flagged singular when the relevant sine (or root separation) is below
-    /// this value [rad]; the shoulder test uses it as a distance [m]. Default 1e-6.
+    /// this value \[rad\]; the shoulder test uses it as a distance \[m\]. Default 1e-6.
     pub singular_tolerance: f64,
     /// Wrap solutions into the joint limits and drop those that cannot be (default true).
     pub apply_limits: bool,
@@ -139,7 +139,7 @@ impl SphericalWristSolver {
     }
 
     /// Every solution for `base_t_frame = target` into `out` (cleared first), each wrapped
-    /// into the joint limits. `seed` [rad] supplies the value of a joint left free by a
+    /// into the joint limits. `seed` \[rad\] supplies the value of a joint left free by a
     /// singularity (0 without a seed). Allocation-free.
     ///
     /// Errors as [`super::UrSolver::solve`].

@@ -23,7 +23,7 @@
 //! scalar products, and the joint values are taken by one batch of `atan2` at the end, with
 //! `q4` from the sum `ψ = q2 + q3 + q4`.
 //!
-//! All vectors in the base frame at `q = 0`; angles [rad], lengths [m].
+//! All vectors in the base frame at `q = 0`; angles \[rad\], lengths \[m\].
 
 use nalgebra::{Matrix3, Vector3};
 
@@ -76,7 +76,7 @@ pub struct UrSolver {
     polish_all: bool,
     bounds: JointBounds,
     /// A solution is flagged singular when the relevant sine (or root separation) is below
-    /// this value [rad]; the shoulder test uses it as a distance [m]. Default 1e-6.
+    /// this value \[rad\]; the shoulder test uses it as a distance \[m\]. Default 1e-6.
     pub singular_tolerance: f64,
     /// Wrap solutions into the joint limits and drop those that cannot be (default true).
     pub apply_limits: bool,
@@ -144,7 +144,7 @@ impl UrSolver {
     }
 
     /// Every solution for `base_t_frame = target` into `out` (cleared first), each wrapped
-    /// into the joint limits. `seed` [rad] supplies the value of a joint left free by a
+    /// into the joint limits. `seed` \[rad\] supplies the value of a joint left free by a
     /// singularity (0 without a seed). Allocation-free.
     ///
     /// Errors: [`IkError::Unreachable`] (with a least-squares configuration that is not a

@@ -28,13 +28,13 @@ pub enum Convention {
 /// One row of a DH table. In the modified convention `a` and `alpha` are `a[i-1]`, `alpha[i-1]`.
 #[derive(Clone, Debug, PartialEq)]
 pub struct DhJoint {
-    /// Link length [m].
+    /// Link length \[m\].
     pub a: f64,
-    /// Link twist [rad].
+    /// Link twist \[rad\].
     pub alpha: f64,
-    /// Link offset [m] (for a prismatic joint, the offset added to `q`).
+    /// Link offset \[m\] (for a prismatic joint, the offset added to `q`).
     pub d: f64,
-    /// Joint angle offset [rad]: the DH angle is `q + offset`.
+    /// Joint angle offset \[rad\]: the DH angle is `q + offset`.
     pub offset: f64,
     /// Revolute (or continuous) or prismatic.
     pub kind: JointKind,
@@ -42,13 +42,13 @@ pub struct DhJoint {
     pub limits: JointLimits,
     /// The link's inertia, expressed in DH link frame `i` (`None`: unknown, massless).
     pub inertia: Option<Inertia>,
-    /// Collision radius of the link [m]: when given, the link carries a chain of spheres of this
+    /// Collision radius of the link \[m\]: when given, the link carries a chain of spheres of this
     /// radius from its joint origin to the next joint origin (the flange for the last link).
     pub link_radius: Option<f64>,
 }
 
 impl DhJoint {
-    /// A revolute row with position limits `[lower, upper]` [rad].
+    /// A revolute row with position limits `[lower, upper]` \[rad\].
     pub fn revolute(a: f64, alpha: f64, d: f64, offset: f64, lower: f64, upper: f64) -> Self {
         Self {
             a,
@@ -72,10 +72,10 @@ pub struct DhTable {
     pub convention: Convention,
     /// One row per joint, base to tip.
     pub joints: Vec<DhJoint>,
-    /// `last_t_flange`: the flange in the last DH frame [m] (identity for most arms; the
+    /// `last_t_flange`: the flange in the last DH frame \[m\] (identity for most arms; the
     /// Panda's flange sits 0.107 m beyond joint 7).
     pub flange: Se3,
-    /// `flange_t_tool` [m].
+    /// `flange_t_tool` \[m\].
     pub tool: Se3,
 }
 

@@ -21,11 +21,11 @@ use crate::Error;
 /// How a joint moves.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
 pub enum JointKind {
-    /// Rotation about the axis [rad], bounded by its position limits.
+    /// Rotation about the axis \[rad\], bounded by its position limits.
     Revolute,
-    /// Rotation about the axis [rad] without position limits.
+    /// Rotation about the axis \[rad\] without position limits.
     Continuous,
-    /// Translation along the axis [m].
+    /// Translation along the axis \[m\].
     Prismatic,
 }
 
@@ -76,13 +76,13 @@ impl Axis {
 /// Joint limits. Unbounded or unknown limits are `±f64::INFINITY`.
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct JointLimits {
-    /// Lower position limit [rad] or [m].
+    /// Lower position limit \[rad\] or \[m\].
     pub lower: f64,
-    /// Upper position limit [rad] or [m].
+    /// Upper position limit \[rad\] or \[m\].
     pub upper: f64,
     /// Maximum speed [rad/s] or [m/s].
     pub velocity: f64,
-    /// Maximum effort [N·m] or [N].
+    /// Maximum effort [N·m] or \[N\].
     pub effort: f64,
 }
 
@@ -114,7 +114,7 @@ pub struct Joint {
     pub name: String,
     /// Index of the parent joint; `None` when the parent is the fixed base.
     pub parent: Option<usize>,
-    /// `parent_t_joint` at `q = 0` [m].
+    /// `parent_t_joint` at `q = 0` \[m\].
     pub placement: Se3,
     /// How it moves.
     pub kind: JointKind,
@@ -144,7 +144,7 @@ pub struct Frame {
     pub name: String,
     /// Joint it moves with; `None` for frames fixed to the base.
     pub parent: Option<usize>,
-    /// `joint_t_frame` [m].
+    /// `joint_t_frame` \[m\].
     pub placement: Se3,
     /// What the frame stands for.
     pub kind: FrameKind,
@@ -153,28 +153,28 @@ pub struct Frame {
 /// Shape of a collision or visual element, in the element's own frame.
 #[derive(Clone, Debug, PartialEq)]
 pub enum Shape {
-    /// Axis-aligned box with full side lengths [m].
+    /// Axis-aligned box with full side lengths \[m\].
     Box {
-        /// Side lengths along x, y, z [m].
+        /// Side lengths along x, y, z \[m\].
         size: Vector3<f64>,
     },
     /// Cylinder along z, centred on the origin.
     Cylinder {
-        /// Radius [m].
+        /// Radius \[m\].
         radius: f64,
-        /// Length along z [m].
+        /// Length along z \[m\].
         length: f64,
     },
     /// Capsule along z, centred on the origin (length excludes the end caps).
     Capsule {
-        /// Radius [m].
+        /// Radius \[m\].
         radius: f64,
-        /// Length of the cylindrical part along z [m].
+        /// Length of the cylindrical part along z \[m\].
         length: f64,
     },
     /// Sphere centred on the origin.
     Sphere {
-        /// Radius [m].
+        /// Radius \[m\].
         radius: f64,
     },
     /// Triangle mesh stored in a file (path resolved when the model was loaded).
@@ -193,7 +193,7 @@ pub struct Geometry {
     pub link: String,
     /// Joint the link moves with; `None` for the base.
     pub parent: Option<usize>,
-    /// `joint_t_geometry` [m].
+    /// `joint_t_geometry` \[m\].
     pub placement: Se3,
     /// The shape.
     pub shape: Shape,

@@ -4,13 +4,13 @@ use nalgebra::{Matrix3, Matrix6, Vector3};
 
 use super::{Force, Motion, Se3};
 
-/// The spatial inertia of a rigid body, expressed in some frame `F`: mass [kg], centre of mass
-/// in `F` [m] and rotational inertia about the centre of mass in `F`'s axes [kg·m²].
+/// The spatial inertia of a rigid body, expressed in some frame `F`: mass \[kg\], centre of mass
+/// in `F` \[m\] and rotational inertia about the centre of mass in `F`'s axes [kg·m²].
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct Inertia {
-    /// Mass [kg].
+    /// Mass \[kg\].
     pub mass: f64,
-    /// Centre of mass [m].
+    /// Centre of mass \[m\].
     pub com: Vector3<f64>,
     /// Rotational inertia about the centre of mass [kg·m²] (symmetric).
     pub inertia_com: Matrix3<f64>,
@@ -27,7 +27,7 @@ fn skew(v: &Vector3<f64>) -> Matrix3<f64> {
 }
 
 impl Inertia {
-    /// A body from its mass [kg], centre of mass [m] and inertia about the centre of mass [kg·m²].
+    /// A body from its mass \[kg\], centre of mass \[m\] and inertia about the centre of mass [kg·m²].
     pub fn new(mass: f64, com: Vector3<f64>, inertia_com: Matrix3<f64>) -> Self {
         Self {
             mass,

@@ -12,10 +12,10 @@ pub struct Motion {
     pub angular: Vector3<f64>,
 }
 
-/// A spatial force vector: force [N] and moment about the frame origin [N·m].
+/// A spatial force vector: force \[N\] and moment about the frame origin [N·m].
 #[derive(Clone, Copy, Debug, Default, PartialEq)]
 pub struct Force {
-    /// Force [N].
+    /// Force \[N\].
     pub linear: Vector3<f64>,
     /// Moment about the frame origin [N·m].
     pub angular: Vector3<f64>,
@@ -48,7 +48,7 @@ impl Motion {
         )
     }
 
-    /// Power of a force on this motion [W].
+    /// Power of a force on this motion \[W\].
     pub fn dot(&self, f: &Force) -> f64 {
         self.linear.dot(&f.linear) + self.angular.dot(&f.angular)
     }

@@ -6,13 +6,13 @@ use super::{Force, Motion};
 
 /// A rigid transform `a_t_b`: the pose of frame `b` expressed in frame `a`.
 ///
-/// Stored as a rotation matrix and a translation [m] because composing matrices is the fastest
+/// Stored as a rotation matrix and a translation \[m\] because composing matrices is the fastest
 /// form for kinematic recursions. `p_a = rotation · p_b + translation`.
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct Se3 {
     /// Orientation of `b` in `a` (orthonormal, determinant +1).
     pub rotation: Matrix3<f64>,
-    /// Origin of `b` in `a` [m].
+    /// Origin of `b` in `a` \[m\].
     pub translation: Vector3<f64>,
 }
 
@@ -31,7 +31,7 @@ impl Se3 {
         }
     }
 
-    /// A transform from a rotation matrix and a translation [m]. The matrix is trusted to be a
+    /// A transform from a rotation matrix and a translation \[m\]. The matrix is trusted to be a
     /// rotation; use [`Se3::try_from_matrix`] for unchecked input.
     pub fn new(rotation: Matrix3<f64>, translation: Vector3<f64>) -> Self {
         Self {
@@ -40,12 +40,12 @@ impl Se3 {
         }
     }
 
-    /// A pure translation [m].
+    /// A pure translation \[m\].
     pub fn from_translation(x: f64, y: f64, z: f64) -> Self {
         Self::new(Matrix3::identity(), Vector3::new(x, y, z))
     }
 
-    /// A rotation of `angle` [rad] about the x axis.
+    /// A rotation of `angle` \[rad\] about the x axis.
     pub fn rot_x(angle: f64) -> Self {
         let (s, c) = angle.sin_cos();
         Self::new(
@@ -54,7 +54,7 @@ impl Se3 {
         )
     }
 
-    /// A rotation of `angle` [rad] about the y axis.
+    /// A rotation of `angle` \[rad\] about the y axis.
     pub fn rot_y(angle: f64) -> Self {
         let (s, c) = angle.sin_cos();
         Self::new(
@@ -63,7 +63,7 @@ impl Se3 {
         )
     }
 
-    /// A rotation of `angle` [rad] about the z axis.
+    /// A rotation of `angle` \[rad\] about the z axis.
     pub fn rot_z(angle: f64) -> Self {
         let (s, c) = angle.sin_cos();
         Self::new(
@@ -87,7 +87,7 @@ impl Se3 {
         )
     }
 
-    /// Maps a point given in `b` to `a` [m].
+    /// Maps a point given in `b` to `a` \[m\].
     pub fn transform_point(&self, p: &Vector3<f64>) -> Vector3<f64> {
         self.rotation * p + self.translation
     }

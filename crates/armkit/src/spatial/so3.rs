@@ -18,7 +18,7 @@ pub fn vee(m: &Matrix3<f64>) -> Vector3<f64> {
     )
 }
 
-/// The exponential map: the rotation by `|w|` [rad] about `w/|w|` (Rodrigues' formula).
+/// The exponential map: the rotation by `|w|` \[rad\] about `w/|w|` (Rodrigues' formula).
 pub fn exp(w: &Vector3<f64>) -> Matrix3<f64> {
     let theta2 = w.norm_squared();
     let theta = theta2.sqrt();

@@ -89,7 +89,7 @@ const PIO2_LO: f64 = 6.123_233_995_736_766e-17;
 const PI_HI: f64 = std::f64::consts::PI;
 const PI_LO: f64 = 1.224_646_799_147_353_2e-16;
 
-/// `atan2(y, x)` [rad] in `[−π, π]`, within about two ulps of the standard library for finite
+/// `atan2(y, x)` \[rad\] in `[−π, π]`, within about two ulps of the standard library for finite
 /// arguments, with the same signs of zero and `atan2(0, 0) = 0`; NaN in, NaN out (infinite
 /// arguments are not supported).
 #[inline(always)]

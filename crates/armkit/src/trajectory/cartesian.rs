@@ -14,7 +14,7 @@ use nalgebra::{Isometry3, Point3, Translation3, UnitQuaternion, Vector3};
 
 use super::{check_vector, TrajectoryError};
 
-/// Straight line between two poses [m], orientation slerped.
+/// Straight line between two poses \[m\], orientation slerped.
 #[derive(Debug, Clone, PartialEq)]
 pub struct LinearSegment {
     /// Start pose of the tool in the base frame.
@@ -23,13 +23,13 @@ pub struct LinearSegment {
     pub base_t_end: Isometry3<f64>,
 }
 
-/// Circular arc from the start pose's position through `via` to the end pose's position [m],
+/// Circular arc from the start pose's position through `via` to the end pose's position \[m\],
 /// orientation slerped from start to end.
 #[derive(Debug, Clone, PartialEq)]
 pub struct CircularArc {
     /// Start pose of the tool in the base frame.
     pub base_t_start: Isometry3<f64>,
-    /// A point on the arc strictly between start and end, in the base frame [m].
+    /// A point on the arc strictly between start and end, in the base frame \[m\].
     pub via: Point3<f64>,
     /// End pose of the tool in the base frame.
     pub base_t_end: Isometry3<f64>,
@@ -136,7 +136,7 @@ impl CartesianPath {
         }
     }
 
-    /// Length of the positional path [m].
+    /// Length of the positional path \[m\].
     pub fn length(&self) -> Result<f64, TrajectoryError> {
         self.validate()?;
         Ok(match self {
@@ -188,12 +188,12 @@ impl CartesianPath {
 pub struct CartesianSampleOptions {
     /// Number of samples along the path, including both ends (≥ 2).
     pub samples: usize,
-    /// Largest allowed change of any joint between consecutive samples [rad].
+    /// Largest allowed change of any joint between consecutive samples \[rad\].
     pub max_joint_step: f64,
 }
 
 impl CartesianSampleOptions {
-    /// `samples` samples with at most `max_joint_step` [rad] per step.
+    /// `samples` samples with at most `max_joint_step` \[rad\] per step.
     pub fn new(samples: usize, max_joint_step: f64) -> Self {
         Self {
             samples,
@@ -205,7 +205,7 @@ impl CartesianSampleOptions {
 /// Samples `path` uniformly in its fraction and converts every pose to joints with `ik`, which is
 /// given the pose and the previous joint vector (`q_start` for the first sample) and must return
 /// the solution nearest to it, or `None` when there is none (unreachable, singular, outside the
-/// joint limits). Returns one joint vector [rad] per sample. Fails with
+/// joint limits). Returns one joint vector \[rad\] per sample. Fails with
 /// [`TrajectoryError::IkFailed`] or [`TrajectoryError::JointJump`] instead of jumping.
 pub fn cartesian_to_joints<F>(
     path: &CartesianPath,

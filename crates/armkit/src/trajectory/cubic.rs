@@ -59,7 +59,7 @@ pub struct CubicSpline {
 }
 
 impl CubicSpline {
-    /// Interpolates `waypoints` (each of the same length, the number of joints) at `times` [s]
+    /// Interpolates `waypoints` (each of the same length, the number of joints) at `times` \[s\]
     /// (strictly increasing, one per waypoint) with the given end conditions.
     pub fn new<W: AsRef<[f64]>>(
         times: &[f64],
@@ -199,12 +199,12 @@ impl CubicSpline {
         }
     }
 
-    /// Knot times [s] (for the control-point spline these include the two inserted knots).
+    /// Knot times \[s\] (for the control-point spline these include the two inserted knots).
     pub fn knots(&self) -> &[f64] {
         &self.knots
     }
 
-    /// Positions at knot `k` [rad] (for the control-point spline, knots 1 and n-2 are the solved
+    /// Positions at knot `k` \[rad\] (for the control-point spline, knots 1 and n-2 are the solved
     /// control points). `None` when `k` is out of range.
     pub fn knot_position(&self, k: usize) -> Option<&[f64]> {
         self.y.get(k * self.dof..(k + 1) * self.dof)
@@ -278,7 +278,7 @@ impl CubicSpline {
     }
 
     /// Evaluates the cubic of segment `segment` (between knots `segment` and `segment + 1`) at
-    /// `t` [s] without choosing the segment from `t`, e.g. to compare the two sides of a knot.
+    /// `t` \[s\] without choosing the segment from `t`, e.g. to compare the two sides of a knot.
     pub fn sample_segment_into(
         &self,
         segment: usize,

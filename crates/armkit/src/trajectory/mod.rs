@@ -1,8 +1,8 @@
 //! Joint-space and Cartesian trajectory generation.
 //!
 //! Every trajectory implements [`Trajectory`]: it has a number of joints, a start time and a
-//! duration [s], and can be sampled allocation-free into a caller-owned [`JointSample`]
-//! (position [rad], velocity [rad/s], acceleration [rad/s²], jerk [rad/s³]).
+//! duration \[s\], and can be sampled allocation-free into a caller-owned [`JointSample`]
+//! (position \[rad\], velocity [rad/s], acceleration [rad/s²], jerk [rad/s³]).
 //!
 //! | file | algorithm |
 //! |---|---|
@@ -139,9 +139,9 @@ pub enum TrajectoryError {
     NonIncreasingTimes {
         /// Index of the offending time.
         index: usize,
-        /// The time before it [s].
+        /// The time before it \[s\].
         previous: f64,
-        /// The offending time [s].
+        /// The offending time \[s\].
         value: f64,
     },
     /// A limit is zero, negative or not finite.
@@ -191,9 +191,9 @@ pub enum TrajectoryError {
         index: usize,
         /// Joint index.
         joint: usize,
-        /// Size of the jump [rad].
+        /// Size of the jump \[rad\].
         delta: f64,
-        /// Largest allowed step [rad].
+        /// Largest allowed step \[rad\].
         max_delta: f64,
     },
     /// A method needs a limit that was not given.

@@ -16,19 +16,19 @@ use super::{check_vector, TrajectoryError};
 /// Conditions for [`QuarticThreePoint`]; all vectors have one entry per joint.
 #[derive(Debug, Clone, PartialEq)]
 pub struct ThreePointConditions {
-    /// Duration of the first segment [s].
+    /// Duration of the first segment \[s\].
     pub first_duration: f64,
-    /// Duration of the second segment [s].
+    /// Duration of the second segment \[s\].
     pub second_duration: f64,
-    /// Start position [rad].
+    /// Start position \[rad\].
     pub start_position: Vec<f64>,
     /// Start velocity [rad/s].
     pub start_velocity: Vec<f64>,
     /// Start acceleration [rad/s²].
     pub start_acceleration: Vec<f64>,
-    /// Middle position, reached at `first_duration` [rad].
+    /// Middle position, reached at `first_duration` \[rad\].
     pub middle_position: Vec<f64>,
-    /// End position [rad].
+    /// End position \[rad\].
     pub end_position: Vec<f64>,
     /// End velocity [rad/s].
     pub end_velocity: Vec<f64>,
@@ -128,12 +128,12 @@ impl QuarticThreePoint {
         })
     }
 
-    /// Coefficients `a_0..a_4` of the first segment per joint (local time [s]).
+    /// Coefficients `a_0..a_4` of the first segment per joint (local time \[s\]).
     pub fn first_segment(&self) -> &[[f64; 5]] {
         &self.first
     }
 
-    /// Coefficients `b_0..b_4` of the second segment per joint (local time from the middle [s]).
+    /// Coefficients `b_0..b_4` of the second segment per joint (local time from the middle \[s\]).
     pub fn second_segment(&self) -> &[[f64; 5]] {
         &self.second
     }

@@ -16,12 +16,12 @@ use super::{check_vector, TrajectoryError};
 /// The quintic polynomial of one joint in a [`Quintic`].
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct QuinticSegment {
-    /// Coefficients `c_0..c_5` of `q(τ) = Σ c_k τ^k` [rad/s^k], `τ` [s] from the segment start.
+    /// Coefficients `c_0..c_5` of `q(τ) = Σ c_k τ^k` [rad/s^k], `τ` \[s\] from the segment start.
     pub coefficients: [f64; 6],
 }
 
 impl QuinticSegment {
-    /// Position, velocity, acceleration and jerk at local time `tau` [s].
+    /// Position, velocity, acceleration and jerk at local time `tau` \[s\].
     #[inline]
     pub fn eval(&self, tau: f64) -> [f64; 4] {
         let c = &self.coefficients;
@@ -34,7 +34,7 @@ impl QuinticSegment {
     }
 }
 
-/// Multi-joint quintic from one state to another in time `duration` [s].
+/// Multi-joint quintic from one state to another in time `duration` \[s\].
 #[derive(Debug, Clone, PartialEq)]
 pub struct Quintic {
     duration: f64,
@@ -42,8 +42,8 @@ pub struct Quintic {
 }
 
 impl Quintic {
-    /// Quintic from (`start_position` [rad], `start_velocity` [rad/s], `start_acceleration`
-    /// [rad/s²]) to the end state in `duration` [s] > 0.
+    /// Quintic from (`start_position` \[rad\], `start_velocity` [rad/s], `start_acceleration`
+    /// [rad/s²]) to the end state in `duration` \[s\] > 0.
     pub fn new(
         duration: f64,
         start_position: &[f64],

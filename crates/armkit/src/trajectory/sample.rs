@@ -7,7 +7,7 @@ use super::{JointLimits, TrajectoryError};
 /// allocates nothing.
 #[derive(Debug, Clone, PartialEq)]
 pub struct JointSample {
-    /// Joint positions [rad].
+    /// Joint positions \[rad\].
     pub position: Vec<f64>,
     /// Joint velocities [rad/s].
     pub velocity: Vec<f64>,
@@ -52,11 +52,11 @@ impl JointSample {
 pub trait Trajectory {
     /// Number of joints.
     fn dof(&self) -> usize;
-    /// Time of the first state [s].
+    /// Time of the first state \[s\].
     fn start_time(&self) -> f64;
-    /// Length in time [s].
+    /// Length in time \[s\].
     fn duration(&self) -> f64;
-    /// Evaluates position, velocity, acceleration and jerk at time `t` [s] into `out` without
+    /// Evaluates position, velocity, acceleration and jerk at time `t` \[s\] into `out` without
     /// allocating. `t` outside `[start_time, start_time + duration]` is clamped to that interval
     /// (the state at the end point, with its velocity). Fails on a buffer-length mismatch or NaN `t`.
     fn sample_into(&self, t: f64, out: &mut JointSample) -> Result<(), TrajectoryError>;
@@ -68,9 +68,9 @@ pub trait Trajectory {
 pub struct SampledTrajectory {
     /// Number of joints.
     pub dof: usize,
-    /// Sample times [s].
+    /// Sample times \[s\].
     pub times: Vec<f64>,
-    /// Positions [rad].
+    /// Positions \[rad\].
     pub position: Vec<f64>,
     /// Velocities [rad/s].
     pub velocity: Vec<f64>,
@@ -92,7 +92,7 @@ impl SampledTrajectory {
     }
 }
 
-/// Samples `traj` at `rate` [Hz] from its start time, at `t_k = start + k / rate`, always including
+/// Samples `traj` at `rate` \[Hz\] from its start time, at `t_k = start + k / rate`, always including
 /// the end time as the last sample.
 pub fn sample_fixed_rate<T: Trajectory + ?Sized>(
     traj: &T,

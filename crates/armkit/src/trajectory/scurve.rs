@@ -19,13 +19,13 @@ use super::{check_vector, flatten_waypoints, JointLimits, TrajectoryError};
 /// Double-S profile of one joint for a non-negative distance; see the module documentation.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct ScurveProfile {
-    /// Distance to travel [rad] (≥ 0).
+    /// Distance to travel \[rad\] (≥ 0).
     pub distance: f64,
-    /// Duration of each constant-jerk phase [s].
+    /// Duration of each constant-jerk phase \[s\].
     pub jerk_time: f64,
-    /// Duration of the acceleration phase [s].
+    /// Duration of the acceleration phase \[s\].
     pub acceleration_time: f64,
-    /// Duration of the constant-velocity phase [s].
+    /// Duration of the constant-velocity phase \[s\].
     pub cruise_time: f64,
     /// Jerk used [rad/s³].
     pub jerk: f64,
@@ -36,7 +36,7 @@ pub struct ScurveProfile {
 }
 
 impl ScurveProfile {
-    /// Minimum-time profile for `distance` [rad] (≥ 0) under `max_velocity` [rad/s],
+    /// Minimum-time profile for `distance` \[rad\] (≥ 0) under `max_velocity` [rad/s],
     /// `max_acceleration` [rad/s²] and `max_jerk` [rad/s³] (all > 0, checked by the caller).
     pub fn new(distance: f64, max_velocity: f64, max_acceleration: f64, max_jerk: f64) -> Self {
         let (d, v, a, j) = (distance.abs(), max_velocity, max_acceleration, max_jerk);
@@ -80,12 +80,12 @@ impl ScurveProfile {
         }
     }
 
-    /// Duration [s].
+    /// Duration \[s\].
     pub fn duration(&self) -> f64 {
         2.0 * self.acceleration_time + self.cruise_time
     }
 
-    /// Displacement, velocity, acceleration and jerk at local time `t` [s] (clamped).
+    /// Displacement, velocity, acceleration and jerk at local time `t` \[s\] (clamped).
     pub fn eval(&self, t: f64) -> [f64; 4] {
         let total = self.duration();
         if total == 0.0 {
@@ -153,7 +153,7 @@ pub struct ScurveTrajectory {
 }
 
 impl ScurveTrajectory {
-    /// Rest-to-rest move from `start` to `end` [rad]; `limits` must include jerk limits.
+    /// Rest-to-rest move from `start` to `end` \[rad\]; `limits` must include jerk limits.
     pub fn point_to_point(
         start: &[f64],
         end: &[f64],

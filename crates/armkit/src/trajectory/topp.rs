@@ -30,7 +30,7 @@ use super::{flatten_waypoints, JointLimits, TrajectoryError};
 pub enum KnotSpacing {
     /// `s_i = i`.
     Uniform,
-    /// `s_i` = cumulative Euclidean joint-space distance [rad].
+    /// `s_i` = cumulative Euclidean joint-space distance \[rad\].
     #[default]
     ChordLength,
 }
@@ -109,7 +109,7 @@ pub struct ToppTrajectory {
 }
 
 impl ToppTrajectory {
-    /// Duration of the discrete optimal profile before the verification rescale [s].
+    /// Duration of the discrete optimal profile before the verification rescale \[s\].
     pub fn discrete_duration(&self) -> f64 {
         self.t[self.t.len() - 1]
     }
