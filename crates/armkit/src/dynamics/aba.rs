@@ -7,8 +7,8 @@
 use nalgebra::{DVector, Matrix3, Matrix6, Vector6};
 
 use super::axis_chain::{
-    add, cross, inertia_mul, rotate_z_sym, sym_rows, turn_in, turn_out, with_perm, AxisLink, Vec3,
-    SYM,
+    add, add_force_to_parent, cross, inertia_mul, motion_in, rotate_z_sym, sym_rows, with_perm,
+    AxisLink, Vec3, SYM,
 };
 use super::{check_forces, check_inputs};
 use crate::kinematics::local_placements;
@@ -255,9 +255,7 @@ fn aba_out<const A: usize, const B: usize, const C: usize>(
     parent: &[Vec3; 2],
     joint: &mut AbaJoint,
 ) -> [Vec3; 2] {
-    let [pw, pv] = parent;
-    let mut w = turn_in::<A, B, C>(link, s, c, pw);
-    let v = turn_in::<A, B, C>(link, s, c, &add(pv, &cross(pw, &link.offset)));
+    let [mut w, v] = motion_in::<A, B, C>(link, s, c, &parent[0], &parent[1]);
     w[2] += qd;
     let body = &link.body;
     let h = body.h;
@@ -322,13 +320,7 @@ fn aba_in<const A: usize, const B: usize, const C: usize>(
         joint.bias[1][r] + b[0][r] * c0 + b[1][r] * c1 + cc[r][0] * c2 + cc[r][1] * c3 + uc[r] * k
     });
     carry_articulated::<A, B, C>(link, s, c, &ia, &mut parent.art);
-    let fo = turn_out::<A, B, C>(link, s, c, &f);
-    let no = turn_out::<A, B, C>(link, s, c, &n);
-    let pf = cross(&link.offset, &fo);
-    parent.bias = [
-        add(&parent.bias[0], &fo),
-        add(&add(&parent.bias[1], &no), &pf),
-    ];
+    add_force_to_parent::<A, B, C>(link, s, c, &[f, n], &mut parent.bias);
 }
 
 /// One outward step of the third ABA pass: the joint acceleration and the body's spatial
@@ -342,9 +334,7 @@ fn aba_accel<const A: usize, const B: usize, const C: usize>(
     joint: &AbaJoint,
     ddq: &mut f64,
 ) -> [Vec3; 2] {
-    let [pdw, pdv] = parent;
-    let mut dw = turn_in::<A, B, C>(link, s, c, pdw);
-    let mut dv = turn_in::<A, B, C>(link, s, c, &add(pdv, &cross(pdw, &link.offset)));
+    let [mut dw, mut dv] = motion_in::<A, B, C>(link, s, c, &parent[0], &parent[1]);
     let [c0, c1, c2, c3] = joint.c;
     dv[0] += c0;
     dv[1] += c1;

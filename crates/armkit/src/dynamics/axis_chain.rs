@@ -178,6 +178,39 @@ pub(super) fn turn_out<const A: usize, const B: usize, const C: usize>(
     ]
 }
 
+/// A spatial motion `(ω, v)` of the parent's turned frame expressed in frame `i'`:
+/// `(Rᵀ·ω, Rᵀ·(v + ω × p))` for `R = P·Rz(θ)`, `p` the link offset.
+#[inline(always)]
+pub(super) fn motion_in<const A: usize, const B: usize, const C: usize>(
+    link: &AxisLink,
+    s: f64,
+    c: f64,
+    w: &Vec3,
+    v: &Vec3,
+) -> [Vec3; 2] {
+    [
+        turn_in::<A, B, C>(link, s, c, w),
+        turn_in::<A, B, C>(link, s, c, &add(v, &cross(w, &link.offset))),
+    ]
+}
+
+/// Adds the force `(f, n)` of frame `i'` to `parent` in the parent's turned frame:
+/// `(R·f, R·n + p × R·f)` for `R = P·Rz(θ)`.
+#[inline(always)]
+pub(super) fn add_force_to_parent<const A: usize, const B: usize, const C: usize>(
+    link: &AxisLink,
+    s: f64,
+    c: f64,
+    force: &[Vec3; 2],
+    parent: &mut [Vec3; 2],
+) {
+    let f = turn_out::<A, B, C>(link, s, c, &force[0]);
+    let n = turn_out::<A, B, C>(link, s, c, &force[1]);
+    let pf = cross(&link.offset, &f);
+    parent[0] = add(&parent[0], &f);
+    parent[1] = add(&add(&parent[1], &n), &pf);
+}
+
 /// The body's momentum-like product `I·(ω, v)` in origin form: `(m·v − h × ω, I·ω + h × v)`.
 #[inline(always)]
 pub(super) fn inertia_mul(x: &Inertia6, w: &Vec3, v: &Vec3) -> (Vec3, Vec3) {

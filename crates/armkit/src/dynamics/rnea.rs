@@ -6,7 +6,9 @@
 
 use nalgebra::DVector;
 
-use super::axis_chain::{add, cross, inertia_mul, turn_in, turn_out, with_perm, AxisLink, Vec3};
+use super::axis_chain::{
+    add, add_force_to_parent, cross, inertia_mul, motion_in, with_perm, AxisLink, Vec3,
+};
 use super::{check_forces, check_inputs};
 use crate::kinematics::local_placements;
 use crate::spatial::trig::sin_cos_slice;
@@ -124,11 +126,8 @@ fn rnea_out<const A: usize, const B: usize, const C: usize>(
     this: &mut Kinematics,
     force: &mut [Vec3; 2],
 ) {
-    let p = &link.offset;
-    let mut w = turn_in::<A, B, C>(link, s, c, &parent.w);
-    let v = turn_in::<A, B, C>(link, s, c, &add(&parent.v, &cross(&parent.w, p)));
-    let mut dw = turn_in::<A, B, C>(link, s, c, &parent.dw);
-    let mut dv = turn_in::<A, B, C>(link, s, c, &add(&parent.dv, &cross(&parent.dw, p)));
+    let [mut w, v] = motion_in::<A, B, C>(link, s, c, &parent.w, &parent.v);
+    let [mut dw, mut dv] = motion_in::<A, B, C>(link, s, c, &parent.dw, &parent.dv);
     w[2] += qd;
     // v × (e_z·qd): angular ω × e_z·qd, linear v × e_z·qd.
     dw[0] += w[1] * qd;
@@ -152,26 +151,6 @@ fn rnea_out<const A: usize, const B: usize, const C: usize>(
         ],
     ];
     *this = Kinematics { w, v, dw, dv };
-}
-
-/// The force of body `i` carried to its parent's turned frame: `(R·f, R·n + p × R·f)`, added.
-#[inline(always)]
-fn rnea_in<const A: usize, const B: usize, const C: usize>(
-    link: &AxisLink,
-    s: f64,
-    c: f64,
-    force: &[Vec3; 2],
-    parent: &mut [Vec3; 2],
-) {
-    let f = turn_out::<A, B, C>(link, s, c, &force[0]);
-    let n = turn_out::<A, B, C>(link, s, c, &force[1]);
-    let pf = cross(&link.offset, &f);
-    parent[0] = add(&parent[0], &f);
-    parent[1] = [
-        parent[1][0] + n[0] + pf[0],
-        parent[1][1] + n[1] + pf[1],
-        parent[1][2] + n[2] + pf[2],
-    ];
 }
 
 /// RNEA on the turned chain (Featherstone 2008, §5.3, in joint frames turned to rotate about
@@ -210,7 +189,7 @@ pub(crate) fn rnea_turned(
             let link = &links[i];
             with_perm!(
                 link.perm,
-                rnea_in(link, sin[i], cos[i], &tail[0], &mut head[i - 1])
+                add_force_to_parent(link, sin[i], cos[i], &tail[0], &mut head[i - 1])
             );
         }
     }
