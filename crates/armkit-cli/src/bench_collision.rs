@@ -53,6 +53,24 @@ pub fn run(args: &BenchCollisionArgs) -> anyhow::Result<Value> {
     let mut spheres = SphereChecker::new(&model, &arm, &scene)?;
     let mut general = GeometryChecker::new(&model, &arm, &scene);
     let colliding = qs.iter().filter(|q| !spheres.is_valid(q)).count();
+    // Edge checks test batches of collision-free configurations: time 8 free ones at once.
+    let dim = model.nv();
+    let lanes = spheres.batch_size();
+    let free: Vec<f64> = qs
+        .iter()
+        .filter(|q| spheres.is_valid(q))
+        .flatten()
+        .copied()
+        .collect();
+    let batches: Vec<&[f64]> = free
+        .chunks_exact(dim * lanes)
+        .filter(|b| spheres.clone().all_valid(b, dim))
+        .collect();
+    anyhow::ensure!(
+        !batches.is_empty(),
+        "too few free configurations in '{}'",
+        args.scene
+    );
     let timings = json!({
         "scene": args.scene,
         "scene_objects": scene.objects().len(),
@@ -60,6 +78,9 @@ pub fn run(args: &BenchCollisionArgs) -> anyhow::Result<Value> {
         "sphere_check_ns": median_ns(|i| {
             black_box(spheres.is_valid(&qs[i]));
         }),
+        "sphere_batch_ns_per_configuration": median_ns(|i| {
+            black_box(spheres.all_valid(batches[i % batches.len()], dim));
+        }) / lanes as f64,
         "geometry_check_ns": median_ns(|i| {
             black_box(general.is_valid(&qs[i]));
         }),
@@ -71,7 +92,11 @@ pub fn run(args: &BenchCollisionArgs) -> anyhow::Result<Value> {
         "{} in {}: median ns per configuration (FK + robot–scene + self):",
         model.name, args.scene
     );
-    for key in ["sphere_check_ns", "geometry_check_ns"] {
+    for key in [
+        "sphere_check_ns",
+        "sphere_batch_ns_per_configuration",
+        "geometry_check_ns",
+    ] {
         println!(
             "  {key:<20} {:>10.1}",
             timings[key].as_f64().unwrap_or(f64::NAN)

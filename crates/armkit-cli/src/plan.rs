@@ -196,6 +196,10 @@ pub struct BenchPlanArgs {
     /// Seed.
     #[arg(long, default_value_t = 0)]
     pub seed: u64,
+    /// Plan every problem this many times (the same seed gives the same path) and report the
+    /// median planning time, to steady the figures on a busy machine.
+    #[arg(long, default_value_t = 1, value_parser = clap::value_parser!(u32).range(1..=1000))]
+    pub repeat: u32,
     /// Print one JSON line per problem.
     #[arg(long)]
     pub json: bool,
@@ -305,16 +309,25 @@ pub fn bench_plan(args: &BenchPlanArgs) -> anyhow::Result<Value> {
                 .collect::<anyhow::Result<Vec<_>>>()?;
             let goal = Goal::any_of(goals)?;
             let checker = SphereChecker::new(&model, &arm, &scene)?;
-            let mut mv = DiscreteMotionValidator::new(space.clone(), checker);
-            let t = Instant::now();
-            let s = kind.solve(
-                args.seed,
-                &mut mv,
-                &start,
-                &goal,
-                &termination.with_first_solution(),
-            )?;
-            let plan_us = t.elapsed().as_secs_f64() * 1e6;
+            let fresh = DiscreteMotionValidator::new(space.clone(), checker);
+            let mut times = Vec::with_capacity(args.repeat as usize);
+            let mut run = None;
+            for _ in 0..args.repeat {
+                let mut mv = fresh.clone();
+                let t = Instant::now();
+                let s = kind.solve(
+                    args.seed,
+                    &mut mv,
+                    &start,
+                    &goal,
+                    &termination.with_first_solution(),
+                )?;
+                times.push(t.elapsed().as_secs_f64() * 1e6);
+                run = Some((s, mv));
+            }
+            let (s, mut mv) = run.context("no planning run")?;
+            times.sort_by(f64::total_cmp);
+            let plan_us = percentile(&times, 0.5);
             let plan_checks = s.collision_checks;
             let t = Instant::now();
             let short = if args.simplify && s.is_exact() {

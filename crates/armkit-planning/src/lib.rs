@@ -9,6 +9,7 @@
 
 pub mod error;
 pub mod goal;
+pub mod lanes;
 pub mod motion;
 pub mod nearest;
 pub mod planner;

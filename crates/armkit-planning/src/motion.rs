@@ -1,6 +1,11 @@
 //! Motion validation: whether the straight joint-space segment between two configurations is
 //! free, checked at a fixed resolution (default 1/32 rad) in bisection (van der Corput) order,
 //! so that a collision in the middle of a long edge is found after a few checks.
+//!
+//! With a checker that takes batches of `B` configurations, the edge's `n` states are split
+//! into `B` consecutive blocks of `m = ⌈n/B⌉`, one per lane, and each round checks the same
+//! offset in every block (VAMP's "rake"): the first round covers the edge evenly at stride `m`,
+//! the later ones bisect the blocks.
 
 use crate::error::{PlanningError, Result};
 use crate::state_space::JointSpace;
@@ -29,6 +34,8 @@ pub struct DiscreteMotionValidator<C> {
     checker: C,
     resolution: f64,
     scratch: Vec<f64>,
+    /// Configurations of one batch, one after another.
+    batch: Vec<f64>,
     checks: u64,
 }
 
@@ -36,11 +43,13 @@ impl<C: StateValidityChecker> DiscreteMotionValidator<C> {
     /// A validator with the default resolution of 1/32 rad.
     pub fn new(space: JointSpace, checker: C) -> Self {
         let scratch = vec![0.0; space.dim()];
+        let batch = vec![0.0; space.dim() * checker.batch_size().max(1)];
         Self {
             space,
             checker,
             resolution: DEFAULT_RESOLUTION,
             scratch,
+            batch,
             checks: 0,
         }
     }
@@ -97,12 +106,16 @@ impl<C: StateValidityChecker> MotionValidator for DiscreteMotionValidator<C> {
     }
 
     fn check_motion(&mut self, a: &[f64], b: &[f64]) -> bool {
-        self.checks += 1;
-        if !self.checker.is_valid(b) {
-            return false;
-        }
         let n = (self.space.distance(a, b) / self.resolution).ceil();
         if !n.is_finite() {
+            return false;
+        }
+        let lanes = self.checker.batch_size();
+        if lanes > 1 && n >= 2.0 {
+            return self.check_raked(a, b, n as usize, lanes);
+        }
+        self.checks += 1;
+        if !self.checker.is_valid(b) {
             return false;
         }
         if n < 2.0 {
@@ -131,6 +144,45 @@ impl<C: StateValidityChecker> MotionValidator for DiscreteMotionValidator<C> {
     #[inline]
     fn collision_checks(&self) -> u64 {
         self.checks
+    }
+}
+
+impl<C: StateValidityChecker> DiscreteMotionValidator<C> {
+    /// The states `k/n`, `k = 1..=n`, of the edge `a → b` in rounds of `lanes` (see the module
+    /// documentation); `n ≥ 2`.
+    fn check_raked(&mut self, a: &[f64], b: &[f64], n: usize, lanes: usize) -> bool {
+        let dim = self.space.dim();
+        let m = n.div_ceil(lanes);
+        let round = |offset: usize, this: &mut Self| {
+            let mut distinct = 0;
+            for lane in 0..lanes {
+                let k = (lane * m + offset).min(n);
+                distinct += usize::from(lane * m + offset <= n);
+                let out = &mut this.batch[lane * dim..(lane + 1) * dim];
+                this.space.interpolate(a, b, k as f64 / n as f64, out);
+            }
+            this.checks += distinct.max(1) as u64;
+            this.checker.all_valid(&this.batch, dim)
+        };
+        // First the block ends (b among them), then offsets 1..m by decreasing stride.
+        if !round(m, self) {
+            return false;
+        }
+        if m < 2 {
+            return true;
+        }
+        let mut stride = 1usize << (usize::BITS - 1 - (m - 1).leading_zeros());
+        while stride > 0 {
+            let mut offset = stride;
+            while offset < m {
+                if !round(offset, self) {
+                    return false;
+                }
+                offset += 2 * stride;
+            }
+            stride /= 2;
+        }
+        true
     }
 }
 
@@ -194,4 +246,94 @@ pub fn first_violation(
 /// Joint-space length of a path, the sum of the weighted distances of its segments [rad].
 pub fn path_length(space: &JointSpace, path: &[Vec<f64>]) -> f64 {
     path.windows(2).map(|w| space.distance(&w[0], &w[1])).sum()
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// A checker taking batches of `lanes`, recording every configuration it is shown; a
+    /// configuration is in collision when its first coordinate lies in `blocked`.
+    struct Recorder {
+        lanes: usize,
+        blocked: std::ops::Range<f64>,
+        seen: Vec<f64>,
+    }
+
+    impl StateValidityChecker for Recorder {
+        fn is_valid(&mut self, q: &[f64]) -> bool {
+            self.seen.push(q[0]);
+            !self.blocked.contains(&q[0])
+        }
+        fn batch_size(&self) -> usize {
+            self.lanes
+        }
+        fn all_valid(&mut self, qs: &[f64], dim: usize) -> bool {
+            assert_eq!(qs.len(), dim * self.lanes);
+            // Every configuration is recorded, as a batch is evaluated whole.
+            let verdicts: Vec<bool> = qs.chunks(dim).map(|q| self.is_valid(q)).collect();
+            verdicts.iter().all(|&v| v)
+        }
+    }
+
+    fn validator(lanes: usize, blocked: std::ops::Range<f64>) -> DiscreteMotionValidator<Recorder> {
+        let space = JointSpace::new(&[-10.0, -1.0], &[10.0, 1.0]).unwrap();
+        let checker = Recorder {
+            lanes,
+            blocked,
+            seen: Vec::new(),
+        };
+        DiscreteMotionValidator::new(space, checker)
+    }
+
+    #[test]
+    fn raked_edges_visit_every_state_and_the_end_first() {
+        for (lanes, n) in [
+            (8usize, 2usize),
+            (8, 7),
+            (8, 8),
+            (8, 9),
+            (8, 64),
+            (8, 101),
+            (4, 33),
+        ] {
+            let mut mv = validator(lanes, 100.0..100.0);
+            let b = n as f64 * DEFAULT_RESOLUTION;
+            assert!(mv.check_motion(&[0.0, 0.0], &[b, 0.0]));
+            let seen = &mv.checker.seen;
+            // The end state is in the first round.
+            assert!(seen[..lanes].iter().any(|&x| (x - b).abs() < 1e-12));
+            let mut ks: Vec<i64> = seen
+                .iter()
+                .map(|x| (x / DEFAULT_RESOLUTION).round() as i64)
+                .collect();
+            ks.sort_unstable();
+            ks.dedup();
+            assert_eq!(
+                ks,
+                (1..=n as i64).collect::<Vec<_>>(),
+                "lanes {lanes}, n {n}"
+            );
+            // The first round spreads over the edge: its states are m = ⌈n/lanes⌉ apart.
+            let m = n.div_ceil(lanes) as f64 * DEFAULT_RESOLUTION;
+            let first = &seen[..lanes];
+            assert!(first.iter().all(|&x| {
+                let k = x / m;
+                (k - k.round()).abs() < 1e-9 || (x - b).abs() < 1e-12
+            }));
+        }
+    }
+
+    #[test]
+    fn raked_edges_find_a_short_obstacle_and_stop() {
+        // An obstacle one state wide on a 100-state edge: blocks of m = 13 states, and state
+        // 34 = 2·13 + 8 has offset 8, the first one bisected after the block ends.
+        let k = 34.0 * DEFAULT_RESOLUTION;
+        let mut mv = validator(8, k - 1e-9..k + 1e-9);
+        assert!(!mv.check_motion(&[0.0, 0.0], &[100.0 * DEFAULT_RESOLUTION, 0.0]));
+        assert_eq!(mv.checker.seen.len(), 16);
+        // The same edge with single-state checking.
+        let mut mv = validator(1, k - 1e-9..k + 1e-9);
+        assert!(!mv.check_motion(&[0.0, 0.0], &[100.0 * DEFAULT_RESOLUTION, 0.0]));
+    }
 }

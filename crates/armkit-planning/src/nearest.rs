@@ -104,9 +104,12 @@ impl Tree {
                 }
             }
         } else {
-            // Blocks of LANES nodes, joint by joint: independent lanes, vectorised.
+            // Blocks of LANES nodes, joint by joint: independent lanes, vectorised; each lane
+            // keeps its own best (a select, no branch), reduced after the scan.
             let n = self.len();
             let blocks = n / LANES;
+            let mut lane_d = [f64::INFINITY; LANES];
+            let mut lane_i = [0u32; LANES];
             for b in 0..blocks {
                 let base = b * LANES;
                 let mut acc = [0.0f64; LANES];
@@ -118,10 +121,16 @@ impl Tree {
                         acc[k] += wj * x * x;
                     }
                 }
-                for (k, &a) in acc.iter().enumerate() {
-                    if a < best.1 {
-                        best = ((base + k) as u32, a);
-                    }
+                for k in 0..LANES {
+                    let closer = acc[k] < lane_d[k];
+                    lane_d[k] = if closer { acc[k] } else { lane_d[k] };
+                    lane_i[k] = if closer { (base + k) as u32 } else { lane_i[k] };
+                }
+            }
+            for k in 0..LANES {
+                // Ties go to the lower index, as in a plain scan.
+                if lane_d[k] < best.1 || (lane_d[k] == best.1 && lane_i[k] < best.0) {
+                    best = (lane_i[k], lane_d[k]);
                 }
             }
             for i in blocks * LANES..n {

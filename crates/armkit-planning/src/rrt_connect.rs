@@ -1,7 +1,14 @@
 //! RRT-Connect: two trees, one from the start and one from the goals, grown towards random
-//! samples in turn; after each extension the other tree greedily connects to the new node
+//! samples; after each extension the other tree greedily connects to the new node
 //! (J. J. Kuffner and S. M. LaValle, "RRT-Connect: An efficient approach to single-query path
 //! planning", ICRA 2000).
+//!
+//! Two refinements, both on by default, save collision checks:
+//! * dynamic domain (A. Yershova, L. Jaillet, T. Siméon and S. M. LaValle, "Dynamic-domain
+//!   RRTs: efficient exploration by controlling the sampling domain", ICRA 2005): a node whose
+//!   extension failed gets a radius, and samples farther from it than that radius are dropped
+//!   before any check; the radius shrinks on further failures and grows on successes;
+//! * balance: the smaller tree is the one extended, so neither tree grows alone into a dead end.
 //!
 //! Before any sampling the direct start → goal edges are tried. Both trees live in flat arrays
 //! sized once per call, so the extend/connect loop does not allocate until they outgrow it.
@@ -22,18 +29,41 @@ const TREE_CAPACITY: usize = 4096;
 pub struct RrtConnect {
     range: f64,
     seed: u64,
+    dynamic_domain: bool,
+    balance: bool,
 }
+
+/// Dynamic-domain radius given to a node at its first failed extension [rad].
+const DOMAIN_RADIUS: f64 = 4.0;
+/// Smallest dynamic-domain radius [rad].
+const DOMAIN_MIN_RADIUS: f64 = 1.0;
+/// Relative change of a node's radius per failure (shrink) or success (grow).
+const DOMAIN_RATE: f64 = 1e-4;
 
 impl RrtConnect {
     /// Default extension range [rad].
     pub const DEFAULT_RANGE: f64 = 2.0;
 
-    /// RRT-Connect with the default range and the given seed.
+    /// RRT-Connect with the default range, dynamic domain and balancing, and the given seed.
     pub fn new(seed: u64) -> Self {
         Self {
             range: Self::DEFAULT_RANGE,
             seed,
+            dynamic_domain: true,
+            balance: true,
         }
+    }
+
+    /// Turns dynamic-domain sampling on or off.
+    pub fn with_dynamic_domain(mut self, on: bool) -> Self {
+        self.dynamic_domain = on;
+        self
+    }
+
+    /// Turns tree balancing on or off (off: the trees take turns).
+    pub fn with_balance(mut self, on: bool) -> Self {
+        self.balance = on;
+        self
     }
 
     /// Sets the extension range [rad]: the longest edge added in one extension (finite, > 0).
@@ -68,9 +98,14 @@ impl RrtConnect {
         let dim = space.dim();
         let mut a = Tree::with_capacity(dim, TREE_CAPACITY);
         let mut b = Tree::with_capacity(dim, TREE_CAPACITY);
+        // Dynamic-domain radius per node (squared; infinite until an extension fails).
+        let mut ra: Vec<f64> = Vec::with_capacity(TREE_CAPACITY);
+        let mut rb: Vec<f64> = Vec::with_capacity(TREE_CAPACITY);
         a.push(start, NO_PARENT);
+        ra.push(f64::INFINITY);
         for &g in &goals {
             b.push(&configs[g], NO_PARENT);
+            rb.push(f64::INFINITY);
         }
         let goal_roots = goals.len() as u32;
         let mut a_is_start = true;
@@ -89,6 +124,12 @@ impl RrtConnect {
             let Some((near, d2)) = a.nearest(&space, &q_rand) else {
                 continue;
             };
+            let domain2 = ra[near as usize];
+            if self.dynamic_domain && d2 > domain2 {
+                // Outside the nearest node's domain: drop the sample, check nothing.
+                self.next_tree(&mut a, &mut b, &mut ra, &mut rb, &mut a_is_start);
+                continue;
+            }
             if d2 > range2 {
                 let t = self.range / d2.sqrt();
                 space.interpolate(a.state(near), &q_rand, t, &mut q_new);
@@ -97,10 +138,14 @@ impl RrtConnect {
             }
             if mv.check_motion(a.state(near), &q_new) {
                 let added = a.push(&q_new, near);
+                ra.push(f64::INFINITY);
+                if self.dynamic_domain && domain2.is_finite() {
+                    ra[near as usize] = domain2 * (1.0 + DOMAIN_RATE).powi(2);
+                }
                 // Greedy connect of tree `b` to the new node.
-                if let Some(joint) =
-                    connect(mv, &space, &mut b, &q_new, &mut q_rand, range2, self.range)
-                {
+                let joint = connect(mv, &space, &mut b, &q_new, &mut q_rand, range2, self.range);
+                rb.resize(b.len(), f64::INFINITY);
+                if let Some(joint) = joint {
                     let (start_tree, start_node, goal_tree, goal_node) = if a_is_start {
                         (&a, added, &b, joint)
                     } else {
@@ -119,9 +164,33 @@ impl RrtConnect {
                     let g = goals[root as usize];
                     return Ok(finish(mv, &clock, checks0, path, Some(g), iteration));
                 }
+            } else if self.dynamic_domain {
+                let r = &mut ra[near as usize];
+                *r = if r.is_finite() {
+                    (*r * (1.0 - DOMAIN_RATE).powi(2)).max(DOMAIN_MIN_RADIUS * DOMAIN_MIN_RADIUS)
+                } else {
+                    DOMAIN_RADIUS * DOMAIN_RADIUS
+                };
             }
-            std::mem::swap(&mut a, &mut b);
-            a_is_start = !a_is_start;
+            self.next_tree(&mut a, &mut b, &mut ra, &mut rb, &mut a_is_start);
+        }
+    }
+
+    /// Picks the tree to extend next: the other one, or with balancing the smaller one (the
+    /// other when their sizes are within a factor of two of each other).
+    fn next_tree(
+        &self,
+        a: &mut Tree,
+        b: &mut Tree,
+        ra: &mut Vec<f64>,
+        rb: &mut Vec<f64>,
+        a_is_start: &mut bool,
+    ) {
+        let (na, nb) = (a.len() as f64, b.len() as f64);
+        if !self.balance || nb <= na || (nb - na) < na {
+            std::mem::swap(a, b);
+            std::mem::swap(ra, rb);
+            *a_is_start = !*a_is_start;
         }
     }
 }

@@ -19,6 +19,7 @@ use armkit_collision::{
 use nalgebra::{Isometry3, Vector3};
 
 use crate::error::{PlanningError, Result};
+use crate::lanes::{LaneChain, LaneFrames, LaneSpheres, LANES};
 use crate::state_space::{JointSpace, Sampler};
 
 /// Decides whether one configuration is collision-free. Joint limits are checked by the
@@ -26,6 +27,18 @@ use crate::state_space::{JointSpace, Sampler};
 pub trait StateValidityChecker {
     /// Whether configuration `q` (of the space's dimension, finite) is free.
     fn is_valid(&mut self, q: &[f64]) -> bool;
+
+    /// How many configurations [`Self::all_valid`] checks for the price of one: 1 unless the
+    /// checker works on several at once.
+    fn batch_size(&self) -> usize {
+        1
+    }
+
+    /// Whether every configuration in `qs` (stored one after another, `dim` values each) is
+    /// free. A batched checker may answer conservatively: it never calls a colliding batch free.
+    fn all_valid(&mut self, qs: &[f64], dim: usize) -> bool {
+        qs.chunks_exact(dim).all(|q| self.is_valid(q))
+    }
 }
 
 impl<F: FnMut(&[f64]) -> bool> StateValidityChecker for F {
@@ -163,7 +176,9 @@ impl ArmGeometry {
 }
 
 /// Robot–scene and self-collision checking for sphere robots (structure-of-arrays layout).
-/// Allocation-free per configuration.
+/// One configuration is checked in `f64` ([`StateValidityChecker::is_valid`]); batches of
+/// [`LANES`] are checked at once in padded single precision ([`crate::lanes`]), which is what
+/// edge checks use. Allocation-free per configuration.
 #[derive(Clone, Debug)]
 pub struct SphereChecker {
     model: Model,
@@ -172,6 +187,11 @@ pub struct SphereChecker {
     scene: SphereScene,
     /// (geometry link, joint) of every link with spheres that moves.
     moving: Vec<(usize, usize)>,
+    chain: LaneChain,
+    frames: LaneFrames,
+    lanes: LaneSpheres,
+    /// Scratch: `q_lanes[j][l]`, joint `j` of the batch's configuration `l`.
+    q_lanes: Vec<[f64; LANES]>,
 }
 
 impl SphereChecker {
@@ -179,7 +199,7 @@ impl SphereChecker {
     /// spheres).
     pub fn new(model: &Model, arm: &ArmGeometry, scene: &Scene) -> Result<Self> {
         let mut robot = SphereRobot::from_robot(&arm.geometry)?;
-        let scene = SphereScene::from_scene(scene)?;
+        let sphere_scene = SphereScene::from_scene(scene)?;
         let mut moving = Vec::new();
         for (link, joint) in arm.link_joint.iter().enumerate() {
             match joint {
@@ -191,13 +211,29 @@ impl SphereChecker {
                 ),
             }
         }
+        let chain = LaneChain::new(model);
+        let lanes = LaneSpheres::new(&chain, &arm.geometry, &arm.link_joint, scene)?;
         Ok(Self {
             model: model.clone(),
             data: Data::new(model),
             robot,
-            scene,
+            scene: sphere_scene,
             moving,
+            frames: chain.frames(),
+            q_lanes: vec![[0.0; LANES]; chain.dof()],
+            chain,
+            lanes,
         })
+    }
+
+    /// Whether any of the (up to [`LANES`]) configurations gathered in `q_lanes` collides.
+    fn lanes_collide(&mut self) -> bool {
+        #[cfg(target_arch = "x86_64")]
+        if std::arch::is_x86_feature_detected!("avx2") {
+            // SAFETY: the CPU supports AVX2, the only feature the function enables.
+            return unsafe { lanes_collide_avx2(self) };
+        }
+        lanes_collide_portable(self)
     }
 
     /// The posed sphere robot (after the last check).
@@ -219,6 +255,46 @@ impl StateValidityChecker for SphereChecker {
         }
         !self.robot.in_collision(&self.scene)
     }
+
+    fn batch_size(&self) -> usize {
+        LANES
+    }
+
+    fn all_valid(&mut self, qs: &[f64], dim: usize) -> bool {
+        if dim != self.q_lanes.len() || qs.len() % dim != 0 {
+            return false;
+        }
+        for batch in qs.chunks(dim * LANES) {
+            let count = batch.len() / dim;
+            for (j, lanes) in self.q_lanes.iter_mut().enumerate() {
+                for (l, v) in lanes.iter_mut().enumerate() {
+                    // Short batches repeat their last configuration.
+                    *v = batch[l.min(count - 1) * dim + j];
+                }
+            }
+            let in_range = self.q_lanes.iter().flatten().all(|v| v.abs() < 1e5);
+            if !in_range {
+                return qs.chunks_exact(dim).all(|q| self.is_valid(q));
+            }
+            if self.lanes_collide() {
+                return false;
+            }
+        }
+        true
+    }
+}
+
+/// [`lanes_collide_portable`] compiled for AVX2: one instruction per eight lanes.
+#[cfg(target_arch = "x86_64")]
+#[target_feature(enable = "avx2")]
+unsafe fn lanes_collide_avx2(c: &mut SphereChecker) -> bool {
+    lanes_collide_portable(c)
+}
+
+#[inline(always)]
+fn lanes_collide_portable(c: &mut SphereChecker) -> bool {
+    c.chain.forward(&c.q_lanes, &mut c.frames);
+    c.lanes.any_collision(&c.frames)
 }
 
 /// Robot–scene and self-collision checking for any geometry (parry narrow phase).
@@ -293,6 +369,20 @@ impl StateValidityChecker for ArmChecker {
         match self {
             Self::Spheres(c) => c.is_valid(q),
             Self::General(c) => c.is_valid(q),
+        }
+    }
+
+    fn batch_size(&self) -> usize {
+        match self {
+            Self::Spheres(c) => c.batch_size(),
+            Self::General(c) => c.batch_size(),
+        }
+    }
+
+    fn all_valid(&mut self, qs: &[f64], dim: usize) -> bool {
+        match self {
+            Self::Spheres(c) => c.all_valid(qs, dim),
+            Self::General(c) => c.all_valid(qs, dim),
         }
     }
 }

@@ -174,12 +174,11 @@ impl Se3 {
         Ok(Self::new(rotation, m.fixed_view::<3, 1>(0, 3).into()))
     }
 
-    /// The transform as an nalgebra isometry.
+    /// The transform as an nalgebra isometry. The rotation is taken as orthonormal (as every
+    /// `Se3` built by composition is): Shepperd's closed form, then normalisation, instead of
+    /// nalgebra's iterative nearest-rotation fit.
     pub fn to_isometry(&self) -> Isometry3<f64> {
-        Isometry3::from_parts(
-            Translation3::from(self.translation),
-            UnitQuaternion::from_matrix(&self.rotation),
-        )
+        Isometry3::from_parts(Translation3::from(self.translation), self.quaternion())
     }
 
     /// A transform from an nalgebra isometry.
@@ -190,9 +189,11 @@ impl Se3 {
         )
     }
 
-    /// The orientation as a unit quaternion.
+    /// The orientation as a unit quaternion (the rotation taken as orthonormal).
     pub fn quaternion(&self) -> UnitQuaternion<f64> {
-        UnitQuaternion::from_matrix(&self.rotation)
+        let q =
+            UnitQuaternion::from_rotation_matrix(&Rotation3::from_matrix_unchecked(self.rotation));
+        UnitQuaternion::new_normalize(q.into_inner())
     }
 }
 

@@ -1,0 +1,215 @@
+//! Forward kinematics of a joint tree for [`LANES`] configurations at once.
+//!
+//! Each joint frame is turned by a constant rotation `C` whose z column is the joint axis, so
+//! that every joint rotates about (or slides along) its own z: with `G = world_t_joint · C`,
+//! `G_i = G_parent · P_i · Rz(q_i)` for the constant `P_i = C_parentᵀ · placement_i · C_i`
+//! (Craig's convention of putting the joint on z). Crossing a joint then costs one matrix
+//! product with a constant and one planar rotation per lane.
+
+use armkit::model::{JointKind, Model};
+use nalgebra::{Matrix3, Vector3};
+
+use super::f8::{F8, LANES};
+
+/// A rotation (row-major) and translation per lane.
+#[derive(Clone, Copy, Debug, Default)]
+pub struct LaneFrame {
+    /// `r[3·i + j]`: row `i`, column `j`.
+    pub r: [F8; 9],
+    /// Translation [m].
+    pub t: [F8; 3],
+}
+
+impl LaneFrame {
+    /// Lane-wise `self · p` for a point `p` given in the frame [m].
+    #[inline(always)]
+    pub fn point(&self, p: &[f32; 3]) -> [F8; 3] {
+        let r = &self.r;
+        [
+            r[0] * p[0] + r[1] * p[1] + r[2] * p[2] + self.t[0],
+            r[3] * p[0] + r[4] * p[1] + r[5] * p[2] + self.t[1],
+            r[6] * p[0] + r[7] * p[1] + r[8] * p[2] + self.t[2],
+        ]
+    }
+}
+
+/// One joint's constants, in single precision.
+#[derive(Clone, Copy, Debug)]
+struct LaneJoint {
+    parent: Option<usize>,
+    /// `P = C_parentᵀ · placement · C`, row-major rotation and translation.
+    pr: [f32; 9],
+    pt: [f32; 3],
+    prismatic: bool,
+}
+
+/// The turned joint tree of a model.
+#[derive(Clone, Debug)]
+pub struct LaneChain {
+    joints: Vec<LaneJoint>,
+    /// Per joint, the turn `C` (joint frame to turned frame), in `f64`.
+    turns: Vec<Matrix3<f64>>,
+}
+
+/// Per joint, the turned frames of the last [`LaneChain::forward`] call.
+#[derive(Clone, Debug)]
+pub struct LaneFrames {
+    frames: Vec<LaneFrame>,
+}
+
+impl LaneFrames {
+    /// The turned frame of joint `j`.
+    #[inline(always)]
+    pub fn joint(&self, j: usize) -> &LaneFrame {
+        &self.frames[j]
+    }
+}
+
+/// A rotation whose third column is the unit vector `a`.
+fn turn_to(a: &Vector3<f64>) -> Matrix3<f64> {
+    if (a - Vector3::z()).norm() < 1e-15 {
+        return Matrix3::identity();
+    }
+    let helper = if a.x.abs() < 0.9 {
+        Vector3::x()
+    } else {
+        Vector3::y()
+    };
+    let x = (helper - a * a.dot(&helper)).normalize();
+    let y = a.cross(&x);
+    Matrix3::from_columns(&[x, y, *a])
+}
+
+impl LaneChain {
+    /// The turned tree of `model` (joints ordered parent first, as models are built).
+    pub fn new(model: &Model) -> Self {
+        let turns: Vec<Matrix3<f64>> = model
+            .joints
+            .iter()
+            .map(|j| turn_to(&j.axis.vector()))
+            .collect();
+        let joints = model
+            .joints
+            .iter()
+            .enumerate()
+            .map(|(i, j)| {
+                let parent_turn = j.parent.map_or(Matrix3::identity(), |p| turns[p]);
+                let r = parent_turn.transpose() * j.placement.rotation * turns[i];
+                let t = parent_turn.transpose() * j.placement.translation;
+                LaneJoint {
+                    parent: j.parent,
+                    pr: std::array::from_fn(|k| r[(k / 3, k % 3)] as f32),
+                    pt: std::array::from_fn(|k| t[k] as f32),
+                    prismatic: j.kind == JointKind::Prismatic,
+                }
+            })
+            .collect();
+        Self { joints, turns }
+    }
+
+    /// Number of joints.
+    pub fn dof(&self) -> usize {
+        self.joints.len()
+    }
+
+    /// `Cᵀ · p`: a point `p` of joint `j`'s frame [m] in its turned frame.
+    pub fn to_turned(&self, j: usize, p: &Vector3<f64>) -> Vector3<f64> {
+        self.turns[j].transpose() * p
+    }
+
+    /// Storage for the frames of this chain.
+    pub fn frames(&self) -> LaneFrames {
+        LaneFrames {
+            frames: vec![LaneFrame::default(); self.joints.len()],
+        }
+    }
+
+    /// Poses every turned joint frame for the configurations `q[j][l]` (joint `j`, lane `l`;
+    /// finite, `|q| < 1e5`). Allocation-free.
+    #[inline(always)]
+    pub fn forward(&self, q: &[[f64; LANES]], out: &mut LaneFrames) {
+        for (i, joint) in self.joints.iter().enumerate() {
+            let parent = match joint.parent {
+                Some(p) => out.frames[p],
+                None => LaneFrame {
+                    r: std::array::from_fn(|k| F8::splat(if k % 4 == 0 { 1.0 } else { 0.0 })),
+                    t: [F8::splat(0.0); 3],
+                },
+            };
+            let (pr, pt) = (&joint.pr, &joint.pt);
+            let g = &parent.r;
+            // M = G_parent · P_rot; t = G_parent · P_t + t_parent.
+            let mut m = [F8::splat(0.0); 9];
+            let mut t = parent.t;
+            for row in 0..3 {
+                let (g0, g1, g2) = (g[3 * row], g[3 * row + 1], g[3 * row + 2]);
+                for col in 0..3 {
+                    m[3 * row + col] = g0 * pr[col] + g1 * pr[3 + col] + g2 * pr[6 + col];
+                }
+                t[row] = t[row] + g0 * pt[0] + g1 * pt[1] + g2 * pt[2];
+            }
+            let frame = &mut out.frames[i];
+            if joint.prismatic {
+                for row in 0..3 {
+                    t[row] = t[row] + m[3 * row + 2] * F8(q[i].map(|v| v as f32));
+                }
+                frame.r = m;
+            } else {
+                // M · Rz(q): columns (c·m0 + s·m1, c·m1 − s·m0, m2).
+                let (s, c) = F8::sin_cos(&q[i]);
+                for row in 0..3 {
+                    let (m0, m1) = (m[3 * row], m[3 * row + 1]);
+                    frame.r[3 * row] = c * m0 + s * m1;
+                    frame.r[3 * row + 1] = c * m1 - s * m0;
+                    frame.r[3 * row + 2] = m[3 * row + 2];
+                }
+            }
+            frame.t = t;
+        }
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use armkit::kinematics::forward_kinematics;
+    use armkit::model::presets;
+    use armkit::Data;
+
+    #[test]
+    #[allow(clippy::needless_range_loop)] // `l` picks one lane of every joint's vector
+    fn lanes_match_forward_kinematics() {
+        for name in ["ur5e", "rm65", "panda"] {
+            let model = presets::preset(name).unwrap();
+            let chain = LaneChain::new(&model);
+            let mut frames = chain.frames();
+            let mut data = Data::new(&model);
+            let n = model.nv();
+            let mut q = vec![[0.0; LANES]; n];
+            for (j, col) in q.iter_mut().enumerate() {
+                for (l, v) in col.iter_mut().enumerate() {
+                    *v = ((j * 7 + l * 13) as f64 * 0.731).sin() * 3.0;
+                }
+            }
+            chain.forward(&q, &mut frames);
+            let probe = Vector3::new(0.1, -0.2, 0.3);
+            for l in 0..LANES {
+                let ql: Vec<f64> = q.iter().map(|col| col[l]).collect();
+                let placements = forward_kinematics(&model, &mut data, &ql).unwrap();
+                for (j, placement) in placements.iter().enumerate() {
+                    let expected = placement.transform_point(&probe);
+                    let p = chain.to_turned(j, &probe);
+                    let got = frames.joint(j).point(&[p.x as f32, p.y as f32, p.z as f32]);
+                    for k in 0..3 {
+                        assert!(
+                            (got[k].0[l] as f64 - expected[k]).abs() < 5e-6,
+                            "joint {j} lane {l}: {} vs {}",
+                            got[k].0[l],
+                            expected[k]
+                        );
+                    }
+                }
+            }
+        }
+    }
+}

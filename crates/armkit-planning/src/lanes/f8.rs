@@ -1,0 +1,205 @@
+//! [`F8`]: eight `f32` lanes with element-wise arithmetic written as fixed-length loops, which
+//! the compiler turns into one AVX instruction (or two SSE instructions) each.
+
+use std::ops::{Add, Mul, Neg, Sub};
+
+/// Number of lanes: configurations checked at once.
+pub const LANES: usize = 8;
+
+/// Eight single-precision lanes.
+#[derive(Clone, Copy, Debug, Default, PartialEq)]
+#[repr(C, align(32))]
+pub struct F8(pub [f32; LANES]);
+
+macro_rules! lanewise {
+    ($a:expr, $b:expr, |$x:ident, $y:ident| $e:expr) => {{
+        let (a, b) = ($a.0, $b.0);
+        let mut out = [0.0f32; LANES];
+        for l in 0..LANES {
+            let ($x, $y) = (a[l], b[l]);
+            out[l] = $e;
+        }
+        F8(out)
+    }};
+}
+
+impl F8 {
+    /// Every lane `v`.
+    #[inline(always)]
+    pub fn splat(v: f32) -> Self {
+        Self([v; LANES])
+    }
+
+    /// Lane-wise `max(self, o)` (`o` when either is NaN).
+    #[inline(always)]
+    pub fn max(self, o: Self) -> Self {
+        lanewise!(self, o, |x, y| if x > y { x } else { y })
+    }
+
+    /// Lane-wise `|self|`.
+    #[inline(always)]
+    pub fn abs(self) -> Self {
+        let mut out = self.0;
+        for v in &mut out {
+            *v = f32::from_bits(v.to_bits() & 0x7fff_ffff);
+        }
+        Self(out)
+    }
+
+    /// Lane-wise square root.
+    #[inline(always)]
+    pub fn sqrt(self) -> Self {
+        let mut out = self.0;
+        for v in &mut out {
+            *v = v.sqrt();
+        }
+        Self(out)
+    }
+
+    /// The lanes where `self < o`.
+    #[inline(always)]
+    pub fn lt(self, o: Self) -> M8 {
+        M8(std::array::from_fn(|l| -i32::from(self.0[l] < o.0[l])))
+    }
+
+    /// Sines and cosines of `f64` angles \[rad\], `|x| < 1e5`: reduction by π/2 in `f64`, then
+    /// Cephes' `sinf`/`cosf` minimax polynomials on `[−π/4, π/4]` in `f32` (error ≈ 1e-7).
+    #[inline(always)]
+    pub fn sin_cos(x: &[f64; LANES]) -> (Self, Self) {
+        const SHIFTER: f64 = 6_755_399_441_055_744.0;
+        const PIO2_1: f64 = 1.570_796_326_734_125_6;
+        const PIO2_2: f64 = 6.077_100_506_303_966e-11;
+        let mut s = [0.0f32; LANES];
+        let mut c = [0.0f32; LANES];
+        for l in 0..LANES {
+            let shifted = x[l] * std::f64::consts::FRAC_2_PI + SHIFTER;
+            let quadrant = shifted.to_bits() as u32;
+            let k = shifted - SHIFTER;
+            let r = ((x[l] - k * PIO2_1) - k * PIO2_2) as f32;
+            let z = r * r;
+            let sr = r + r * z * (-1.666_665_5e-1 + z * (8.332_161e-3 + z * -1.951_529_6e-4));
+            let cr = 1.0 - 0.5 * z
+                + z * z * (4.166_664_6e-2 + z * (-1.388_731_6e-3 + z * 2.443_315_7e-5));
+            let (sv, cv) = if quadrant & 1 == 0 {
+                (sr, cr)
+            } else {
+                (cr, sr)
+            };
+            // Quadrants 2 and 3 negate the sine, 1 and 2 the cosine.
+            let s_sign = (quadrant & 2) << 30;
+            let c_sign = (quadrant.wrapping_add(1) & 2) << 30;
+            s[l] = f32::from_bits(sv.to_bits() ^ s_sign);
+            c[l] = f32::from_bits(cv.to_bits() ^ c_sign);
+        }
+        (Self(s), Self(c))
+    }
+}
+
+/// A set of lanes: all bits set in a member lane, clear elsewhere (the layout of a SIMD
+/// comparison result, so sets stay in vector registers).
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub struct M8(pub [i32; LANES]);
+
+impl M8 {
+    /// Whether the set has a lane.
+    #[inline(always)]
+    pub fn any(self) -> bool {
+        let mut acc = 0;
+        for l in 0..LANES {
+            acc |= self.0[l];
+        }
+        acc != 0
+    }
+}
+
+impl std::ops::BitAnd for M8 {
+    type Output = Self;
+    #[inline(always)]
+    fn bitand(self, o: Self) -> Self {
+        Self(std::array::from_fn(|l| self.0[l] & o.0[l]))
+    }
+}
+
+impl Add for F8 {
+    type Output = Self;
+    #[inline(always)]
+    fn add(self, o: Self) -> Self {
+        lanewise!(self, o, |x, y| x + y)
+    }
+}
+
+impl Sub for F8 {
+    type Output = Self;
+    #[inline(always)]
+    fn sub(self, o: Self) -> Self {
+        lanewise!(self, o, |x, y| x - y)
+    }
+}
+
+impl Mul for F8 {
+    type Output = Self;
+    #[inline(always)]
+    fn mul(self, o: Self) -> Self {
+        lanewise!(self, o, |x, y| x * y)
+    }
+}
+
+impl Mul<f32> for F8 {
+    type Output = Self;
+    #[inline(always)]
+    fn mul(self, o: f32) -> Self {
+        self * F8::splat(o)
+    }
+}
+
+impl Neg for F8 {
+    type Output = Self;
+    #[inline(always)]
+    fn neg(self) -> Self {
+        let mut out = self.0;
+        for v in &mut out {
+            *v = -*v;
+        }
+        Self(out)
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn sin_cos_matches_std_over_joint_ranges() {
+        let mut worst = 0.0f64;
+        for i in 0..20_000 {
+            let mut x = [0.0; LANES];
+            for (l, v) in x.iter_mut().enumerate() {
+                *v = -20.0 + 40.0 * ((i * LANES + l) as f64 / (20_000.0 * LANES as f64));
+            }
+            let (s, c) = F8::sin_cos(&x);
+            for ((x, s), c) in x.iter().zip(s.0).zip(c.0) {
+                worst = worst
+                    .max((s as f64 - x.sin()).abs())
+                    .max((c as f64 - x.cos()).abs());
+            }
+        }
+        assert!(worst < 3e-7, "worst error {worst}");
+    }
+
+    #[test]
+    fn lane_ops() {
+        let a = F8([1.0, -2.0, 3.0, -4.0, 5.0, -6.0, 7.0, -8.0]);
+        let b = F8::splat(2.0);
+        assert_eq!((a * b).0[1], -4.0);
+        assert_eq!((a - b).0[2], 1.0);
+        assert_eq!(a.abs().0[3], 4.0);
+        assert_eq!(a.max(b).0[1], 2.0);
+        assert_eq!((-a).0[0], -1.0);
+        assert_eq!(F8::splat(9.0).sqrt().0[5], 3.0);
+        let m = a.lt(F8::splat(-5.5));
+        assert_eq!(m.0, [0, 0, 0, 0, 0, -1, 0, -1]);
+        assert!(m.any());
+        assert!(!a.lt(F8::splat(-8.0)).any());
+        assert_eq!((m & a.lt(F8::splat(-7.0))).0, [0, 0, 0, 0, 0, 0, 0, -1]);
+    }
+}

@@ -1,0 +1,25 @@
+//! Collision checking of eight configurations at once, for sphere robots against primitive
+//! scenes, in the manner of VAMP (W. Thomason, Z. Kingston and L. E. Kavraki, "Motions in
+//! microseconds via vectorized sampling-based planning", ICRA 2024): every quantity of the
+//! forward kinematics and of the sphere tests is a vector of [`LANES`] `f32`, one lane per
+//! configuration, so one instruction advances all eight.
+//!
+//! * [`F8`]: the lane vector, plain arrays the compiler turns into SIMD code.
+//! * [`LaneChain`]: forward kinematics of a joint tree in lanes.
+//! * [`LaneSpheres`]: robot spheres and scene primitives; "does any lane collide".
+//!
+//! Single precision is made conservative by inflating every sphere by [`PADDING`], well above
+//! the worst rounding error of the chain, so a batch reported free is free in `f64` too.
+
+mod chain;
+mod f8;
+mod spheres;
+
+pub use chain::{LaneChain, LaneFrames};
+pub use f8::{F8, LANES, M8};
+pub use spheres::LaneSpheres;
+
+/// Radius added to every robot sphere in single precision [m]. The rounding error of posing a
+/// sphere two metres from the origin through six joints is a few micrometres (single precision
+/// resolves 1.2e-7 m at one metre; the sines carry 3e-7 relative error).
+pub const PADDING: f32 = 2e-5;

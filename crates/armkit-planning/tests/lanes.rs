@@ -1,0 +1,98 @@
+//! The eight-lane single-precision sphere checker against the `f64` sphere checker on the
+//! MotionBenchMaker UR5 scenes: a batch it calls free is free in `f64` (it is conservative), and
+//! it calls few free configurations colliding (its padding is small).
+
+use std::path::PathBuf;
+
+use armkit_collision::Scene;
+use armkit_planning::lanes::LANES;
+use armkit_planning::*;
+use serde_json::Value;
+
+fn mbm_dir() -> PathBuf {
+    PathBuf::from(env!("CARGO_MANIFEST_DIR")).join("../../tests/fixtures/mbm")
+}
+
+#[test]
+fn lanes_agree_with_f64_checker_on_every_mbm_scene() {
+    let dir = mbm_dir();
+    let model =
+        armkit_urdf::load_urdf(&dir.join("ur5_spherized.urdf"), &Default::default()).unwrap();
+    let srdf = std::fs::read_to_string(dir.join("ur5.srdf")).unwrap();
+    let arm = ArmGeometry::from_model(&model, Some(&srdf)).unwrap();
+    let problems: Value =
+        serde_json::from_str(&std::fs::read_to_string(dir.join("ur5_problems.json")).unwrap())
+            .unwrap();
+    let space = JointSpace::from_model(&model).unwrap();
+    let dim = space.dim();
+    let mut sampler = Sampler::new(17);
+    let (mut configs, mut free_configs, mut too_careful) = (0, 0, 0);
+    for (name, list) in problems["problems"].as_object().unwrap() {
+        let p = &list[0];
+        let scene = Scene::from_mbm_value(p, &dir).unwrap();
+        let mut checker = SphereChecker::new(&model, &arm, &scene).unwrap();
+        assert_eq!(checker.batch_size(), LANES);
+        // Random configurations, and configurations along edges from the start (near contact
+        // more often than random ones).
+        let start: Vec<f64> = serde_json::from_value(p["start"].clone()).unwrap();
+        let mut qs = Vec::new();
+        let mut q = vec![0.0; dim];
+        let mut e = vec![0.0; dim];
+        for k in 0..2000 {
+            sampler.sample(&space, &mut q);
+            if k % 2 == 0 {
+                qs.extend_from_slice(&q);
+            } else {
+                space.interpolate(&start, &q, (k % 7) as f64 / 7.0, &mut e);
+                qs.extend_from_slice(&e);
+            }
+        }
+        for batch in qs.chunks(dim * LANES) {
+            let exact: Vec<bool> = batch.chunks(dim).map(|q| checker.is_valid(q)).collect();
+            let lanes_free = checker.all_valid(batch, dim);
+            if lanes_free {
+                assert!(
+                    exact.iter().all(|&v| v),
+                    "{name}: lanes call a colliding batch free"
+                );
+            }
+            // One configuration at a time (a short batch repeats it).
+            for (q, &free) in batch.chunks(dim).zip(&exact) {
+                let lane_free = checker.all_valid(q, dim);
+                assert!(free || !lane_free, "{name}: lanes call {q:?} free");
+                configs += 1;
+                free_configs += free as usize;
+                too_careful += (free && !lane_free) as usize;
+            }
+        }
+    }
+    assert!(
+        free_configs > configs / 5,
+        "{free_configs} of {configs} free"
+    );
+    // The padding (tens of micrometres) may only matter for configurations that nearly touch.
+    assert!(
+        too_careful * 200 <= free_configs,
+        "{too_careful} of {free_configs} free configurations called colliding"
+    );
+}
+
+#[test]
+fn lanes_reject_bad_batches() {
+    let dir = mbm_dir();
+    let model =
+        armkit_urdf::load_urdf(&dir.join("ur5_spherized.urdf"), &Default::default()).unwrap();
+    let srdf = std::fs::read_to_string(dir.join("ur5.srdf")).unwrap();
+    let arm = ArmGeometry::from_model(&model, Some(&srdf)).unwrap();
+    let mut checker = SphereChecker::new(&model, &arm, &Scene::new()).unwrap();
+    let zeros = [0.0; 6 * 3];
+    assert!(checker.is_valid(&zeros[..6]) && checker.all_valid(&zeros, 6));
+    // Not a whole number of configurations.
+    assert!(!checker.all_valid(&[0.0; 7], 6));
+    // Wrong dimension.
+    assert!(!checker.all_valid(&[0.0; 10], 5));
+    // NaN is never free.
+    let mut q = vec![0.0; 6 * 3];
+    q[8] = f64::NAN;
+    assert!(!checker.all_valid(&q, 6));
+}
