@@ -84,6 +84,9 @@ impl Termination {
     }
 }
 
+/// Iterations between two readings of the clock.
+const CLOCK_STRIDE: u64 = 8;
+
 /// A running termination condition.
 #[derive(Clone, Copy, Debug)]
 pub(crate) struct Clock {
@@ -95,14 +98,16 @@ pub(crate) struct Clock {
 }
 
 impl Clock {
-    /// Whether to stop before iteration `iteration` (0-based).
+    /// Whether to stop before iteration `iteration` (0-based). The clock is read every
+    /// [`CLOCK_STRIDE`] iterations (an iteration takes microseconds; reading the clock is a
+    /// noticeable share of that).
     #[inline]
     pub(crate) fn expired(&self, iteration: u64) -> bool {
         if self.max_iterations.is_some_and(|m| iteration >= m) {
             return true;
         }
         match self.deadline {
-            Some(d) => Instant::now() >= d,
+            Some(d) => iteration % CLOCK_STRIDE == 0 && Instant::now() >= d,
             None => !self.unlimited_time && self.max_iterations.is_none(),
         }
     }

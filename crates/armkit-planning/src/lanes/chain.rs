@@ -33,6 +33,14 @@ impl LaneFrame {
     }
 }
 
+/// A column of a constant rotation: a signed coordinate axis (row `k`, negated or not), which
+/// costs no arithmetic to multiply by, or any other unit vector.
+#[derive(Clone, Copy, Debug, PartialEq)]
+enum Column {
+    Axis(usize, bool),
+    General,
+}
+
 /// One joint's constants, in single precision.
 #[derive(Clone, Copy, Debug)]
 struct LaneJoint {
@@ -40,7 +48,24 @@ struct LaneJoint {
     /// `P = C_parentᵀ · placement · C`, row-major rotation and translation.
     pr: [f32; 9],
     pt: [f32; 3],
+    /// The shape of each column of `pr` (URDF placements are mostly quarter turns).
+    columns: [Column; 3],
     prismatic: bool,
+}
+
+/// Placement entries this close to 0 or ±1 are taken as exact (URDFs write π/2 as
+/// 1.57079632679, whose cosine is 4.9e-12).
+const EXACT: f64 = 1e-9;
+
+fn column_kind(r: &Matrix3<f64>, c: usize) -> Column {
+    let col = r.column(c);
+    for k in 0..3 {
+        let others_zero = (0..3).all(|i| i == k || col[i].abs() < EXACT);
+        if others_zero && (col[k].abs() - 1.0).abs() < EXACT {
+            return Column::Axis(k, col[k] < 0.0);
+        }
+    }
+    Column::General
 }
 
 /// The turned joint tree of a model.
@@ -96,10 +121,13 @@ impl LaneChain {
                 let parent_turn = j.parent.map_or(Matrix3::identity(), |p| turns[p]);
                 let r = parent_turn.transpose() * j.placement.rotation * turns[i];
                 let t = parent_turn.transpose() * j.placement.translation;
+                let columns = std::array::from_fn(|c| column_kind(&r, c));
+                let t = t.map(|v| if v.abs() < EXACT { 0.0 } else { v });
                 LaneJoint {
                     parent: j.parent,
                     pr: std::array::from_fn(|k| r[(k / 3, k % 3)] as f32),
                     pt: std::array::from_fn(|k| t[k] as f32),
+                    columns,
                     prismatic: j.kind == JointKind::Prismatic,
                 }
             })
@@ -138,15 +166,29 @@ impl LaneChain {
             };
             let (pr, pt) = (&joint.pr, &joint.pt);
             let g = &parent.r;
-            // M = G_parent · P_rot; t = G_parent · P_t + t_parent.
+            // M = G_parent · P_rot; t = G_parent · P_t + t_parent. Axis columns are copies;
+            // zero offsets are skipped (the branches go the same way on every call).
             let mut m = [F8::splat(0.0); 9];
-            let mut t = parent.t;
-            for row in 0..3 {
-                let (g0, g1, g2) = (g[3 * row], g[3 * row + 1], g[3 * row + 2]);
-                for col in 0..3 {
-                    m[3 * row + col] = g0 * pr[col] + g1 * pr[3 + col] + g2 * pr[6 + col];
+            for (col, kind) in joint.columns.iter().enumerate() {
+                for row in 0..3 {
+                    m[3 * row + col] = match *kind {
+                        Column::Axis(k, false) => g[3 * row + k],
+                        Column::Axis(k, true) => -g[3 * row + k],
+                        Column::General => {
+                            g[3 * row] * pr[col]
+                                + g[3 * row + 1] * pr[3 + col]
+                                + g[3 * row + 2] * pr[6 + col]
+                        }
+                    };
                 }
-                t[row] = t[row] + g0 * pt[0] + g1 * pt[1] + g2 * pt[2];
+            }
+            let mut t = parent.t;
+            for (k, &offset) in pt.iter().enumerate() {
+                if offset != 0.0 {
+                    for row in 0..3 {
+                        t[row] = t[row] + g[3 * row + k] * offset;
+                    }
+                }
             }
             let frame = &mut out.frames[i];
             if joint.prismatic {

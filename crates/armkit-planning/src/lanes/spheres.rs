@@ -154,9 +154,16 @@ pub struct LaneSpheres {
     body_world: Vec<[F8; 3]>,
     link_world: Vec<[F8; 3]>,
     world: Vec<[F8; 3]>,
+    /// Per sphere, the lanes where it reaches the bounding sphere of the other body of the body
+    /// pair being checked.
+    reach: Vec<M8>,
     links_posed: Vec<bool>,
     spheres_posed: Vec<bool>,
 }
+
+/// Body pairs with at least this many link pairs first cull the first body's spheres against
+/// the second body's bounding sphere, once for all its link pairs.
+const SHARED_CULL: usize = 3;
 
 /// A sphere: centre [m] and radius [m].
 type Sphere = (Vector3<f64>, f64);
@@ -306,6 +313,7 @@ impl LaneSpheres {
             body_world: vec![[F8::default(); 3]; bodies.len()],
             link_world: vec![[F8::default(); 3]; links.len()],
             world: vec![[F8::default(); 3]; centres.len()],
+            reach: vec![M8([-1; 8]); centres.len()],
             links_posed: vec![false; bodies.len()],
             spheres_posed: vec![false; links.len()],
             bodies,
@@ -367,9 +375,20 @@ impl LaneSpheres {
             }
             self.pose_links(frames, pair.a);
             self.pose_links(frames, pair.b);
+            let shared = pair.end - pair.first >= SHARED_CULL;
+            if shared {
+                let cb = self.body_world[pair.b];
+                for l in ba.first..ba.end {
+                    self.pose_spheres(frames, l);
+                    let link = self.links[l];
+                    for s in link.first..link.end {
+                        self.reach[s] = overlap(&self.world[s], &cb, self.radii[s] + bb.radius);
+                    }
+                }
+            }
             for k in pair.first..pair.end {
                 let (a, b) = self.link_pairs[k];
-                if self.links_collide(frames, a, b, lanes) {
+                if self.links_collide(frames, a, b, lanes, shared) {
                     return true;
                 }
             }
@@ -405,9 +424,17 @@ impl LaneSpheres {
         self.spheres_posed[l] = true;
     }
 
-    /// Whether links `a` and `b` (link centres posed) touch in any of `lanes`.
+    /// Whether links `a` and `b` (link centres posed) touch in any of `lanes`; with `shared`,
+    /// only the spheres of `a` whose [`Self::reach`] is set are tested.
     #[inline(always)]
-    fn links_collide(&mut self, frames: &LaneFrames, a: usize, b: usize, lanes: M8) -> bool {
+    fn links_collide(
+        &mut self,
+        frames: &LaneFrames,
+        a: usize,
+        b: usize,
+        lanes: M8,
+        shared: bool,
+    ) -> bool {
         let (la, lb) = (self.links[a], self.links[b]);
         let cb = self.link_world[b];
         let lanes = lanes & overlap(&self.link_world[a], &cb, la.radius + lb.radius);
@@ -417,6 +444,10 @@ impl LaneSpheres {
         self.pose_spheres(frames, a);
         self.pose_spheres(frames, b);
         for i in la.first..la.end {
+            let lanes = if shared { lanes & self.reach[i] } else { lanes };
+            if !lanes.any() {
+                continue;
+            }
             let p = self.world[i];
             // Cull by link b's bounding sphere before testing its spheres.
             let lanes = lanes & overlap(&p, &cb, self.radii[i] + lb.radius);
