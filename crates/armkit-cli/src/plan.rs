@@ -338,6 +338,7 @@ pub fn bench_plan(args: &BenchPlanArgs) -> anyhow::Result<Value> {
             let simplify_us = t.elapsed().as_secs_f64() * 1e6;
             let t = Instant::now();
             mv.set_resolution(VERIFY_RESOLUTION)?;
+            mv.set_swept(true);
             let verified = if s.is_exact() && args.simplify {
                 verify_and_shorten(&mut mv, &short, args.seed, &termination)?
             } else if s.is_exact() {

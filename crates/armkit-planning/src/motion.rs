@@ -6,6 +6,12 @@
 //! into `B` consecutive blocks of `m = ⌈n/B⌉`, one per lane, and each round checks the same
 //! offset in every block (VAMP's "rake"): the first round covers the edge evenly at stride `m`,
 //! the later ones bisect the blocks.
+//!
+//! In swept mode ([`DiscreteMotionValidator::set_swept`]) a checker that can bound the motion
+//! of its geometry certifies the whole edge, not only its samples: the edge is cut into pieces
+//! of the resolution, each checked at its middle with the geometry grown by how far it can move
+//! within the piece; a piece that fails is halved, down to 2⁻¹² of its first length, before the
+//! edge is declared in collision.
 
 use crate::error::{PlanningError, Result};
 use crate::state_space::JointSpace;
@@ -37,20 +43,34 @@ pub struct DiscreteMotionValidator<C> {
     /// Configurations of one batch, one after another.
     batch: Vec<f64>,
     checks: u64,
+    /// Swept mode, and its scratch: the edge's joint displacement, the pieces `(t0, t1)` still
+    /// to check (a stack), and each batch lane's half-width.
+    swept: bool,
+    dq: Vec<f64>,
+    pieces: Vec<(f64, f64)>,
+    halves: Vec<f64>,
 }
+
+/// Halvings of a swept piece before its edge counts as colliding.
+const MAX_SPLITS: i32 = 12;
 
 impl<C: StateValidityChecker> DiscreteMotionValidator<C> {
     /// A validator with the default resolution of 1/32 rad.
     pub fn new(space: JointSpace, checker: C) -> Self {
         let scratch = vec![0.0; space.dim()];
-        let batch = vec![0.0; space.dim() * checker.batch_size().max(1)];
+        let lanes = checker.batch_size().max(1);
+        let batch = vec![0.0; space.dim() * lanes];
         Self {
+            dq: vec![0.0; space.dim()],
             space,
             checker,
             resolution: DEFAULT_RESOLUTION,
             scratch,
             batch,
             checks: 0,
+            swept: false,
+            pieces: Vec::new(),
+            halves: vec![0.0; lanes],
         }
     }
 
@@ -77,6 +97,18 @@ impl<C: StateValidityChecker> DiscreteMotionValidator<C> {
     /// The resolution [rad].
     pub fn resolution(&self) -> f64 {
         self.resolution
+    }
+
+    /// Turns swept mode on or off (see the module documentation). Checkers that cannot bound
+    /// their motion ([`StateValidityChecker::all_valid_swept`] gives `None`) keep being checked
+    /// at samples.
+    pub fn set_swept(&mut self, on: bool) {
+        self.swept = on;
+    }
+
+    /// Whether swept mode is on.
+    pub fn swept(&self) -> bool {
+        self.swept
     }
 
     /// The state checker.
@@ -109,6 +141,11 @@ impl<C: StateValidityChecker> MotionValidator for DiscreteMotionValidator<C> {
         let n = (self.space.distance(a, b) / self.resolution).ceil();
         if !n.is_finite() {
             return false;
+        }
+        if self.swept {
+            if let Some(free) = self.check_swept(a, b, n.max(1.0) as usize) {
+                return free;
+            }
         }
         let lanes = self.checker.batch_size();
         if lanes > 1 && n >= 2.0 {
@@ -148,6 +185,51 @@ impl<C: StateValidityChecker> MotionValidator for DiscreteMotionValidator<C> {
 }
 
 impl<C: StateValidityChecker> DiscreteMotionValidator<C> {
+    /// Swept check of the edge `a → b` cut into `n` pieces; `None` when the checker cannot.
+    fn check_swept(&mut self, a: &[f64], b: &[f64], n: usize) -> Option<bool> {
+        let dim = self.space.dim();
+        let lanes = self.halves.len();
+        for (j, d) in self.dq.iter_mut().enumerate() {
+            *d = self.space.joint_difference(j, a[j], b[j]);
+        }
+        let min_width = 1.0 / (n as f64 * 2f64.powi(MAX_SPLITS));
+        self.pieces.clear();
+        // The end of the edge first (popped first), as in the sampled check.
+        self.pieces
+            .extend((0..n).map(|k| (k as f64 / n as f64, (k + 1) as f64 / n as f64)));
+        while !self.pieces.is_empty() {
+            let take = lanes.min(self.pieces.len());
+            let start = self.pieces.len() - take;
+            for (l, &(t0, t1)) in self.pieces[start..].iter().enumerate() {
+                let out = &mut self.batch[l * dim..(l + 1) * dim];
+                self.space.interpolate(a, b, 0.5 * (t0 + t1), out);
+                self.halves[l] = 0.5 * (t1 - t0);
+            }
+            self.checks += take as u64;
+            let free = self.checker.all_valid_swept(
+                &self.batch[..take * dim],
+                dim,
+                &self.dq,
+                &self.halves[..take],
+            )?;
+            if free {
+                self.pieces.truncate(start);
+                continue;
+            }
+            // Some piece of the batch failed: halve them all (a free one costs a few checks).
+            for k in start..start + take {
+                let (t0, t1) = self.pieces[k];
+                if t1 - t0 <= min_width {
+                    return Some(false);
+                }
+                let mid = 0.5 * (t0 + t1);
+                self.pieces[k] = (t0, mid);
+                self.pieces.push((mid, t1));
+            }
+        }
+        Some(true)
+    }
+
     /// The states `k/n`, `k = 1..=n`, of the edge `a → b` in rounds of `lanes` (see the module
     /// documentation); `n ≥ 2`.
     fn check_raked(&mut self, a: &[f64], b: &[f64], n: usize, lanes: usize) -> bool {

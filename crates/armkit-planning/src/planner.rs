@@ -87,8 +87,10 @@ pub struct PlanOptions {
     pub resolution: f64,
     /// Resolution at which the final path is verified and, where it fails, repaired [rad]
     /// (`None`: no verification). Discrete checking can clip an obstacle between two samples;
-    /// the verification re-checks every segment at this finer resolution (the same sample
-    /// points as [`crate::first_violation`] at that resolution) and re-plans failing segments.
+    /// the verification re-checks every segment in swept mode (pieces of this length, each
+    /// covering its whole stretch of motion when the checker can bound it, as the sphere
+    /// checker does; otherwise the same sample points as [`crate::first_violation`] at that
+    /// resolution) and re-plans failing segments.
     pub verify_resolution: Option<f64>,
 }
 
@@ -148,6 +150,7 @@ pub fn plan_path(
     let mut repaired_segments = 0;
     if let (Some(fine), true) = (options.verify_resolution, solution.is_exact()) {
         mv.set_resolution(fine)?;
+        mv.set_swept(true);
         let verified = if options.simplify {
             verify_and_shorten(&mut mv, &path, options.seed, &options.termination)?
         } else {

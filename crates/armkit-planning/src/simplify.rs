@@ -21,7 +21,7 @@ impl Default for Simplifier {
 
 impl Simplifier {
     /// Default number of random shortcut attempts.
-    pub const DEFAULT_SHORTCUT_ATTEMPTS: usize = 40;
+    pub const DEFAULT_SHORTCUT_ATTEMPTS: usize = 120;
 
     /// A simplifier with the default number of attempts; `seed` drives the shortcut choice.
     pub fn new(seed: u64) -> Self {

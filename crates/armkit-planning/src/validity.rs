@@ -19,7 +19,7 @@ use armkit_collision::{
 use nalgebra::{Isometry3, Vector3};
 
 use crate::error::{PlanningError, Result};
-use crate::lanes::{LaneChain, LaneFrames, LaneSpheres, LANES};
+use crate::lanes::{LaneChain, LaneFrames, LaneSpheres, F8, LANES};
 use crate::state_space::{JointSpace, Sampler};
 
 /// Decides whether one configuration is collision-free. Joint limits are checked by the
@@ -38,6 +38,20 @@ pub trait StateValidityChecker {
     /// free. A batched checker may answer conservatively: it never calls a colliding batch free.
     fn all_valid(&mut self, qs: &[f64], dim: usize) -> bool {
         qs.chunks_exact(dim).all(|q| self.is_valid(q))
+    }
+
+    /// Swept check of pieces of one straight segment of displacement `dq`: whether, for every
+    /// configuration `qs[l]` (the middle of a piece of half-width `half[l]` in the segment
+    /// parameter), the robot stays free over the whole piece. `None` when the checker cannot
+    /// bound the motion of its geometry (then edges are checked at samples only).
+    fn all_valid_swept(
+        &mut self,
+        _qs: &[f64],
+        _dim: usize,
+        _dq: &[f64],
+        _half: &[f64],
+    ) -> Option<bool> {
+        None
     }
 }
 
@@ -226,14 +240,28 @@ impl SphereChecker {
         })
     }
 
-    /// Whether any of the (up to [`LANES`]) configurations gathered in `q_lanes` collides.
-    fn lanes_collide(&mut self) -> bool {
+    /// Whether any of the (up to [`LANES`]) configurations gathered in `q_lanes` collides;
+    /// with `half`, grown over pieces of those half-widths of the segment set up by
+    /// [`LaneSpheres::set_sweep`].
+    fn lanes_collide(&mut self, half: Option<F8>) -> bool {
         #[cfg(target_arch = "x86_64")]
         if std::arch::is_x86_feature_detected!("avx2") {
             // SAFETY: the CPU supports AVX2, the only feature the function enables.
-            return unsafe { lanes_collide_avx2(self) };
+            return unsafe { lanes_collide_avx2(self, half) };
         }
-        lanes_collide_portable(self)
+        lanes_collide_portable(self, half)
+    }
+
+    /// Gathers configurations `batch` (at most [`LANES`], `dim` each) into `q_lanes`, repeating
+    /// the last one; `false` when a joint value is outside the range the lanes take.
+    fn gather(&mut self, batch: &[f64], dim: usize) -> bool {
+        let count = batch.len() / dim;
+        for (j, lanes) in self.q_lanes.iter_mut().enumerate() {
+            for (l, v) in lanes.iter_mut().enumerate() {
+                *v = batch[l.min(count - 1) * dim + j];
+            }
+        }
+        self.q_lanes.iter().flatten().all(|v| v.abs() < 1e5)
     }
 
     /// The posed sphere robot (after the last check).
@@ -265,36 +293,59 @@ impl StateValidityChecker for SphereChecker {
             return false;
         }
         for batch in qs.chunks(dim * LANES) {
-            let count = batch.len() / dim;
-            for (j, lanes) in self.q_lanes.iter_mut().enumerate() {
-                for (l, v) in lanes.iter_mut().enumerate() {
-                    // Short batches repeat their last configuration.
-                    *v = batch[l.min(count - 1) * dim + j];
-                }
-            }
-            let in_range = self.q_lanes.iter().flatten().all(|v| v.abs() < 1e5);
-            if !in_range {
+            if !self.gather(batch, dim) {
                 return qs.chunks_exact(dim).all(|q| self.is_valid(q));
             }
-            if self.lanes_collide() {
+            if self.lanes_collide(None) {
                 return false;
             }
         }
         true
+    }
+
+    fn all_valid_swept(
+        &mut self,
+        qs: &[f64],
+        dim: usize,
+        dq: &[f64],
+        half: &[f64],
+    ) -> Option<bool> {
+        let count = qs.len() / dim.max(1);
+        if dim != self.q_lanes.len() || qs.len() % dim != 0 || half.len() != count {
+            return Some(false);
+        }
+        if dq.len() != dim || !self.lanes.set_sweep(dq) {
+            return None;
+        }
+        for (batch, halves) in qs.chunks(dim * LANES).zip(half.chunks(LANES)) {
+            if !self.gather(batch, dim) || !halves.iter().all(|h| h.is_finite() && *h >= 0.0) {
+                return Some(false);
+            }
+            let h = F8(std::array::from_fn(|l| {
+                halves[l.min(halves.len() - 1)] as f32
+            }));
+            if self.lanes_collide(Some(h)) {
+                return Some(false);
+            }
+        }
+        Some(true)
     }
 }
 
 /// [`lanes_collide_portable`] compiled for AVX2: one instruction per eight lanes.
 #[cfg(target_arch = "x86_64")]
 #[target_feature(enable = "avx2")]
-unsafe fn lanes_collide_avx2(c: &mut SphereChecker) -> bool {
-    lanes_collide_portable(c)
+unsafe fn lanes_collide_avx2(c: &mut SphereChecker, half: Option<F8>) -> bool {
+    lanes_collide_portable(c, half)
 }
 
 #[inline(always)]
-fn lanes_collide_portable(c: &mut SphereChecker) -> bool {
+fn lanes_collide_portable(c: &mut SphereChecker, half: Option<F8>) -> bool {
     c.chain.forward(&c.q_lanes, &mut c.frames);
-    c.lanes.any_collision(&c.frames)
+    match half {
+        None => c.lanes.any_collision(&c.frames),
+        Some(h) => c.lanes.any_collision_swept(&c.frames, h),
+    }
 }
 
 /// Robot–scene and self-collision checking for any geometry (parry narrow phase).
@@ -383,6 +434,19 @@ impl StateValidityChecker for ArmChecker {
         match self {
             Self::Spheres(c) => c.all_valid(qs, dim),
             Self::General(c) => c.all_valid(qs, dim),
+        }
+    }
+
+    fn all_valid_swept(
+        &mut self,
+        qs: &[f64],
+        dim: usize,
+        dq: &[f64],
+        half: &[f64],
+    ) -> Option<bool> {
+        match self {
+            Self::Spheres(c) => c.all_valid_swept(qs, dim, dq, half),
+            Self::General(c) => c.all_valid_swept(qs, dim, dq, half),
         }
     }
 }

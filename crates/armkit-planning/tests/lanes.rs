@@ -96,3 +96,65 @@ fn lanes_reject_bad_batches() {
     q[8] = f64::NAN;
     assert!(!checker.all_valid(&q, 6));
 }
+
+/// Swept mode certifies whole edges: an edge it calls free has no colliding state even when
+/// sampled 64 times more densely than the planner's resolution, and it calls few edges
+/// colliding that the dense sampling finds free.
+#[test]
+fn swept_edges_are_free_between_samples() {
+    let dir = mbm_dir();
+    let model =
+        armkit_urdf::load_urdf(&dir.join("ur5_spherized.urdf"), &Default::default()).unwrap();
+    let srdf = std::fs::read_to_string(dir.join("ur5.srdf")).unwrap();
+    let arm = ArmGeometry::from_model(&model, Some(&srdf)).unwrap();
+    let problems: Value =
+        serde_json::from_str(&std::fs::read_to_string(dir.join("ur5_problems.json")).unwrap())
+            .unwrap();
+    let space = JointSpace::from_model(&model).unwrap();
+    let dim = space.dim();
+    let mut sampler = Sampler::new(5);
+    let (mut edges, mut dense_free, mut swept_free) = (0, 0, 0);
+    for (name, list) in problems["problems"].as_object().unwrap() {
+        let p = &list[1];
+        let scene = Scene::from_mbm_value(p, &dir).unwrap();
+        let checker = SphereChecker::new(&model, &arm, &scene).unwrap();
+        let mut swept = DiscreteMotionValidator::new(space.clone(), checker.clone());
+        swept.set_swept(true);
+        let mut exact = checker;
+        let mut a = vec![0.0; dim];
+        let mut b = vec![0.0; dim];
+        let mut q = vec![0.0; dim];
+        let mut tried = 0;
+        while tried < 60 {
+            sampler.sample(&space, &mut a);
+            if !exact.is_valid(&a) {
+                continue;
+            }
+            sampler.sample(&space, &mut b);
+            // Edges of up to 0.6 rad: long enough to pass near obstacles, short enough to
+            // be free often.
+            let d = space.distance(&a, &b);
+            let end = b.clone();
+            space.interpolate(&a, &end, (0.6 / d).min(1.0), &mut b);
+            tried += 1;
+            let n = (space.distance(&a, &b) * 32.0 * 64.0).ceil() as usize;
+            let free = (0..=n).all(|k| {
+                space.interpolate(&a, &b, k as f64 / n as f64, &mut q);
+                exact.is_valid(&q)
+            });
+            let certified = swept.check_motion(&a, &b);
+            assert!(
+                free || !certified,
+                "{name}: swept mode calls a colliding edge free"
+            );
+            edges += 1;
+            dense_free += free as usize;
+            swept_free += certified as usize;
+        }
+    }
+    assert!(dense_free > edges / 4, "{dense_free} of {edges} edges free");
+    assert!(
+        swept_free * 100 >= dense_free * 97,
+        "swept mode certified {swept_free} of {dense_free} free edges"
+    );
+}

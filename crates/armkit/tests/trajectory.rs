@@ -404,8 +404,30 @@ fn scurve_closed_form_and_synchronisation() {
             .duration()
         })
         .fold(0.0, f64::max);
-    assert!((traj.duration() - slowest).abs() < 1e-12);
+    // One profile of the path parameter under the tightest scaled limits drives every joint.
+    let scaled = |limit: &[f64], k: usize| limit[k] / (WAYPOINTS[4][k] - WAYPOINTS[0][k]).abs();
+    let tightest = |limit: &[f64]| {
+        (0..6)
+            .filter(|&k| WAYPOINTS[4][k] != WAYPOINTS[0][k])
+            .map(|k| scaled(limit, k))
+            .fold(f64::INFINITY, f64::min)
+    };
+    let path = ScurveProfile::new(1.0, tightest(&V_MAX), tightest(&A_MAX), tightest(&J_MAX));
+    assert!((traj.duration() - path.duration()).abs() < 1e-12);
+    assert!(traj.duration() >= slowest - 1e-12);
     assert_within_limits(&traj, &lim);
+    // Straight line: every joint has covered the same fraction of its displacement.
+    for i in 1..50 {
+        let q = state(&traj, traj.duration() * i as f64 / 50.0).position;
+        let fractions: Vec<f64> = (0..6)
+            .filter(|&k| WAYPOINTS[4][k] != WAYPOINTS[0][k])
+            .map(|k| (q[k] - WAYPOINTS[0][k]) / (WAYPOINTS[4][k] - WAYPOINTS[0][k]))
+            .collect();
+        assert!(
+            fractions.iter().all(|f| (f - fractions[0]).abs() < 1e-12),
+            "off the segment: {fractions:?}"
+        );
+    }
     let end = state(&traj, traj.duration());
     assert_close(&end.position, &WAYPOINTS[4], 1e-12, "end position");
     assert_close(&end.velocity, &[0.0; 6], 1e-12, "end velocity");

@@ -51,6 +51,9 @@ struct LaneJoint {
     /// The shape of each column of `pr` (URDF placements are mostly quarter turns).
     columns: [Column; 3],
     prismatic: bool,
+    /// Largest distance [m] the joint frame's origin can be from its parent's: the offset, plus
+    /// the travel of a prismatic joint (infinite when unbounded).
+    reach: f64,
 }
 
 /// Placement entries this close to 0 or ±1 are taken as exact (URDFs write π/2 as
@@ -123,12 +126,18 @@ impl LaneChain {
                 let t = parent_turn.transpose() * j.placement.translation;
                 let columns = std::array::from_fn(|c| column_kind(&r, c));
                 let t = t.map(|v| if v.abs() < EXACT { 0.0 } else { v });
+                let travel = if j.kind == JointKind::Prismatic {
+                    j.limits.lower.abs().max(j.limits.upper.abs())
+                } else {
+                    0.0
+                };
                 LaneJoint {
                     parent: j.parent,
                     pr: std::array::from_fn(|k| r[(k / 3, k % 3)] as f32),
                     pt: std::array::from_fn(|k| t[k] as f32),
                     columns,
                     prismatic: j.kind == JointKind::Prismatic,
+                    reach: t.norm() + travel,
                 }
             })
             .collect();
@@ -143,6 +152,24 @@ impl LaneChain {
     /// `Cᵀ · p`: a point `p` of joint `j`'s frame [m] in its turned frame.
     pub fn to_turned(&self, j: usize, p: &Vector3<f64>) -> Vector3<f64> {
         self.turns[j].transpose() * p
+    }
+
+    /// Lever arms of a point `p` of joint `k`'s turned frame [m] (its offset from that frame's
+    /// origin): `out[j]` bounds, over every configuration, the speed of the point per unit speed
+    /// of joint `j` — its distance from the axis of an ancestor (or `k` itself) when revolute,
+    /// 1 when prismatic, 0 for joints that do not move it. So a point moves at most
+    /// `Σⱼ out[j]·|Δqⱼ|` along a straight joint-space segment `Δq`.
+    pub fn lever_arms(&self, k: usize, p: &Vector3<f64>, out: &mut [f64]) {
+        out.iter_mut().for_each(|v| *v = 0.0);
+        // Distance bound from the point to the origin of the joint being visited.
+        let mut arm = p.norm();
+        let mut j = Some(k);
+        while let Some(i) = j {
+            let joint = &self.joints[i];
+            out[i] = if joint.prismatic { 1.0 } else { arm };
+            arm += joint.reach;
+            j = joint.parent;
+        }
     }
 
     /// Storage for the frames of this chain.
@@ -250,6 +277,40 @@ mod tests {
                             expected[k]
                         );
                     }
+                }
+            }
+        }
+    }
+
+    #[test]
+    fn lever_arms_bound_point_speeds() {
+        for name in ["ur5e", "rm65", "panda"] {
+            let model = presets::preset(name).unwrap();
+            let chain = LaneChain::new(&model);
+            let mut data = Data::new(&model);
+            let n = model.nv();
+            let mut arms = vec![0.0; n];
+            let probe = Vector3::new(0.05, 0.1, -0.08);
+            for trial in 0..200 {
+                let q: Vec<f64> = (0..n)
+                    .map(|j| ((trial * 31 + j * 17) as f64 * 0.377).sin() * 3.0)
+                    .collect();
+                let dq: Vec<f64> = (0..n)
+                    .map(|j| ((trial * 13 + j * 7) as f64 * 0.911).cos() * 1e-4)
+                    .collect();
+                let q1: Vec<f64> = q.iter().zip(&dq).map(|(a, d)| a + d).collect();
+                let p0 = forward_kinematics(&model, &mut data, &q).unwrap().to_vec();
+                let p1 = forward_kinematics(&model, &mut data, &q1).unwrap().to_vec();
+                for k in 0..n {
+                    let local = chain.turns[k] * probe;
+                    let moved =
+                        (p1[k].transform_point(&local) - p0[k].transform_point(&local)).norm();
+                    chain.lever_arms(k, &probe, &mut arms);
+                    let bound: f64 = arms.iter().zip(&dq).map(|(a, d)| a * d.abs()).sum();
+                    assert!(
+                        moved <= bound * (1.0 + 1e-3) + 1e-12,
+                        "{name} joint {k}: moved {moved} > bound {bound}"
+                    );
                 }
             }
         }

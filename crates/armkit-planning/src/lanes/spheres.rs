@@ -47,7 +47,7 @@ struct LaneObstacle {
 impl LaneObstacle {
     /// The lanes where a sphere at `p` of radius `r` touches the obstacle.
     #[inline(always)]
-    fn touches(&self, p: &[F8; 3], r: f32) -> M8 {
+    fn touches(&self, p: &[F8; 3], r: F8) -> M8 {
         let c = self.centre;
         let d = [
             p[0] - F8::splat(c[0]),
@@ -56,8 +56,8 @@ impl LaneObstacle {
         ];
         match self.shape {
             Obstacle::Sphere { radius } => {
-                let rr = r + radius;
-                (d[0] * d[0] + d[1] * d[1] + d[2] * d[2]).lt(F8::splat(rr * rr))
+                let rr = r + F8::splat(radius);
+                (d[0] * d[0] + d[1] * d[1] + d[2] * d[2]).lt(rr * rr)
             }
             Obstacle::Box { rows, half } => {
                 let mut e2 = F8::splat(0.0);
@@ -66,7 +66,7 @@ impl LaneObstacle {
                     let e = (l.abs() - F8::splat(half[k])).max(F8::splat(0.0));
                     e2 = e2 + e * e;
                 }
-                e2.lt(F8::splat(r * r))
+                e2.lt(r * r)
             }
             Obstacle::Cylinder {
                 axis,
@@ -79,11 +79,11 @@ impl LaneObstacle {
                     (d[0] * d[0] + d[1] * d[1] + d[2] * d[2] - axial * axial).max(F8::splat(0.0));
                 let dz = (axial.abs() - F8::splat(half_length)).max(F8::splat(0.0));
                 if capsule {
-                    let rr = r + radius;
-                    return (radial2 + dz * dz).lt(F8::splat(rr * rr));
+                    let rr = r + F8::splat(radius);
+                    return (radial2 + dz * dz).lt(rr * rr);
                 }
                 let dr = (radial2.sqrt() - F8::splat(radius)).max(F8::splat(0.0));
-                (dz * dz + dr * dr).lt(F8::splat(r * r))
+                (dz * dz + dr * dr).lt(r * r)
             }
         }
     }
@@ -91,15 +91,15 @@ impl LaneObstacle {
     /// The lanes where the bounding spheres of the obstacle and of a sphere at `p`, radius
     /// `r`, meet.
     #[inline(always)]
-    fn near(&self, p: &[F8; 3], r: f32) -> M8 {
+    fn near(&self, p: &[F8; 3], r: F8) -> M8 {
         let c = self.centre;
         let (dx, dy, dz) = (
             p[0] - F8::splat(c[0]),
             p[1] - F8::splat(c[1]),
             p[2] - F8::splat(c[2]),
         );
-        let rr = r + self.bounding_radius;
-        (dx * dx + dy * dy + dz * dz).lt(F8::splat(rr * rr))
+        let rr = r + F8::splat(self.bounding_radius);
+        (dx * dx + dy * dy + dz * dz).lt(rr * rr)
     }
 }
 
@@ -149,6 +149,9 @@ pub struct LaneSpheres {
     /// Self-collision pairs grouped by body pair; link pairs as indices into `links`.
     body_pairs: Vec<BodyPair>,
     link_pairs: Vec<(usize, usize)>,
+    /// Whole bodies taken as one link for self-collision: `(link index, body)`, the links
+    /// appended after the real ones.
+    merged: Vec<(usize, usize)>,
     obstacles: Vec<LaneObstacle>,
     // Scratch: posed body and link centres and spheres, and what has been posed.
     body_world: Vec<[F8; 3]>,
@@ -159,11 +162,24 @@ pub struct LaneSpheres {
     reach: Vec<M8>,
     links_posed: Vec<bool>,
     spheres_posed: Vec<bool>,
+    /// Joint count, and per sphere its lever arms (`dof` values, see
+    /// [`LaneChain::lever_arms`]).
+    dof: usize,
+    lever: Vec<f64>,
+    // Swept checks: speed bounds [m per unit parameter] per sphere, link and body, and the
+    // half-width of each lane's parameter interval.
+    speed: Vec<f32>,
+    link_speed: Vec<f32>,
+    body_speed: Vec<f32>,
+    half: F8,
 }
 
 /// Body pairs with at least this many link pairs first cull the first body's spheres against
 /// the second body's bounding sphere, once for all its link pairs.
 const SHARED_CULL: usize = 3;
+
+/// Two indices (links, or a link and its body).
+type IndexPair = (usize, usize);
 
 /// A sphere: centre [m] and radius [m].
 type Sphere = (Vector3<f64>, f64);
@@ -213,6 +229,9 @@ impl LaneSpheres {
         let mut links = Vec::with_capacity(per_link.len());
         let mut index_of = vec![None; robot.link_count()];
         let (mut centres, mut radii) = (Vec::new(), Vec::new());
+        let dof = chain.dof();
+        let mut lever = Vec::new();
+        let mut arms = vec![0.0; dof];
         for (k, (link, spheres)) in per_link.iter().enumerate() {
             let joint = link_joint[*link];
             if bodies.last().is_none_or(|b| b.joint != joint) {
@@ -244,6 +263,11 @@ impl LaneSpheres {
             for (c, r) in spheres {
                 centres.push(to_f32(c));
                 radii.push(*r as f32 + PADDING);
+                match joint {
+                    Some(j) => chain.lever_arms(j, c, &mut arms),
+                    None => arms.iter_mut().for_each(|a| *a = 0.0),
+                }
+                lever.extend_from_slice(&arms);
             }
         }
         let mut pairs: Vec<(usize, usize)> = robot
@@ -259,19 +283,7 @@ impl LaneSpheres {
             })
             .collect();
         pairs.sort_by_key(|&(a, b)| (links[a].body, links[b].body, a, b));
-        let mut body_pairs: Vec<BodyPair> = Vec::new();
-        for (k, &(a, b)) in pairs.iter().enumerate() {
-            let (ba, bb) = (links[a].body, links[b].body);
-            match body_pairs.last_mut() {
-                Some(p) if p.a == ba && p.b == bb => p.end = k + 1,
-                _ => body_pairs.push(BodyPair {
-                    a: ba,
-                    b: bb,
-                    first: k,
-                    end: k + 1,
-                }),
-            }
-        }
+        let (body_pairs, pairs, merged) = group_pairs(&bodies, &mut links, &pairs);
         let mut obstacles = Vec::with_capacity(scene.objects().len());
         for o in scene.objects() {
             let rot = o.pose.rotation.to_rotation_matrix().into_inner();
@@ -314,6 +326,12 @@ impl LaneSpheres {
             link_world: vec![[F8::default(); 3]; links.len()],
             world: vec![[F8::default(); 3]; centres.len()],
             reach: vec![M8([-1; 8]); centres.len()],
+            dof,
+            lever,
+            speed: vec![0.0; centres.len()],
+            link_speed: vec![0.0; links.len()],
+            body_speed: vec![0.0; bodies.len()],
+            half: F8::splat(0.0),
             links_posed: vec![false; bodies.len()],
             spheres_posed: vec![false; links.len()],
             bodies,
@@ -322,6 +340,7 @@ impl LaneSpheres {
             radii,
             body_pairs,
             link_pairs: pairs,
+            merged,
             obstacles,
         })
     }
@@ -330,32 +349,111 @@ impl LaneSpheres {
     /// Allocation-free.
     #[inline(always)]
     pub fn any_collision(&mut self, frames: &LaneFrames) -> bool {
+        self.collide::<false>(frames)
+    }
+
+    /// Sets up [`Self::any_collision_swept`] for a straight joint-space segment of displacement
+    /// `dq` [rad or m per unit parameter]: every sphere's speed bound `Σⱼ leverⱼ·|dqⱼ|` [m].
+    /// Returns `false` when a bound is not finite (an unbounded prismatic joint).
+    pub fn set_sweep(&mut self, dq: &[f64]) -> bool {
+        let dof = self.dof;
+        for (s, speed) in self.speed.iter_mut().enumerate() {
+            let lever = &self.lever[s * dof..(s + 1) * dof];
+            *speed = lever.iter().zip(dq).map(|(l, d)| l * d.abs()).sum::<f64>() as f32;
+        }
+        for (link, speed) in self.links.iter().zip(self.link_speed.iter_mut()) {
+            *speed = self.speed[link.first..link.end]
+                .iter()
+                .fold(0.0f32, |m, &v| m.max(v));
+        }
+        for (body, speed) in self.bodies.iter().zip(self.body_speed.iter_mut()) {
+            *speed = self.link_speed[body.first..body.end]
+                .iter()
+                .fold(0.0f32, |m, &v| m.max(v));
+        }
+        for &(l, body) in &self.merged {
+            self.link_speed[l] = self.body_speed[body];
+        }
+        self.speed.iter().all(|v| v.is_finite())
+    }
+
+    /// Whether, in any lane, the robot posed by `frames` with every sphere grown by its speed
+    /// bound (from [`Self::set_sweep`]) times `half[l]` touches the scene or itself. When the
+    /// lane holds the middle of a parameter interval of half-width `half[l]`, a free answer
+    /// covers the whole interval: no point of the robot moves farther than its growth (the
+    /// swept-volume bound of F. Schwarzer, M. Saha and J.-C. Latombe, "Adaptive dynamic
+    /// collision checking for single and multiple articulated robots in complex
+    /// environments", IEEE T-RO 2005).
+    #[inline(always)]
+    pub fn any_collision_swept(&mut self, frames: &LaneFrames, half: F8) -> bool {
+        self.half = half;
+        self.collide::<true>(frames)
+    }
+
+    /// Radius of sphere `s`, grown when `SWEPT`.
+    #[inline(always)]
+    fn sphere_radius<const SWEPT: bool>(&self, s: usize) -> F8 {
+        let r = F8::splat(self.radii[s]);
+        if SWEPT {
+            r + self.half * self.speed[s]
+        } else {
+            r
+        }
+    }
+
+    /// Bounding radius of link `l`, grown when `SWEPT`.
+    #[inline(always)]
+    fn link_radius<const SWEPT: bool>(&self, l: usize) -> F8 {
+        let r = F8::splat(self.links[l].radius);
+        if SWEPT {
+            r + self.half * self.link_speed[l]
+        } else {
+            r
+        }
+    }
+
+    /// Bounding radius of body `b`, grown when `SWEPT`.
+    #[inline(always)]
+    fn body_radius<const SWEPT: bool>(&self, b: usize) -> F8 {
+        let r = F8::splat(self.bodies[b].radius);
+        if SWEPT {
+            r + self.half * self.body_speed[b]
+        } else {
+            r
+        }
+    }
+
+    #[inline(always)]
+    fn collide<const SWEPT: bool>(&mut self, frames: &LaneFrames) -> bool {
         self.links_posed.iter_mut().for_each(|p| *p = false);
         self.spheres_posed.iter_mut().for_each(|p| *p = false);
         for b in 0..self.bodies.len() {
             let body = self.bodies[b];
             let centre = frame_of(frames, &body).point(&body.centre);
             self.body_world[b] = centre;
+            let body_radius = self.body_radius::<SWEPT>(b);
             for o in 0..self.obstacles.len() {
                 let obstacle = self.obstacles[o];
-                let near = obstacle.near(&centre, body.radius);
+                let near = obstacle.near(&centre, body_radius);
                 if !near.any() {
                     continue;
                 }
-                let lanes = near & obstacle.touches(&centre, body.radius);
+                let lanes = near & obstacle.touches(&centre, body_radius);
                 if !lanes.any() {
                     continue;
                 }
                 self.pose_links(frames, b);
                 for l in body.first..body.end {
                     let link = self.links[l];
-                    let lanes = lanes & obstacle.touches(&self.link_world[l], link.radius);
+                    let radius = self.link_radius::<SWEPT>(l);
+                    let lanes = lanes & obstacle.touches(&self.link_world[l], radius);
                     if !lanes.any() {
                         continue;
                     }
                     self.pose_spheres(frames, l);
                     for s in link.first..link.end {
-                        if (lanes & obstacle.touches(&self.world[s], self.radii[s])).any() {
+                        let radius = self.sphere_radius::<SWEPT>(s);
+                        if (lanes & obstacle.touches(&self.world[s], radius)).any() {
                             return true;
                         }
                     }
@@ -364,17 +462,22 @@ impl LaneSpheres {
         }
         for p in 0..self.body_pairs.len() {
             let pair = self.body_pairs[p];
-            let (ba, bb) = (self.bodies[pair.a], self.bodies[pair.b]);
+            let (ba, rb) = (self.bodies[pair.a], self.body_radius::<SWEPT>(pair.b));
             let lanes = overlap(
                 &self.body_world[pair.a],
                 &self.body_world[pair.b],
-                ba.radius + bb.radius,
+                self.body_radius::<SWEPT>(pair.a) + rb,
             );
             if !lanes.any() {
                 continue;
             }
             self.pose_links(frames, pair.a);
             self.pose_links(frames, pair.b);
+            for &(l, body) in &self.merged {
+                if body == pair.a || body == pair.b {
+                    self.link_world[l] = self.body_world[body];
+                }
+            }
             let shared = pair.end - pair.first >= SHARED_CULL;
             if shared {
                 let cb = self.body_world[pair.b];
@@ -382,13 +485,14 @@ impl LaneSpheres {
                     self.pose_spheres(frames, l);
                     let link = self.links[l];
                     for s in link.first..link.end {
-                        self.reach[s] = overlap(&self.world[s], &cb, self.radii[s] + bb.radius);
+                        let rr = self.sphere_radius::<SWEPT>(s) + rb;
+                        self.reach[s] = overlap(&self.world[s], &cb, rr);
                     }
                 }
             }
             for k in pair.first..pair.end {
                 let (a, b) = self.link_pairs[k];
-                if self.links_collide(frames, a, b, lanes, shared) {
+                if self.links_collide::<SWEPT>(frames, a, b, lanes, shared) {
                     return true;
                 }
             }
@@ -427,7 +531,7 @@ impl LaneSpheres {
     /// Whether links `a` and `b` (link centres posed) touch in any of `lanes`; with `shared`,
     /// only the spheres of `a` whose [`Self::reach`] is set are tested.
     #[inline(always)]
-    fn links_collide(
+    fn links_collide<const SWEPT: bool>(
         &mut self,
         frames: &LaneFrames,
         a: usize,
@@ -437,7 +541,8 @@ impl LaneSpheres {
     ) -> bool {
         let (la, lb) = (self.links[a], self.links[b]);
         let cb = self.link_world[b];
-        let lanes = lanes & overlap(&self.link_world[a], &cb, la.radius + lb.radius);
+        let rb = self.link_radius::<SWEPT>(b);
+        let lanes = lanes & overlap(&self.link_world[a], &cb, self.link_radius::<SWEPT>(a) + rb);
         if !lanes.any() {
             return false;
         }
@@ -450,18 +555,91 @@ impl LaneSpheres {
             }
             let p = self.world[i];
             // Cull by link b's bounding sphere before testing its spheres.
-            let lanes = lanes & overlap(&p, &cb, self.radii[i] + lb.radius);
+            let ri = self.sphere_radius::<SWEPT>(i);
+            let lanes = lanes & overlap(&p, &cb, ri + rb);
             if !lanes.any() {
                 continue;
             }
             for j in lb.first..lb.end {
-                if (lanes & overlap(&p, &self.world[j], self.radii[i] + self.radii[j])).any() {
+                let rr = ri + self.sphere_radius::<SWEPT>(j);
+                if (lanes & overlap(&p, &self.world[j], rr)).any() {
                     return true;
                 }
             }
         }
         false
     }
+}
+
+/// Groups the self-collision link pairs `(a, b)` (link `a` in the lower body) by body pair.
+/// When a body pair checks every link of one body against every link of the other, a body with
+/// several links is replaced by one merged link (all its spheres, the body's bounding sphere,
+/// appended to `links`), so the pair costs one link test instead of one per link pair.
+/// Returns the body pairs, their link pairs and the merged links.
+fn group_pairs(
+    bodies: &[Body],
+    links: &mut Vec<LaneLink>,
+    pairs: &[(usize, usize)],
+) -> (Vec<BodyPair>, Vec<IndexPair>, Vec<IndexPair>) {
+    let mut body_pairs: Vec<BodyPair> = Vec::new();
+    let mut grouped: Vec<IndexPair> = Vec::with_capacity(pairs.len());
+    let mut merged: Vec<IndexPair> = Vec::new();
+    let mut merged_link = |body: usize, links: &mut Vec<LaneLink>| -> usize {
+        if let Some(&(l, _)) = merged.iter().find(|m| m.1 == body) {
+            return l;
+        }
+        let b = &bodies[body];
+        let (first, end) = if b.first == b.end {
+            (0, 0)
+        } else {
+            (links[b.first].first, links[b.end - 1].end)
+        };
+        links.push(LaneLink {
+            body,
+            centre: b.centre,
+            radius: b.radius,
+            first,
+            end,
+        });
+        merged.push((links.len() - 1, body));
+        links.len() - 1
+    };
+    let mut k = 0;
+    while k < pairs.len() {
+        let (ba, bb) = (links[pairs[k].0].body, links[pairs[k].1].body);
+        let mut end = k;
+        while end < pairs.len() && (links[pairs[end].0].body, links[pairs[end].1].body) == (ba, bb)
+        {
+            end += 1;
+        }
+        let (na, nb) = (
+            bodies[ba].end - bodies[ba].first,
+            bodies[bb].end - bodies[bb].first,
+        );
+        let first = grouped.len();
+        if end - k == na * nb && na * nb > 1 {
+            let mut unit = |body: usize, n: usize, links: &mut Vec<LaneLink>| {
+                if n == 1 {
+                    bodies[body].first
+                } else {
+                    merged_link(body, links)
+                }
+            };
+            let a = unit(ba, na, links);
+            let b = unit(bb, nb, links);
+            grouped.push((a, b));
+        } else {
+            grouped.extend_from_slice(&pairs[k..end]);
+        }
+        body_pairs.push(BodyPair {
+            a: ba,
+            b: bb,
+            first,
+            end: grouped.len(),
+        });
+        k = end;
+    }
+    (body_pairs, grouped, merged)
 }
 
 /// The turned frame a body moves with (the world frame for a fixed body).
@@ -486,7 +664,7 @@ fn frame_of<'a>(frames: &'a LaneFrames, body: &Body) -> &'a LaneFrame {
 
 /// The lanes where spheres at `p` and `q` whose radii sum to `rr` overlap.
 #[inline(always)]
-fn overlap(p: &[F8; 3], q: &[F8; 3], rr: f32) -> M8 {
+fn overlap(p: &[F8; 3], q: &[F8; 3], rr: F8) -> M8 {
     let (dx, dy, dz) = (p[0] - q[0], p[1] - q[1], p[2] - q[2]);
-    (dx * dx + dy * dy + dz * dz).lt(F8::splat(rr * rr))
+    (dx * dx + dy * dy + dz * dz).lt(rr * rr)
 }

@@ -8,10 +8,11 @@
 //! `T_v = 0`, `T_j = a/j`, `T_a = T_j/2 + √((T_j/2)² + D/a)` if `D ≥ 2a³/j²`, else
 //! `T_j = ∛(D/(2j))`, `T_a = 2T_j`. Deceleration mirrors acceleration; duration `2T_a + T_v`.
 //!
-//! Time synchronisation: the slowest joint sets the duration `T`; every other joint's profile is
-//! uniformly stretched to `T` (`q_k(t) = p_k(t T_k / T)`), which scales its velocity, acceleration
-//! and jerk by `κ, κ², κ³` with `κ = T_k/T ≤ 1`, so all limits still hold and all joints start
-//! and stop together.
+//! Time synchronisation along the straight line: one double-S profile `s(t)` from 0 to 1 drives
+//! every joint, `q_k(t) = q0_k + Δ_k s(t)`, so the motion stays on the segment between the two
+//! waypoints (what a planner checked). Its limits are the tightest of the joints' scaled limits,
+//! `v_s = min_k v_k/|Δ_k|` (likewise acceleration and jerk), so `|q̇_k| = |Δ_k| ṡ ≤ v_k` and every
+//! joint respects its own limits; the joints whose ratio is smallest move at their limit.
 
 use super::sample::{JointSample, Trajectory};
 use super::{check_vector, flatten_waypoints, JointLimits, TrajectoryError};
@@ -136,10 +137,10 @@ struct Move {
     duration: f64,
     /// Start positions [rad].
     start: Vec<f64>,
-    /// Direction sign per joint.
-    sign: Vec<f64>,
-    /// Per-joint profile and its stretch `κ = T_k / T`.
-    profiles: Vec<(ScurveProfile, f64)>,
+    /// Displacement per joint [rad].
+    delta: Vec<f64>,
+    /// Profile of the path parameter `s`, from 0 to 1.
+    profile: ScurveProfile,
 }
 
 /// Sequence of synchronised S-curve moves, at rest at every waypoint.
@@ -181,35 +182,29 @@ impl ScurveTrajectory {
         let mut time = 0.0;
         for w in flat.chunks_exact(dof).collect::<Vec<_>>().windows(2) {
             let (q0, q1) = (w[0], w[1]);
-            let profiles: Vec<ScurveProfile> = (0..dof)
-                .map(|k| {
-                    ScurveProfile::new(
-                        q1[k] - q0[k],
-                        limits.max_velocity[k],
-                        limits.max_acceleration[k],
-                        jmax[k],
-                    )
-                })
-                .collect();
-            let duration = profiles
-                .iter()
-                .map(ScurveProfile::duration)
-                .fold(0.0, f64::max);
-            if duration == 0.0 {
+            // The path parameter's limits: the tightest joint, scaled by its displacement.
+            let mut path_limits = [f64::INFINITY; 3];
+            for k in 0..dof {
+                let d = (q1[k] - q0[k]).abs();
+                if d > 0.0 {
+                    let joint = [limits.max_velocity[k], limits.max_acceleration[k], jmax[k]];
+                    for (p, l) in path_limits.iter_mut().zip(joint) {
+                        *p = p.min(l / d);
+                    }
+                }
+            }
+            if path_limits[0].is_infinite() {
                 continue;
             }
+            let profile = ScurveProfile::new(1.0, path_limits[0], path_limits[1], path_limits[2]);
+            let duration = profile.duration();
             starts.push(time);
             moves.push(Move {
                 start_time: time,
                 duration,
                 start: q0.to_vec(),
-                sign: (0..dof)
-                    .map(|k| if q1[k] >= q0[k] { 1.0 } else { -1.0 })
-                    .collect(),
-                profiles: profiles
-                    .into_iter()
-                    .map(|p| (p, p.duration() / duration))
-                    .collect(),
+                delta: (0..dof).map(|k| q1[k] - q0[k]).collect(),
+                profile,
             });
             time += duration;
         }
@@ -251,14 +246,13 @@ impl Trajectory for ScurveTrajectory {
         let i = self.starts.partition_point(|&s| s <= t).saturating_sub(1);
         let m = &self.moves[i];
         let tau = (t - m.start_time).clamp(0.0, m.duration);
+        let [s, ds, dds, ddds] = m.profile.eval(tau);
         for k in 0..self.dof {
-            let (profile, kappa) = &m.profiles[k];
-            let [p, v, a, j] = profile.eval(tau * kappa);
-            let sgn = m.sign[k];
-            out.position[k] = m.start[k] + sgn * p;
-            out.velocity[k] = sgn * v * kappa;
-            out.acceleration[k] = sgn * a * kappa * kappa;
-            out.jerk[k] = sgn * j * kappa * kappa * kappa;
+            let d = m.delta[k];
+            out.position[k] = m.start[k] + d * s;
+            out.velocity[k] = d * ds;
+            out.acceleration[k] = d * dds;
+            out.jerk[k] = d * ddds;
         }
         Ok(())
     }
