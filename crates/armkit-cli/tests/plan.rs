@@ -180,8 +180,14 @@ fn bench_collision_reports_both_checkers() {
     let v: Value = serde_json::from_str(&out).unwrap();
     let fraction = v["colliding_fraction"].as_f64().unwrap();
     assert!(fraction > 0.05 && fraction < 0.95, "{fraction}");
-    assert!(v["sphere_check_ns"].as_f64().unwrap() > 0.0);
-    assert!(v["geometry_check_ns"].as_f64().unwrap() > v["sphere_check_ns"].as_f64().unwrap());
+    // Timings are reported, not compared (speed targets live in the benchmarks).
+    for key in [
+        "sphere_check_ns",
+        "sphere_batch_ns_per_configuration",
+        "geometry_check_ns",
+    ] {
+        assert!(v[key].as_f64().unwrap() > 0.0, "{key}");
+    }
     let (code, _, err) = armkit(&[
         "bench",
         "collision",

@@ -54,6 +54,9 @@ struct LaneJoint {
     /// Largest distance [m] the joint frame's origin can be from its parent's: the offset, plus
     /// the travel of a prismatic joint (infinite when unbounded).
     reach: f64,
+    /// The offset of the frame's origin from its parent's at zero travel [m] (in the turned
+    /// parent frame; for a root joint, in the world).
+    offset: Vector3<f64>,
 }
 
 /// Placement entries this close to 0 or ±1 are taken as exact (URDFs write π/2 as
@@ -138,6 +141,7 @@ impl LaneChain {
                     columns,
                     prismatic: j.kind == JointKind::Prismatic,
                     reach: t.norm() + travel,
+                    offset: t,
                 }
             })
             .collect();
@@ -170,6 +174,20 @@ impl LaneChain {
             arm += joint.reach;
             j = joint.parent;
         }
+    }
+
+    /// A sphere holding every position of the point `p` of joint `k`'s turned frame [m] over
+    /// all configurations: centred on the root joint's origin, which only a prismatic root can
+    /// move, with the distance bound of [`Self::lever_arms`] plus that travel. World frame [m].
+    pub fn reach(&self, k: usize, p: &Vector3<f64>) -> (Vector3<f64>, f64) {
+        let mut arm = p.norm();
+        let mut i = k;
+        while let Some(parent) = self.joints[i].parent {
+            arm += self.joints[i].reach;
+            i = parent;
+        }
+        let root = &self.joints[i];
+        (root.offset, arm + (root.reach - root.offset.norm()))
     }
 
     /// Storage for the frames of this chain.
@@ -279,6 +297,33 @@ mod tests {
                     }
                 }
             }
+        }
+    }
+
+    #[test]
+    fn reach_holds_every_position() {
+        for name in ["ur5e", "rm65", "panda"] {
+            let model = presets::preset(name).unwrap();
+            let chain = LaneChain::new(&model);
+            let mut data = Data::new(&model);
+            let n = model.nv();
+            let probe = Vector3::new(0.05, 0.1, -0.08);
+            let mut farthest = vec![0.0f64; n];
+            for trial in 0..2000 {
+                let q: Vec<f64> = (0..n)
+                    .map(|j| ((trial * 31 + j * 17) as f64 * 0.377).sin() * 3.1)
+                    .collect();
+                let placements = forward_kinematics(&model, &mut data, &q).unwrap();
+                for k in 0..n {
+                    let (centre, radius) = chain.reach(k, &probe);
+                    let p = placements[k].transform_point(&(chain.turns[k] * probe));
+                    let d = (p - centre).norm();
+                    assert!(d <= radius + 1e-12, "{name} joint {k}: {d} > {radius}");
+                    farthest[k] = farthest[k].max(d / radius);
+                }
+            }
+            // Reached in some configuration within the triangle-inequality slack.
+            assert!(farthest.iter().all(|&f| f > 0.5), "{name}: {farthest:?}");
         }
     }
 

@@ -153,6 +153,10 @@ pub struct LaneSpheres {
     /// appended after the real ones.
     merged: Vec<(usize, usize)>,
     obstacles: Vec<LaneObstacle>,
+    /// Per body, the obstacles it can reach in some configuration (`relevant[first..end]` for
+    /// `body_obstacles[b] = (first, end)`); the others are never tested against it.
+    relevant: Vec<u16>,
+    body_obstacles: Vec<(usize, usize)>,
     // Scratch: posed body and link centres and spheres, and what has been posed.
     body_world: Vec<[F8; 3]>,
     link_world: Vec<[F8; 3]>,
@@ -321,7 +325,35 @@ impl LaneSpheres {
                 shape,
             });
         }
+        if obstacles.len() > usize::from(u16::MAX) {
+            return Err(unsupported("more than 65535 obstacles"));
+        }
+        // Which obstacles each body can reach: test the sphere holding all its positions.
+        let mut relevant = Vec::new();
+        let mut body_obstacles = Vec::with_capacity(bodies.len());
+        for body in &bodies {
+            let c = Vector3::new(
+                body.centre[0] as f64,
+                body.centre[1] as f64,
+                body.centre[2] as f64,
+            );
+            let (centre, reach) = match body.joint {
+                Some(j) => chain.reach(j, &c),
+                None => (c, 0.0),
+            };
+            let centre = to_f32(&centre).map(F8::splat);
+            let radius = F8::splat((reach + body.radius as f64) as f32 + PADDING);
+            let first = relevant.len();
+            for (o, obstacle) in obstacles.iter().enumerate() {
+                if !reach.is_finite() || obstacle.touches(&centre, radius).any() {
+                    relevant.push(o as u16);
+                }
+            }
+            body_obstacles.push((first, relevant.len()));
+        }
         Ok(Self {
+            relevant,
+            body_obstacles,
             body_world: vec![[F8::default(); 3]; bodies.len()],
             link_world: vec![[F8::default(); 3]; links.len()],
             world: vec![[F8::default(); 3]; centres.len()],
@@ -432,8 +464,9 @@ impl LaneSpheres {
             let centre = frame_of(frames, &body).point(&body.centre);
             self.body_world[b] = centre;
             let body_radius = self.body_radius::<SWEPT>(b);
-            for o in 0..self.obstacles.len() {
-                let obstacle = self.obstacles[o];
+            let (first, end) = self.body_obstacles[b];
+            for k in first..end {
+                let obstacle = self.obstacles[usize::from(self.relevant[k])];
                 let near = obstacle.near(&centre, body_radius);
                 if !near.any() {
                     continue;
