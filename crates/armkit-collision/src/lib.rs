@@ -10,6 +10,7 @@
 
 mod adapter;
 pub mod bvh;
+pub mod convex_cover;
 pub mod error;
 pub mod mesh;
 mod obb;
@@ -22,6 +23,7 @@ mod triangle;
 pub mod wire;
 
 pub use bvh::Aabb;
+pub use convex_cover::ConvexCover;
 pub use error::{CollisionError, Result};
 pub use mesh::TriangleMesh;
 pub use query::collision::{colliding_features, intersects, FeaturePair};

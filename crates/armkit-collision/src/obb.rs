@@ -225,6 +225,41 @@ impl ObbTree {
         ((na.axes, na.center), place(nb, &rel.b_in_a))
     }
 
+    /// The triangles under the nodes of the shallowest tree level with at least `parts`
+    /// nodes (leaves above it kept as they are): a partition of the mesh's triangles into
+    /// spatially compact groups, one per node, each given as triangle indices.
+    pub(crate) fn groups(&self, parts: usize) -> Vec<Vec<u32>> {
+        let mut front = vec![0u32];
+        while front.len() < parts && front.iter().any(|&i| !self.node(i).leaf) {
+            front = front
+                .iter()
+                .flat_map(|&i| {
+                    let n = self.node(i);
+                    if n.leaf {
+                        vec![i]
+                    } else {
+                        vec![n.index, n.index + 1]
+                    }
+                })
+                .collect();
+        }
+        front
+            .iter()
+            .map(|&root| {
+                let (mut out, mut stack) = (Vec::new(), vec![root]);
+                while let Some(i) = stack.pop() {
+                    let n = self.node(i);
+                    if n.leaf {
+                        out.push(n.index);
+                    } else {
+                        stack.extend([n.index, n.index + 1]);
+                    }
+                }
+                out
+            })
+            .collect()
+    }
+
     /// Two-tree collision traversal: calls `f(triangle_a, triangle_b)` for every triangle pair
     /// whose leaf boxes may overlap (no separating axis among the 15), with B's mesh frame at
     /// `b_in_a` in A's. Stops and returns `true` once `f` does.

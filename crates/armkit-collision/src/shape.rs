@@ -9,6 +9,7 @@ use parry3d_f64::shape::SharedShape;
 
 use crate::adapter;
 use crate::bvh::Aabb;
+use crate::convex_cover::ConvexCover;
 use crate::error::{check_positive, CollisionError, Result};
 use crate::mesh::TriangleMesh;
 
@@ -60,6 +61,9 @@ pub struct Shape {
     /// For meshes built with [`Shape::mesh_with_hull`]: the convex hull of the vertices, which
     /// contains the mesh, for conservative early-outs (never for a reported answer).
     hull: Option<SharedShape>,
+    /// For meshes built with [`Shape::mesh_with_cover`]: a convex cover with more than one
+    /// part, for a finer conservative early-out after the hull's.
+    cover: Option<Arc<ConvexCover>>,
     local_aabb: Aabb,
     bounding_radius: f64,
 }
@@ -173,6 +177,7 @@ impl Shape {
             convex: None,
             convex_offset: None,
             hull: None,
+            cover: None,
         }
     }
 
@@ -189,6 +194,23 @@ impl Shape {
         }
     }
 
+    /// [`Shape::mesh_with_hull`] plus a convex cover of the mesh ([`ConvexCover`]: the
+    /// convex hulls of a few groups of triangles, whose union contains the mesh), computed once
+    /// and kept: when the hulls of a pair overlap, queries then test the cover's parts and
+    /// answer "no contact" / "not closer than the bound" when every part pair is provably
+    /// farther than that, still without walking the triangles. Answers are unchanged. Robot
+    /// link meshes are built this way. Meshes small enough for a one-part cover (under 512
+    /// triangles) keep the hull only.
+    pub fn mesh_with_cover(mesh: Arc<TriangleMesh>) -> Self {
+        let cover = ConvexCover::build(&mesh)
+            .filter(|c| c.len() > 1)
+            .map(Arc::new);
+        Self {
+            cover,
+            ..Self::mesh_with_hull(mesh)
+        }
+    }
+
     fn convex_shape(
         kind: ShapeKind,
         convex: SharedShape,
@@ -201,6 +223,7 @@ impl Shape {
             convex: Some(convex),
             convex_offset,
             hull: None,
+            cover: None,
             local_aabb,
             bounding_radius,
         }
@@ -237,6 +260,12 @@ impl Shape {
     /// Whether a convex hull is cached (meshes built with [`Shape::mesh_with_hull`]).
     pub fn has_hull(&self) -> bool {
         self.hull.is_some()
+    }
+
+    /// The cached convex cover (meshes built with [`Shape::mesh_with_cover`], more than one
+    /// part).
+    pub fn cover(&self) -> Option<&ConvexCover> {
+        self.cover.as_deref()
     }
 
     /// A convex parry shape containing this one, with its pose, for a shape at `pose`: the

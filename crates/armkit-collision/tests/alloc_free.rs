@@ -103,4 +103,64 @@ fn robot_checks_do_not_allocate() {
         0,
         "mesh queries allocated ({hits} hits)"
     );
+    mesh_robot_checks_with_covers_do_not_allocate();
+}
+
+/// The mesh UR5 (link meshes with hull and convex cover) against an MBM scene: the robot
+/// checks and the pair queries that go through the cover do not allocate. Called from the one
+/// test of this file, so no other test allocates while the counter is read.
+fn mesh_robot_checks_with_covers_do_not_allocate() {
+    let fix = PathBuf::from(env!("CARGO_MANIFEST_DIR")).join("../../tests/fixtures");
+    let joints = [
+        "shoulder_pan_joint",
+        "shoulder_lift_joint",
+        "elbow_joint",
+        "wrist_1_joint",
+        "wrist_2_joint",
+        "wrist_3_joint",
+    ];
+    let urdf = common::load(&fix.join("ur5/ur5_robot.urdf"), &joints);
+    let mut robot =
+        armkit_collision::RobotGeometry::from_elements(urdf.links.clone(), &urdf.elements).unwrap();
+    robot.exclude_adjacent(&urdf.parent_of).unwrap();
+    assert!(robot.elements().iter().any(|e| e.shape.cover().is_some()));
+    let problems: Value =
+        serde_json::from_str(&std::fs::read_to_string(fix.join("mbm/ur5_problems.json")).unwrap())
+            .unwrap();
+    let scene =
+        Scene::from_mbm_value(&problems["problems"]["table_pick"][0], &fix.join("mbm")).unwrap();
+    let mut state = RobotState::new(&robot);
+    let configs: Vec<Vec<Isometry3<f64>>> = (0..64)
+        .map(|i| {
+            let q: Vec<f64> = (0..6)
+                .map(|j| ((i * 7 + j * 13) % 31) as f64 * 0.2 - 3.0)
+                .collect();
+            let mut poses = vec![Isometry3::identity(); robot.link_count()];
+            urdf.fk(&q, &mut poses);
+            poses
+        })
+        .collect();
+    let covered: Vec<_> = robot
+        .elements()
+        .iter()
+        .filter(|e| e.shape.cover().is_some())
+        .collect();
+    let before = ALLOCS.load(Ordering::Relaxed);
+    let mut hits = 0;
+    for poses in &configs {
+        state.update(&robot, poses).unwrap();
+        hits += state.in_collision(&robot, &scene).unwrap() as usize;
+        let _ = state.min_distance(&robot, &scene).unwrap();
+        for (a, b) in covered.iter().zip(covered.iter().skip(1)) {
+            let (pa, pb) = (poses[a.link] * a.origin, poses[b.link] * b.origin);
+            hits += armkit_collision::intersects(&a.shape, &pa, &b.shape, &pb).unwrap() as usize;
+            hits += armkit_collision::within_distance(&a.shape, &pa, &b.shape, &pb, 0.02).unwrap()
+                as usize;
+        }
+    }
+    assert_eq!(
+        ALLOCS.load(Ordering::Relaxed) - before,
+        0,
+        "mesh robot checks allocated ({hits} hits)"
+    );
 }

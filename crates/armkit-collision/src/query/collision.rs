@@ -4,7 +4,7 @@ use nalgebra::Isometry3;
 use parry3d_f64::math::Pose;
 use parry3d_f64::query;
 
-use super::{check_poses, convex_in_mesh, hulls_apart, parry_triangle};
+use super::{check_poses, convex_in_mesh, covers_apart, hulls_apart, parry_triangle};
 use crate::error::{CollisionError, Result};
 use crate::mesh::TriangleMesh;
 use crate::obb::ObbTree;
@@ -60,7 +60,7 @@ pub(crate) fn visit(
     pose_b: &Isometry3<f64>,
     f: &mut dyn FnMut(FeaturePair) -> bool,
 ) -> Result<bool> {
-    if hulls_apart(a, pose_a, b, pose_b, 0.0) {
+    if hulls_apart(a, pose_a, b, pose_b, 0.0) || covers_apart(a, pose_a, b, pose_b, 0.0) {
         return Ok(false);
     }
     match (a.as_mesh(), b.as_mesh()) {

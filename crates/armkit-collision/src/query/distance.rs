@@ -6,7 +6,7 @@ use parry3d_f64::math::Pose;
 use parry3d_f64::query::closest_points::closest_points_support_map_support_map;
 use parry3d_f64::query::{self, ClosestPoints};
 
-use super::{check_poses, convex_in_mesh, hulls_apart, parry_triangle};
+use super::{check_poses, convex_in_mesh, covers_apart, hulls_apart, parry_triangle};
 use crate::adapter;
 use crate::error::{CollisionError, Result};
 use crate::mesh::TriangleMesh;
@@ -51,7 +51,9 @@ pub(crate) fn distance_below(
     upper: f64,
     stop: f64,
 ) -> Result<Option<DistanceResult>> {
-    if upper.is_finite() && hulls_apart(a, pose_a, b, pose_b, upper) {
+    if upper.is_finite()
+        && (hulls_apart(a, pose_a, b, pose_b, upper) || covers_apart(a, pose_a, b, pose_b, upper))
+    {
         return Ok(None);
     }
     match (a.as_mesh(), b.as_mesh()) {

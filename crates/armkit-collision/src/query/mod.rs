@@ -18,6 +18,7 @@ use parry3d_f64::shape::{SharedShape, Triangle};
 
 use crate::adapter;
 use crate::bvh::Aabb;
+use crate::convex_cover::OtherSide;
 use crate::error::{check_pose, Result};
 use crate::shape::Shape;
 
@@ -86,4 +87,37 @@ pub(crate) fn hulls_apart(
         query::closest_points(&pa, &**sa, &pb, &**sb, gap + HULL_SLACK),
         Ok(ClosestPoints::Disjoint)
     )
+}
+
+/// Whether a pair that involves a mesh with a cached convex cover is provably farther apart
+/// than `gap` [m] (≥ 0) through the cover's parts: every part of one cover against every part
+/// of the other, or against the other side's convex bound (its hull, or the shape itself when
+/// convex). The second-level early out after [`hulls_apart`], for pairs whose hulls overlap;
+/// the parts contain the mesh, so this never changes an answer. Poses are world frame.
+#[inline]
+pub(crate) fn covers_apart(
+    a: &Shape,
+    pose_a: &Isometry3<f64>,
+    b: &Shape,
+    pose_b: &Isometry3<f64>,
+    gap: f64,
+) -> bool {
+    match (a.cover(), b.cover()) {
+        (None, None) => false,
+        (Some(ca), Some(cb)) => ca.apart(pose_a, OtherSide::Cover(cb, pose_b), gap),
+        (Some(ca), None) => convex_side(b, pose_b).is_some_and(|o| ca.apart(pose_a, o, gap)),
+        (None, Some(cb)) => convex_side(a, pose_a).is_some_and(|o| cb.apart(pose_b, o, gap)),
+    }
+}
+
+/// Shape `s` at `pose` as the convex side of a cover test (`None` for a mesh without hull).
+#[inline]
+fn convex_side<'a>(s: &'a Shape, pose: &Isometry3<f64>) -> Option<OtherSide<'a>> {
+    let (shape, p) = s.convex_bound(pose)?;
+    Some(OtherSide::Convex {
+        shape,
+        pose: p,
+        center: Point3::from(pose.translation.vector),
+        radius: s.bounding_radius(),
+    })
 }

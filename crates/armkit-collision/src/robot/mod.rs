@@ -126,8 +126,9 @@ impl RobotGeometry {
     }
 
     /// Robot from URDF-style element descriptions; mesh files are loaded once per
-    /// (path, scale), with their trees and their convex hull ([`Shape::mesh_with_hull`]) built
-    /// then and shared by every element and query that uses them.
+    /// (path, scale), with their trees, their convex hull and their convex cover
+    /// ([`Shape::mesh_with_cover`]) built then and shared by every element and query that uses
+    /// them.
     pub fn from_elements(link_names: Vec<String>, elements: &[CollisionElement]) -> Result<Self> {
         let mut meshes: HashMap<(PathBuf, [u64; 3]), Arc<Shape>> = HashMap::new();
         let mut built = Vec::with_capacity(elements.len());
@@ -142,7 +143,7 @@ impl RobotGeometry {
                         Some(m) => m.clone(),
                         None => {
                             let mesh = Arc::new(TriangleMesh::load(path, *scale)?);
-                            let m = Arc::new(Shape::mesh_with_hull(mesh));
+                            let m = Arc::new(Shape::mesh_with_cover(mesh));
                             meshes.insert(key, m.clone());
                             m
                         }
