@@ -27,6 +27,7 @@ use parry3d_f64::shape::SharedShape;
 
 use crate::adapter;
 use crate::mesh::TriangleMesh;
+use crate::obb::{boxes_apart, GroupBox};
 use crate::shape::Shape;
 
 /// Slack [m] added to every gap, as for the single hull: rounding in the hull construction and
@@ -46,6 +47,8 @@ struct Part {
     center: Point3<f64>,
     /// Radius of that sphere [m].
     radius: f64,
+    /// The OBB-tree node box of the group, mesh frame (it holds the hull too).
+    obb: GroupBox,
 }
 
 /// A convex cover of a triangle mesh: convex parts, in the mesh frame, whose union contains
@@ -62,6 +65,8 @@ struct Bound<'a> {
     /// Bounding sphere centre, world frame [m], and radius [m].
     center: Point3<f64>,
     radius: f64,
+    /// For a part: its group's box and the mesh's world pose.
+    obb: Option<(&'a GroupBox, &'a Isometry3<f64>)>,
 }
 
 impl ConvexCover {
@@ -83,10 +88,10 @@ impl ConvexCover {
     }
 
     /// The hull of each group's vertices; `None` if one is degenerate.
-    fn from_groups(mesh: &TriangleMesh, groups: &[Vec<u32>]) -> Option<Self> {
+    fn from_groups(mesh: &TriangleMesh, groups: &[(GroupBox, Vec<u32>)]) -> Option<Self> {
         let v = mesh.vertices();
         let mut parts = Vec::with_capacity(groups.len());
-        for g in groups {
+        for (obb, g) in groups {
             let mut idx: Vec<u32> = g
                 .iter()
                 .flat_map(|&t| mesh.triangles()[t as usize])
@@ -112,6 +117,7 @@ impl ConvexCover {
                 hull,
                 center,
                 radius,
+                obb: *obb,
             });
         }
         Some(Self { parts })
@@ -134,7 +140,11 @@ impl ConvexCover {
 
     /// Calls `f` on each part at `pose` (the mesh's world pose) until it returns `false`.
     #[inline]
-    fn bounds(&self, pose: &Isometry3<f64>, mut f: impl FnMut(&Bound) -> bool) -> bool {
+    fn bounds<'a>(
+        &'a self,
+        pose: &'a Isometry3<f64>,
+        mut f: impl FnMut(&Bound<'a>) -> bool,
+    ) -> bool {
         let p = adapter::to_pose(pose);
         self.parts.iter().all(|part| {
             f(&Bound {
@@ -142,6 +152,7 @@ impl ConvexCover {
                 pose: p,
                 center: pose * part.center,
                 radius: part.radius,
+                obb: Some((&part.obb, pose)),
             })
         })
     }
@@ -154,9 +165,11 @@ impl ConvexCover {
     #[inline]
     pub(crate) fn apart(&self, pose: &Isometry3<f64>, other: OtherSide, gap: f64) -> bool {
         let margin = gap + SLACK;
+        // Bounding spheres, then (two parts) the groups' boxes, then GJK on the hulls.
         let pair = |a: &Bound, b: &Bound| {
             let reach = a.radius + b.radius + margin;
             (a.center - b.center).norm_squared() > reach * reach
+                || matches!((a.obb, b.obb), (Some((ba, pa)), Some((bb, pb))) if boxes_apart(ba, pa, bb, pb, margin))
                 || matches!(
                     query::closest_points(&a.pose, &**a.shape, &b.pose, &**b.shape, margin),
                     Ok(ClosestPoints::Disjoint)
@@ -177,6 +190,7 @@ impl ConvexCover {
                     pose: other_pose,
                     center,
                     radius,
+                    obb: None,
                 };
                 self.bounds(pose, |a| pair(a, &b))
             }

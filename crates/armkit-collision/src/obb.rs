@@ -227,8 +227,9 @@ impl ObbTree {
 
     /// The triangles under the nodes of the shallowest tree level with at least `parts`
     /// nodes (leaves above it kept as they are): a partition of the mesh's triangles into
-    /// spatially compact groups, one per node, each given as triangle indices.
-    pub(crate) fn groups(&self, parts: usize) -> Vec<Vec<u32>> {
+    /// spatially compact groups, one per node, each given as the node's box (which holds the
+    /// group) and triangle indices.
+    pub(crate) fn groups(&self, parts: usize) -> Vec<(GroupBox, Vec<u32>)> {
         let mut front = vec![0u32];
         while front.len() < parts && front.iter().any(|&i| !self.node(i).leaf) {
             front = front
@@ -255,7 +256,15 @@ impl ObbTree {
                         stack.extend([n.index, n.index + 1]);
                     }
                 }
-                out
+                let n = self.node(root);
+                (
+                    GroupBox {
+                        axes: n.axes,
+                        center: n.center,
+                        half: n.half,
+                    },
+                    out,
+                )
             })
             .collect()
     }
@@ -874,6 +883,30 @@ mod avx {
         }
         Some(d2)
     }
+}
+
+/// An oriented box in a mesh frame: axes as columns, centre and half extents [m].
+#[derive(Clone, Copy, Debug)]
+pub(crate) struct GroupBox {
+    pub axes: Matrix3<f64>,
+    pub center: Vector3<f64>,
+    pub half: Vector3<f64>,
+}
+
+/// Whether box `a` of a mesh at world pose `pose_a` and box `b` of a mesh at `pose_b` are
+/// provably farther apart than `gap` [m]: [`lower_bound`] on their distance exceeds it.
+#[inline]
+pub(crate) fn boxes_apart(
+    a: &GroupBox,
+    pose_a: &Isometry3<f64>,
+    b: &GroupBox,
+    pose_b: &Isometry3<f64>,
+    gap: f64,
+) -> bool {
+    let rel = pose_a.inv_mul(pose_b);
+    let r = rel.rotation.to_rotation_matrix().into_inner();
+    let fb = (r * b.axes, r * b.center + rel.translation.vector);
+    lower_bound(&(a.axes, a.center), &fb, &a.half, &b.half, gap) > gap
 }
 
 /// Lower bound [m] on the distance between boxes with half extents `a` and `b` and frames
