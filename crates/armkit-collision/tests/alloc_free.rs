@@ -120,8 +120,11 @@ fn mesh_robot_checks_with_covers_do_not_allocate() {
         "wrist_3_joint",
     ];
     let urdf = common::load(&fix.join("ur5/ur5_robot.urdf"), &joints);
-    let mut robot =
-        armkit_collision::RobotGeometry::from_elements(urdf.links.clone(), &urdf.elements).unwrap();
+    let mut robot = armkit_collision::RobotGeometry::from_elements_with_covers(
+        urdf.links.clone(),
+        &urdf.elements,
+    )
+    .unwrap();
     robot.exclude_adjacent(&urdf.parent_of).unwrap();
     assert!(robot.elements().iter().any(|e| e.shape.cover().is_some()));
     let problems: Value =

@@ -151,6 +151,13 @@ fn cpu_time_report() {
             h += st.in_collision(&robot, &scene).unwrap() as usize;
         });
         println!("mesh UR5: {h} colliding checks");
+        let mut d = 0.0;
+        cpu("robot_min_distance_mesh_ur5/table_pick", || {
+            i = (i + 1) & 255;
+            st.update(&robot, &poses[i]).unwrap();
+            d += st.min_distance(&robot, &scene).unwrap();
+        });
+        println!("mesh UR5: distance sum {d}");
     }
     let cases: serde_json::Value =
         serde_json::from_str(&std::fs::read_to_string(fix.join("collision_cases.json")).unwrap())

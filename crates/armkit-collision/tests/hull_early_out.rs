@@ -87,7 +87,8 @@ fn ur5_cover_keeps_answers() {
         "wrist_3_joint",
     ];
     let urdf = common::load(&fix.join("ur5/ur5_robot.urdf"), &joints);
-    let mut covered = RobotGeometry::from_elements(urdf.links.clone(), &urdf.elements).unwrap();
+    let mut covered =
+        RobotGeometry::from_elements_with_covers(urdf.links.clone(), &urdf.elements).unwrap();
     covered.exclude_adjacent(&urdf.parent_of).unwrap();
     let covers = covered
         .elements()

@@ -126,10 +126,29 @@ impl RobotGeometry {
     }
 
     /// Robot from URDF-style element descriptions; mesh files are loaded once per
-    /// (path, scale), with their trees, their convex hull and their convex cover
-    /// ([`Shape::mesh_with_cover`]) built then and shared by every element and query that uses
-    /// them.
+    /// (path, scale), with their trees and their convex hull ([`Shape::mesh_with_hull`]) built
+    /// then and shared by every element and query that uses them.
     pub fn from_elements(link_names: Vec<String>, elements: &[CollisionElement]) -> Result<Self> {
+        Self::build(link_names, elements, Shape::mesh_with_hull)
+    }
+
+    /// [`Self::from_elements`] with each link mesh's convex cover as well
+    /// ([`Shape::mesh_with_cover`]), which queries consult after the hull: a second proof that
+    /// a pair is apart before the mesh traversal. On the UR5's meshes (446–1176 triangles, 1–4
+    /// parts) the cover's convex-distance tests cost more than the traversals they save
+    /// (`crates/armkit-collision/benches/README.md`), so it is opt-in.
+    pub fn from_elements_with_covers(
+        link_names: Vec<String>,
+        elements: &[CollisionElement],
+    ) -> Result<Self> {
+        Self::build(link_names, elements, Shape::mesh_with_cover)
+    }
+
+    fn build(
+        link_names: Vec<String>,
+        elements: &[CollisionElement],
+        mesh_shape: fn(Arc<TriangleMesh>) -> Shape,
+    ) -> Result<Self> {
         let mut meshes: HashMap<(PathBuf, [u64; 3]), Arc<Shape>> = HashMap::new();
         let mut built = Vec::with_capacity(elements.len());
         for e in elements {
@@ -143,7 +162,7 @@ impl RobotGeometry {
                         Some(m) => m.clone(),
                         None => {
                             let mesh = Arc::new(TriangleMesh::load(path, *scale)?);
-                            let m = Arc::new(Shape::mesh_with_cover(mesh));
+                            let m = Arc::new(mesh_shape(mesh));
                             meshes.insert(key, m.clone());
                             m
                         }
