@@ -459,7 +459,7 @@ impl LaneSpheres {
     fn collide<const SWEPT: bool>(&mut self, frames: &LaneFrames) -> bool {
         self.links_posed.iter_mut().for_each(|p| *p = false);
         self.spheres_posed.iter_mut().for_each(|p| *p = false);
-        for b in 0..self.bodies.len() {
+        for b in (0..self.bodies.len()).rev() {
             let body = self.bodies[b];
             let centre = frame_of(frames, &body).point(&body.centre);
             self.body_world[b] = centre;
