@@ -43,8 +43,8 @@ pub struct DiscreteMotionValidator<C> {
     /// Configurations of one batch, one after another.
     batch: Vec<f64>,
     checks: u64,
-    /// Swept mode, and its scratch: the edge's joint displacement, the pieces `(t0, t1)` still
-    /// to check (a stack), and each batch lane's half-width.
+    /// Swept mode, and the scratch of batched checks: the edge's joint displacement, the pieces
+    /// `(t0, t1)` still to check (a stack), and each batch lane's parameter or half-width.
     swept: bool,
     dq: Vec<f64>,
     pieces: Vec<(f64, f64)>,
@@ -235,15 +235,24 @@ impl<C: StateValidityChecker> DiscreteMotionValidator<C> {
     fn check_raked(&mut self, a: &[f64], b: &[f64], n: usize, lanes: usize) -> bool {
         let dim = self.space.dim();
         let m = n.div_ceil(lanes);
+        for (j, d) in self.dq.iter_mut().enumerate() {
+            *d = self.space.joint_difference(j, a[j], b[j]);
+        }
         let round = |offset: usize, this: &mut Self| {
             let mut distinct = 0;
-            for lane in 0..lanes {
+            for (lane, t) in this.halves.iter_mut().enumerate() {
                 let k = (lane * m + offset).min(n);
                 distinct += usize::from(lane * m + offset <= n);
-                let out = &mut this.batch[lane * dim..(lane + 1) * dim];
-                this.space.interpolate(a, b, k as f64 / n as f64, out);
+                *t = k as f64 / n as f64;
             }
             this.checks += distinct.max(1) as u64;
+            if let Some(free) = this.checker.all_valid_along(a, &this.dq, &this.halves) {
+                return free;
+            }
+            for (lane, &t) in this.halves.iter().enumerate() {
+                let out = &mut this.batch[lane * dim..(lane + 1) * dim];
+                this.space.interpolate(a, b, t, out);
+            }
             this.checker.all_valid(&this.batch, dim)
         };
         // First the block ends (b among them), then offsets 1..m by decreasing stride.

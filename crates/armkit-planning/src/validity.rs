@@ -40,6 +40,14 @@ pub trait StateValidityChecker {
         qs.chunks_exact(dim).all(|q| self.is_valid(q))
     }
 
+    /// Whether every configuration `a + t·d` for `t` in `ts` is free (`d` the joint
+    /// displacement of a segment; the configurations are not wrapped, so continuous joints may
+    /// leave [−π, π)). `None` when the checker has no such path (the caller then interpolates
+    /// and calls [`Self::all_valid`]). Batched checkers build the batch in place.
+    fn all_valid_along(&mut self, _a: &[f64], _d: &[f64], _ts: &[f64]) -> Option<bool> {
+        None
+    }
+
     /// Swept check of pieces of one straight segment of displacement `dq`: whether, for every
     /// configuration `qs[l]` (the middle of a piece of half-width `half[l]` in the segment
     /// parameter), the robot stays free over the whole piece. `None` when the checker cannot
@@ -303,6 +311,27 @@ impl StateValidityChecker for SphereChecker {
         true
     }
 
+    fn all_valid_along(&mut self, a: &[f64], d: &[f64], ts: &[f64]) -> Option<bool> {
+        let dim = self.q_lanes.len();
+        if a.len() != dim || d.len() != dim || ts.is_empty() {
+            return Some(false);
+        }
+        for batch in ts.chunks(LANES) {
+            for (lanes, (&aj, &dj)) in self.q_lanes.iter_mut().zip(a.iter().zip(d)) {
+                for (l, v) in lanes.iter_mut().enumerate() {
+                    *v = aj + batch[l.min(batch.len() - 1)] * dj;
+                }
+            }
+            if !self.q_lanes.iter().flatten().all(|v| v.abs() < 1e5) {
+                return None;
+            }
+            if self.lanes_collide(None) {
+                return Some(false);
+            }
+        }
+        Some(true)
+    }
+
     fn all_valid_swept(
         &mut self,
         qs: &[f64],
@@ -434,6 +463,13 @@ impl StateValidityChecker for ArmChecker {
         match self {
             Self::Spheres(c) => c.all_valid(qs, dim),
             Self::General(c) => c.all_valid(qs, dim),
+        }
+    }
+
+    fn all_valid_along(&mut self, a: &[f64], d: &[f64], ts: &[f64]) -> Option<bool> {
+        match self {
+            Self::Spheres(c) => c.all_valid_along(a, d, ts),
+            Self::General(c) => c.all_valid_along(a, d, ts),
         }
     }
 

@@ -158,3 +158,41 @@ fn swept_edges_are_free_between_samples() {
         "swept mode certified {swept_free} of {dense_free} free edges"
     );
 }
+
+/// Configurations built in the lanes from a segment give the answers of the same
+/// configurations interpolated and passed one after another.
+#[test]
+fn along_a_segment_matches_interpolated_batches() {
+    let dir = mbm_dir();
+    let model =
+        armkit_urdf::load_urdf(&dir.join("ur5_spherized.urdf"), &Default::default()).unwrap();
+    let srdf = std::fs::read_to_string(dir.join("ur5.srdf")).unwrap();
+    let arm = ArmGeometry::from_model(&model, Some(&srdf)).unwrap();
+    let problems: Value =
+        serde_json::from_str(&std::fs::read_to_string(dir.join("ur5_problems.json")).unwrap())
+            .unwrap();
+    let scene = Scene::from_mbm_value(&problems["problems"]["bookshelf_thin"][0], &dir).unwrap();
+    let mut checker = SphereChecker::new(&model, &arm, &scene).unwrap();
+    let space = JointSpace::from_model(&model).unwrap();
+    let dim = space.dim();
+    let mut sampler = Sampler::new(23);
+    let (mut a, mut b) = (vec![0.0; dim], vec![0.0; dim]);
+    let mut both = [0, 0];
+    for trial in 0..400 {
+        sampler.sample(&space, &mut a);
+        sampler.sample(&space, &mut b);
+        let d: Vec<f64> = (0..dim)
+            .map(|j| space.joint_difference(j, a[j], b[j]))
+            .collect();
+        let count = 1 + trial % 11;
+        let ts: Vec<f64> = (1..=count).map(|k| k as f64 / count as f64).collect();
+        let mut qs = vec![0.0; dim * count];
+        for (q, &t) in qs.chunks_mut(dim).zip(&ts) {
+            space.interpolate(&a, &b, t, q);
+        }
+        let along = checker.all_valid_along(&a, &d, &ts).unwrap();
+        assert_eq!(along, checker.all_valid(&qs, dim), "trial {trial}");
+        both[along as usize] += 1;
+    }
+    assert!(both[0] > 40 && both[1] > 40, "{both:?}");
+}

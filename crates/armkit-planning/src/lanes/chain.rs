@@ -21,6 +21,22 @@ pub struct LaneFrame {
 }
 
 impl LaneFrame {
+    /// The identity in every lane (the world frame).
+    pub const IDENTITY: LaneFrame = LaneFrame {
+        r: [
+            F8([1.0; LANES]),
+            F8([0.0; LANES]),
+            F8([0.0; LANES]),
+            F8([0.0; LANES]),
+            F8([1.0; LANES]),
+            F8([0.0; LANES]),
+            F8([0.0; LANES]),
+            F8([0.0; LANES]),
+            F8([1.0; LANES]),
+        ],
+        t: [F8([0.0; LANES]); 3],
+    };
+
     /// Lane-wise `self · p` for a point `p` given in the frame [m].
     #[inline(always)]
     pub fn point(&self, p: &[f32; 3]) -> [F8; 3] {
@@ -202,13 +218,10 @@ impl LaneChain {
     #[inline(always)]
     pub fn forward(&self, q: &[[f64; LANES]], out: &mut LaneFrames) {
         for (i, joint) in self.joints.iter().enumerate() {
-            let parent = match joint.parent {
-                Some(p) => out.frames[p],
-                None => LaneFrame {
-                    r: std::array::from_fn(|k| F8::splat(if k % 4 == 0 { 1.0 } else { 0.0 })),
-                    t: [F8::splat(0.0); 3],
-                },
-            };
+            // Parents come first: read the parent's frame in place, write joint i's.
+            let (done, rest) = out.frames.split_at_mut(i);
+            let parent = joint.parent.map_or(&LaneFrame::IDENTITY, |p| &done[p]);
+            let frame = &mut rest[0];
             let (pr, pt) = (&joint.pr, &joint.pt);
             let g = &parent.r;
             // M = G_parent · P_rot; t = G_parent · P_t + t_parent. Axis columns are copies;
@@ -235,7 +248,6 @@ impl LaneChain {
                     }
                 }
             }
-            let frame = &mut out.frames[i];
             if joint.prismatic {
                 for row in 0..3 {
                     t[row] = t[row] + m[3 * row + 2] * F8(q[i].map(|v| v as f32));

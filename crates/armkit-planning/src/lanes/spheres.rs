@@ -678,21 +678,7 @@ fn group_pairs(
 /// The turned frame a body moves with (the world frame for a fixed body).
 #[inline(always)]
 fn frame_of<'a>(frames: &'a LaneFrames, body: &Body) -> &'a LaneFrame {
-    const WORLD: LaneFrame = LaneFrame {
-        r: [
-            F8([1.0; 8]),
-            F8([0.0; 8]),
-            F8([0.0; 8]),
-            F8([0.0; 8]),
-            F8([1.0; 8]),
-            F8([0.0; 8]),
-            F8([0.0; 8]),
-            F8([0.0; 8]),
-            F8([1.0; 8]),
-        ],
-        t: [F8([0.0; 8]); 3],
-    };
-    body.joint.map_or(&WORLD, |j| frames.joint(j))
+    body.joint.map_or(&LaneFrame::IDENTITY, |j| frames.joint(j))
 }
 
 /// The lanes where spheres at `p` and `q` whose radii sum to `rr` overlap.
