@@ -19,7 +19,7 @@ use armkit_collision::{
 use nalgebra::{Isometry3, Vector3};
 
 use crate::error::{PlanningError, Result};
-use crate::lanes::{LaneChain, LaneFrames, LaneSpheres, F8, LANES};
+use crate::lanes::{LaneChain, LaneFrames, LaneSpheres, F8, LANES, MAX_ANGLE};
 use crate::state_space::{JointSpace, Sampler};
 
 /// Decides whether one configuration is collision-free. Joint limits are checked by the
@@ -269,7 +269,7 @@ impl SphereChecker {
                 *v = batch[l.min(count - 1) * dim + j];
             }
         }
-        self.q_lanes.iter().flatten().all(|v| v.abs() < 1e5)
+        self.q_lanes.iter().flatten().all(|v| v.abs() <= MAX_ANGLE)
     }
 
     /// The posed sphere robot (after the last check).
@@ -322,7 +322,7 @@ impl StateValidityChecker for SphereChecker {
                     *v = aj + batch[l.min(batch.len() - 1)] * dj;
                 }
             }
-            if !self.q_lanes.iter().flatten().all(|v| v.abs() < 1e5) {
+            if !self.q_lanes.iter().flatten().all(|v| v.abs() <= MAX_ANGLE) {
                 return None;
             }
             if self.lanes_collide(None) {

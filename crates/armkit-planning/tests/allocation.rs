@@ -3,24 +3,35 @@
 //! stay within their preallocated capacity).
 
 use std::alloc::{GlobalAlloc, Layout, System};
-use std::sync::atomic::{AtomicUsize, Ordering};
+use std::cell::Cell;
 
 use armkit_planning::*;
 
 struct Counting;
 
-static ALLOCATIONS: AtomicUsize = AtomicUsize::new(0);
+thread_local! {
+    /// Allocations made by this thread (the test harness's own threads are not counted).
+    static ALLOCATIONS: Cell<usize> = const { Cell::new(0) };
+}
+
+fn count() {
+    let _ = ALLOCATIONS.try_with(|c| c.set(c.get() + 1));
+}
+
+fn allocations() -> usize {
+    ALLOCATIONS.with(Cell::get)
+}
 
 unsafe impl GlobalAlloc for Counting {
     unsafe fn alloc(&self, layout: Layout) -> *mut u8 {
-        ALLOCATIONS.fetch_add(1, Ordering::Relaxed);
+        count();
         unsafe { System.alloc(layout) }
     }
     unsafe fn dealloc(&self, ptr: *mut u8, layout: Layout) {
         unsafe { System.dealloc(ptr, layout) }
     }
     unsafe fn realloc(&self, ptr: *mut u8, layout: Layout, new_size: usize) -> *mut u8 {
-        ALLOCATIONS.fetch_add(1, Ordering::Relaxed);
+        count();
         unsafe { System.realloc(ptr, layout, new_size) }
     }
 }
@@ -47,7 +58,7 @@ fn planner_loops_do_not_allocate() {
         let mut lengths = Vec::new();
         for iterations in [200u64, 2000] {
             let mut mv = DiscreteMotionValidator::new(space.clone(), enclosed);
-            let before = ALLOCATIONS.load(Ordering::Relaxed);
+            let before = allocations();
             let s = kind
                 .solve(
                     0,
@@ -57,7 +68,7 @@ fn planner_loops_do_not_allocate() {
                     &Termination::iterations(iterations),
                 )
                 .unwrap();
-            counts.push(ALLOCATIONS.load(Ordering::Relaxed) - before);
+            counts.push(allocations() - before);
             lengths.push(s.path.len());
             assert_ne!(s.status, Status::Exact);
         }

@@ -214,7 +214,7 @@ impl LaneChain {
     }
 
     /// Poses every turned joint frame for the configurations `q[j][l]` (joint `j`, lane `l`;
-    /// finite, `|q| < 1e5`). Allocation-free.
+    /// finite, `|q| ≤` [`super::MAX_ANGLE`]). Allocation-free.
     #[inline(always)]
     pub fn forward(&self, q: &[[f64; LANES]], out: &mut LaneFrames) {
         for (i, joint) in self.joints.iter().enumerate() {

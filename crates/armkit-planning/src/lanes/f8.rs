@@ -62,20 +62,29 @@ impl F8 {
         M8(std::array::from_fn(|l| -i32::from(self.0[l] < o.0[l])))
     }
 
-    /// Sines and cosines of `f64` angles \[rad\], `|x| < 1e5`: reduction by π/2 in `f64`, then
-    /// Cephes' `sinf`/`cosf` minimax polynomials on `[−π/4, π/4]` in `f32` (error ≈ 1e-7).
+    /// Sines and cosines of `f64` angles \[rad\], `|x| ≤` [`super::MAX_ANGLE`], in single precision:
+    /// rounded to `f32`, reduced by π/2 with Cephes' three-part constant, then Cephes'
+    /// `sinf`/`cosf` minimax polynomials on `[−π/4, π/4]` (error below 5e-7 at |x| ≤ 8 and
+    /// 1e-6 at 16, the rounding of x included).
     #[inline(always)]
     pub fn sin_cos(x: &[f64; LANES]) -> (Self, Self) {
-        const SHIFTER: f64 = 6_755_399_441_055_744.0;
-        const PIO2_1: f64 = 1.570_796_326_734_125_6;
-        const PIO2_2: f64 = 6.077_100_506_303_966e-11;
+        // Round to nearest by adding and removing 1.5·2^23; the low mantissa bits of the
+        // shifted value are the quadrant.
+        const SHIFTER: f32 = 12_582_912.0;
+        const DP1: f32 = 1.570_312_5;
+        const DP2: f32 = 4.837_513e-4;
+        const DP3: f32 = 7.549_79e-8;
+        // Converted in a loop of its own, so the arithmetic below runs on eight f32 lanes (a
+        // mixed f64/f32 loop is vectorised four lanes wide).
+        let x: [f32; LANES] = std::array::from_fn(|l| x[l] as f32);
         let mut s = [0.0f32; LANES];
         let mut c = [0.0f32; LANES];
         for l in 0..LANES {
-            let shifted = x[l] * std::f64::consts::FRAC_2_PI + SHIFTER;
-            let quadrant = shifted.to_bits() as u32;
+            let x = x[l];
+            let shifted = x * std::f32::consts::FRAC_2_PI + SHIFTER;
+            let quadrant = shifted.to_bits();
             let k = shifted - SHIFTER;
-            let r = ((x[l] - k * PIO2_1) - k * PIO2_2) as f32;
+            let r = ((x - k * DP1) - k * DP2) - k * DP3;
             let z = r * r;
             let sr = r + r * z * (-1.666_665_5e-1 + z * (8.332_161e-3 + z * -1.951_529_6e-4));
             let cr = 1.0 - 0.5 * z
@@ -174,7 +183,7 @@ mod tests {
         for i in 0..20_000 {
             let mut x = [0.0; LANES];
             for (l, v) in x.iter_mut().enumerate() {
-                *v = -20.0 + 40.0 * ((i * LANES + l) as f64 / (20_000.0 * LANES as f64));
+                *v = -16.0 + 32.0 * ((i * LANES + l) as f64 / (20_000.0 * LANES as f64));
             }
             let (s, c) = F8::sin_cos(&x);
             for ((x, s), c) in x.iter().zip(s.0).zip(c.0) {
@@ -183,7 +192,7 @@ mod tests {
                     .max((c as f64 - x.cos()).abs());
             }
         }
-        assert!(worst < 3e-7, "worst error {worst}");
+        assert!(worst < 1e-6, "worst error {worst}");
     }
 
     #[test]

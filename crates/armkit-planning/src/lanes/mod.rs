@@ -19,6 +19,11 @@ pub use chain::{LaneChain, LaneFrames};
 pub use f8::{F8, LANES, M8};
 pub use spheres::LaneSpheres;
 
+/// Largest joint value the lanes take [rad or m]; beyond it (rare: continuous joints wrap
+/// into [−π, π)) checkers fall back to `f64`. The single-precision rounding of the angle
+/// stays below 1e-6 rad.
+pub const MAX_ANGLE: f64 = 16.0;
+
 /// Radius added to every robot sphere in single precision [m]. The rounding error of posing a
 /// sphere two metres from the origin through six joints is a few micrometres (single precision
 /// resolves 1.2e-7 m at one metre; the sines carry 3e-7 relative error).
