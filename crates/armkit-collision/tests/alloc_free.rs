@@ -32,15 +32,7 @@ static GLOBAL: Counting = Counting;
 #[test]
 fn robot_checks_do_not_allocate() {
     let dir = PathBuf::from(env!("CARGO_MANIFEST_DIR")).join("../../tests/fixtures/mbm");
-    let joints = [
-        "shoulder_pan_joint",
-        "shoulder_lift_joint",
-        "elbow_joint",
-        "wrist_1_joint",
-        "wrist_2_joint",
-        "wrist_3_joint",
-    ];
-    let urdf = common::load(&dir.join("ur5_spherized.urdf"), &joints);
+    let urdf = common::load(&dir.join("ur5_spherized.urdf"), &common::UR5_JOINTS);
     let robot = urdf.robot(Some(
         &std::fs::read_to_string(dir.join("ur5.srdf")).unwrap(),
     ));
@@ -110,16 +102,8 @@ fn robot_checks_do_not_allocate() {
 /// checks and the pair queries that go through the cover do not allocate. Called from the one
 /// test of this file, so no other test allocates while the counter is read.
 fn mesh_robot_checks_with_covers_do_not_allocate() {
-    let fix = PathBuf::from(env!("CARGO_MANIFEST_DIR")).join("../../tests/fixtures");
-    let joints = [
-        "shoulder_pan_joint",
-        "shoulder_lift_joint",
-        "elbow_joint",
-        "wrist_1_joint",
-        "wrist_2_joint",
-        "wrist_3_joint",
-    ];
-    let urdf = common::load(&fix.join("ur5/ur5_robot.urdf"), &joints);
+    let fix = common::fixtures();
+    let urdf = common::ur5();
     let mut robot = armkit_collision::RobotGeometry::from_elements_with_covers(
         urdf.links.clone(),
         &urdf.elements,

@@ -72,15 +72,7 @@ fn cpu<F: FnMut()>(name: &str, mut f: F) {
 #[ignore]
 fn cpu_time_report() {
     let dir = PathBuf::from(env!("CARGO_MANIFEST_DIR")).join("../../tests/fixtures/mbm");
-    let joints = [
-        "shoulder_pan_joint",
-        "shoulder_lift_joint",
-        "elbow_joint",
-        "wrist_1_joint",
-        "wrist_2_joint",
-        "wrist_3_joint",
-    ];
-    let urdf = common::load(&dir.join("ur5_spherized.urdf"), &joints);
+    let urdf = common::load(&dir.join("ur5_spherized.urdf"), &common::UR5_JOINTS);
     let robot = urdf.robot(Some(
         &std::fs::read_to_string(dir.join("ur5.srdf")).unwrap(),
     ));
@@ -123,7 +115,7 @@ fn cpu_time_report() {
     }
     let fix = PathBuf::from(env!("CARGO_MANIFEST_DIR")).join("../../tests/fixtures");
     {
-        let urdf = common::load(&fix.join("ur5/ur5_robot.urdf"), &joints);
+        let urdf = common::load(&fix.join("ur5/ur5_robot.urdf"), &common::UR5_JOINTS);
         let mut robot = RobotGeometry::from_elements(urdf.links.clone(), &urdf.elements).unwrap();
         robot.exclude_adjacent(&urdf.parent_of).unwrap();
         let scene = Scene::from_mbm_value(&problems["problems"]["table_pick"][0], &fix.join("mbm"))

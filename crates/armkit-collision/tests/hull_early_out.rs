@@ -77,16 +77,8 @@ fn ur5_cover_keeps_answers() {
     use armkit_collision::robot::RobotState;
     use armkit_collision::{LinkShape, RobotGeometry, Scene, ShapeKind};
 
-    let fix = PathBuf::from(env!("CARGO_MANIFEST_DIR")).join("../../tests/fixtures");
-    let joints = [
-        "shoulder_pan_joint",
-        "shoulder_lift_joint",
-        "elbow_joint",
-        "wrist_1_joint",
-        "wrist_2_joint",
-        "wrist_3_joint",
-    ];
-    let urdf = common::load(&fix.join("ur5/ur5_robot.urdf"), &joints);
+    let fix = common::fixtures();
+    let urdf = common::ur5();
     let mut covered =
         RobotGeometry::from_elements_with_covers(urdf.links.clone(), &urdf.elements).unwrap();
     covered.exclude_adjacent(&urdf.parent_of).unwrap();

@@ -13,14 +13,7 @@ use nalgebra::Isometry3;
 use rand::{Rng, SeedableRng};
 use serde_json::Value;
 
-const JOINTS: [&str; 6] = [
-    "shoulder_pan_joint",
-    "shoulder_lift_joint",
-    "elbow_joint",
-    "wrist_1_joint",
-    "wrist_2_joint",
-    "wrist_3_joint",
-];
+const JOINTS: [&str; 6] = common::UR5_JOINTS;
 
 fn dir() -> PathBuf {
     PathBuf::from(env!("CARGO_MANIFEST_DIR")).join("../../tests/fixtures/mbm")

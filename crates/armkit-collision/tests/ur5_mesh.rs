@@ -11,14 +11,7 @@ use armkit_collision::{distance, intersects, Scene};
 use nalgebra::{Isometry3, Translation3, UnitQuaternion};
 use serde_json::Value;
 
-const JOINTS: [&str; 6] = [
-    "shoulder_pan_joint",
-    "shoulder_lift_joint",
-    "elbow_joint",
-    "wrist_1_joint",
-    "wrist_2_joint",
-    "wrist_3_joint",
-];
+const JOINTS: [&str; 6] = common::UR5_JOINTS;
 
 #[test]
 fn mesh_ur5_matches_fcl_on_1000_configurations() {

@@ -13,8 +13,8 @@ fn mbm_dir() -> PathBuf {
     PathBuf::from(env!("CARGO_MANIFEST_DIR")).join("../../tests/fixtures/mbm")
 }
 
-#[test]
-fn lanes_agree_with_f64_checker_on_every_mbm_scene() {
+/// The fixture folder, the spherized UR5 with its SRDF exclusions, and the problems file.
+fn mbm() -> (PathBuf, armkit::Model, ArmGeometry, Value) {
     let dir = mbm_dir();
     let model =
         armkit_urdf::load_urdf(&dir.join("ur5_spherized.urdf"), &Default::default()).unwrap();
@@ -23,6 +23,12 @@ fn lanes_agree_with_f64_checker_on_every_mbm_scene() {
     let problems: Value =
         serde_json::from_str(&std::fs::read_to_string(dir.join("ur5_problems.json")).unwrap())
             .unwrap();
+    (dir, model, arm, problems)
+}
+
+#[test]
+fn lanes_agree_with_f64_checker_on_every_mbm_scene() {
+    let (dir, model, arm, problems) = mbm();
     let space = JointSpace::from_model(&model).unwrap();
     let dim = space.dim();
     let mut sampler = Sampler::new(17);
@@ -102,14 +108,7 @@ fn lanes_reject_bad_batches() {
 /// colliding that the dense sampling finds free.
 #[test]
 fn swept_edges_are_free_between_samples() {
-    let dir = mbm_dir();
-    let model =
-        armkit_urdf::load_urdf(&dir.join("ur5_spherized.urdf"), &Default::default()).unwrap();
-    let srdf = std::fs::read_to_string(dir.join("ur5.srdf")).unwrap();
-    let arm = ArmGeometry::from_model(&model, Some(&srdf)).unwrap();
-    let problems: Value =
-        serde_json::from_str(&std::fs::read_to_string(dir.join("ur5_problems.json")).unwrap())
-            .unwrap();
+    let (dir, model, arm, problems) = mbm();
     let space = JointSpace::from_model(&model).unwrap();
     let dim = space.dim();
     let mut sampler = Sampler::new(5);
@@ -163,14 +162,7 @@ fn swept_edges_are_free_between_samples() {
 /// configurations interpolated and passed one after another.
 #[test]
 fn along_a_segment_matches_interpolated_batches() {
-    let dir = mbm_dir();
-    let model =
-        armkit_urdf::load_urdf(&dir.join("ur5_spherized.urdf"), &Default::default()).unwrap();
-    let srdf = std::fs::read_to_string(dir.join("ur5.srdf")).unwrap();
-    let arm = ArmGeometry::from_model(&model, Some(&srdf)).unwrap();
-    let problems: Value =
-        serde_json::from_str(&std::fs::read_to_string(dir.join("ur5_problems.json")).unwrap())
-            .unwrap();
+    let (dir, model, arm, problems) = mbm();
     let scene = Scene::from_mbm_value(&problems["problems"]["bookshelf_thin"][0], &dir).unwrap();
     let mut checker = SphereChecker::new(&model, &arm, &scene).unwrap();
     let space = JointSpace::from_model(&model).unwrap();

@@ -8,6 +8,26 @@ use std::path::Path;
 use armkit_collision::{CollisionElement, GeometrySpec, RobotGeometry};
 use nalgebra::{Isometry3, Translation3, Unit, UnitQuaternion, Vector3};
 
+/// The six actuated joints of the UR5 fixture.
+pub const UR5_JOINTS: [&str; 6] = [
+    "shoulder_pan_joint",
+    "shoulder_lift_joint",
+    "elbow_joint",
+    "wrist_1_joint",
+    "wrist_2_joint",
+    "wrist_3_joint",
+];
+
+/// The fixtures folder (`tests/fixtures` of the workspace).
+pub fn fixtures() -> std::path::PathBuf {
+    std::path::PathBuf::from(env!("CARGO_MANIFEST_DIR")).join("../../tests/fixtures")
+}
+
+/// The mesh UR5 of `tests/fixtures/ur5` (example-robot-data collision STLs).
+pub fn ur5() -> Urdf {
+    load(&fixtures().join("ur5/ur5_robot.urdf"), &UR5_JOINTS)
+}
+
 pub struct Joint {
     pub parent: usize,
     pub child: usize,

@@ -422,37 +422,32 @@ impl LaneSpheres {
         self.collide::<true>(frames)
     }
 
+    /// Radius `r` grown, when `SWEPT`, by `speed` times each lane's half-width.
+    #[inline(always)]
+    fn grown<const SWEPT: bool>(&self, r: f32, speed: f32) -> F8 {
+        if SWEPT {
+            F8::splat(r) + self.half * speed
+        } else {
+            F8::splat(r)
+        }
+    }
+
     /// Radius of sphere `s`, grown when `SWEPT`.
     #[inline(always)]
     fn sphere_radius<const SWEPT: bool>(&self, s: usize) -> F8 {
-        let r = F8::splat(self.radii[s]);
-        if SWEPT {
-            r + self.half * self.speed[s]
-        } else {
-            r
-        }
+        self.grown::<SWEPT>(self.radii[s], self.speed[s])
     }
 
     /// Bounding radius of link `l`, grown when `SWEPT`.
     #[inline(always)]
     fn link_radius<const SWEPT: bool>(&self, l: usize) -> F8 {
-        let r = F8::splat(self.links[l].radius);
-        if SWEPT {
-            r + self.half * self.link_speed[l]
-        } else {
-            r
-        }
+        self.grown::<SWEPT>(self.links[l].radius, self.link_speed[l])
     }
 
     /// Bounding radius of body `b`, grown when `SWEPT`.
     #[inline(always)]
     fn body_radius<const SWEPT: bool>(&self, b: usize) -> F8 {
-        let r = F8::splat(self.bodies[b].radius);
-        if SWEPT {
-            r + self.half * self.body_speed[b]
-        } else {
-            r
-        }
+        self.grown::<SWEPT>(self.bodies[b].radius, self.body_speed[b])
     }
 
     #[inline(always)]
