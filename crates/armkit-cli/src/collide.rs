@@ -34,7 +34,7 @@ pub struct CollideArgs {
     /// Also compute contact points, normals and depths.
     #[arg(long)]
     pub contacts: bool,
-    /// Also report whether A and B are closer than this [m].
+    /// Also report whether A and B are closer than this \[m\].
     #[arg(long)]
     pub tolerance: Option<f64>,
     /// JSON file of cases: {"meshes": {name: {"file"}}, "discrete": [...], "continuous": [...]}.

@@ -72,11 +72,11 @@ const SCENE: &str = r#"{
 
 /// Tool pointing down (`RotX(π)`), `[w, x, y, z]`.
 const DOWN: [f64; 4] = [0.0, 1.0, 0.0, 0.0];
-/// Pick pose above the left shelf and place pose above the right one [m] (the UR base frame's
+/// Pick pose above the left shelf and place pose above the right one \[m\] (the UR base frame's
 /// −x axis points towards them).
 const PICK: [f64; 3] = [-0.45, 0.4, 0.2];
 const PLACE: [f64; 3] = [-0.45, -0.4, 0.2];
-/// Joint seed preferring the elbow-up, wrist-down branch facing −x [rad].
+/// Joint seed preferring the elbow-up, wrist-down branch facing −x \[rad\].
 const REST: [f64; 6] = [0.0, -1.57, 1.57, -1.57, -1.57, 0.0];
 
 struct Stage {

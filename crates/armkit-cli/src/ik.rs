@@ -24,7 +24,7 @@ pub struct IkArgs {
     /// Target pose "x,y,z,qw,qx,qy,qz" [m, unit quaternion w first], in the base frame.
     #[arg(long, conflicts_with_all = ["matrix", "cases"])]
     pub pose: Option<String>,
-    /// Target pose as 16 numbers of a 4×4 homogeneous matrix, row-major [m].
+    /// Target pose as 16 numbers of a 4×4 homogeneous matrix, row-major \[m\].
     #[arg(long, conflicts_with = "cases")]
     pub matrix: Option<String>,
     /// A JSON file with a list of targets: [{"pose": [7 numbers]} or {"matrix": [[4×4]]}, …];
@@ -34,7 +34,7 @@ pub struct IkArgs {
     /// Frame to place (default: the model's tip frame).
     #[arg(long)]
     pub frame: Option<String>,
-    /// Seed configuration "q1,q2,…" [rad]: nearest solution first; also the value kept for a
+    /// Seed configuration "q1,q2,…" \[rad\]: nearest solution first; also the value kept for a
     /// joint left free by a singularity, and the start of the numeric solver.
     #[arg(long)]
     pub seed: Option<String>,

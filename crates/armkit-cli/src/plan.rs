@@ -31,10 +31,10 @@ pub struct PlanArgs {
     /// against its directory.
     #[arg(long)]
     pub scene: PathBuf,
-    /// Start configuration [rad], comma-separated.
+    /// Start configuration \[rad\], comma-separated.
     #[arg(long, allow_hyphen_values = true)]
     pub start: String,
-    /// Goal configuration(s) [rad], comma-separated; several goals separated by ';'.
+    /// Goal configuration(s) \[rad\], comma-separated; several goals separated by ';'.
     #[arg(
         long,
         allow_hyphen_values = true,
@@ -42,13 +42,13 @@ pub struct PlanArgs {
         required_unless_present = "goal_pose"
     )]
     pub goal: Option<String>,
-    /// Goal tool pose "x,y,z,qw,qx,qy,qz" [m] in the base frame (goal configurations from IK).
+    /// Goal tool pose "x,y,z,qw,qx,qy,qz" \[m\] in the base frame (goal configurations from IK).
     #[arg(long, allow_hyphen_values = true)]
     pub goal_pose: Option<String>,
     /// Planner: rrt, rrtstar or rrtconnect.
     #[arg(long, default_value = "rrtconnect")]
     pub planner: String,
-    /// Time budget [s].
+    /// Time budget \[s\].
     #[arg(long, default_value_t = 1.0)]
     pub time_limit: f64,
     /// Seed of the sampler and the simplifier.
@@ -190,7 +190,7 @@ pub struct BenchPlanArgs {
     /// Simplify every path (timed separately).
     #[arg(long)]
     pub simplify: bool,
-    /// Time budget per problem [s].
+    /// Time budget per problem \[s\].
     #[arg(long, default_value_t = 10.0)]
     pub time_limit: f64,
     /// Seed.

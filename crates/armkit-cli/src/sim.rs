@@ -58,7 +58,7 @@ struct AdmittanceArgs {
     /// What to simulate.
     #[arg(long, value_enum, default_value = "step")]
     scenario: Scenario,
-    /// Virtual mass of the linear axes [kg].
+    /// Virtual mass of the linear axes \[kg\].
     #[arg(long, default_value_t = 10.0)]
     mass: f64,
     /// Damping [N·s/m] (default: from --damping-ratio, or 100 for zero stiffness).
@@ -70,10 +70,10 @@ struct AdmittanceArgs {
     /// Stiffness [N/m] (step scenario; hand guiding uses 0).
     #[arg(long, default_value_t = 1000.0)]
     stiffness: f64,
-    /// Force step [N].
+    /// Force step \[N\].
     #[arg(long, default_value_t = 10.0)]
     force: f64,
-    /// Simulated time after the step [s].
+    /// Simulated time after the step \[s\].
     #[arg(long, default_value_t = 2.0)]
     duration: f64,
     /// Write the trace as CSV.
@@ -88,7 +88,7 @@ struct AdmittanceArgs {
 struct HybridArgs {
     #[command(flatten)]
     robot: RobotArgs,
-    /// Target normal force [N].
+    /// Target normal force \[N\].
     #[arg(long, default_value_t = 10.0)]
     force: f64,
     /// Surface stiffness [N/m].
@@ -97,7 +97,7 @@ struct HybridArgs {
     /// Path followed on the position axes.
     #[arg(long, value_enum, default_value = "line")]
     path: PathArg,
-    /// Time on the path at 2 cm/s [s] (path length = 0.02 m/s × duration).
+    /// Time on the path at 2 cm/s \[s\] (path length = 0.02 m/s × duration).
     #[arg(long, default_value_t = 5.0)]
     duration: f64,
     /// Write the trace as CSV.

@@ -42,7 +42,7 @@ pub struct TrajArgs {
     /// JSON file: {"waypoints": [[q...], ...], "times"?, "v_max"?, "a_max"?, "j_max"?, "v0"?, "a0"?, "v1"?, "a1"?}.
     #[arg(long)]
     pub waypoints: PathBuf,
-    /// Knot times [s], comma- or space-separated (overrides the file).
+    /// Knot times \[s\], comma- or space-separated (overrides the file).
     #[arg(long)]
     pub times: Option<String>,
     /// Velocity limits [rad/s] per joint (overrides the file).
@@ -54,7 +54,7 @@ pub struct TrajArgs {
     /// Jerk limits [rad/s³] per joint (overrides the file).
     #[arg(long)]
     pub jmax: Option<String>,
-    /// Sampling rate [Hz].
+    /// Sampling rate \[Hz\].
     #[arg(long, default_value_t = 1000.0)]
     pub rate: f64,
     /// Write the samples here (.csv or .json).

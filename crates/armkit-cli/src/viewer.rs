@@ -31,33 +31,33 @@ const SCENE_COLOR: &str = "#e8913a";
 #[derive(Clone, Debug, PartialEq, Serialize)]
 #[serde(tag = "kind", rename_all = "snake_case")]
 pub enum ViewShape {
-    /// Box with full side lengths [m].
+    /// Box with full side lengths \[m\].
     Box {
-        /// Side lengths [m].
+        /// Side lengths \[m\].
         size: [f64; 3],
     },
     /// Cylinder centred on the origin.
     Cylinder {
-        /// Radius [m].
+        /// Radius \[m\].
         radius: f64,
-        /// Length [m].
+        /// Length \[m\].
         length: f64,
     },
     /// Capsule centred on the origin; `length` excludes the caps.
     Capsule {
-        /// Radius [m].
+        /// Radius \[m\].
         radius: f64,
-        /// Length of the cylindrical part [m].
+        /// Length of the cylindrical part \[m\].
         length: f64,
     },
     /// Sphere centred on the origin.
     Sphere {
-        /// Radius [m].
+        /// Radius \[m\].
         radius: f64,
     },
     /// Triangle mesh, already scaled.
     Mesh {
-        /// `x, y, z` per vertex [m].
+        /// `x, y, z` per vertex \[m\].
         vertices: Vec<f64>,
         /// Three vertex indices per triangle.
         indices: Vec<u32>,
@@ -71,7 +71,7 @@ pub struct ViewItem {
     pub name: String,
     /// The shape.
     pub shape: ViewShape,
-    /// Position in the body frame [m].
+    /// Position in the body frame \[m\].
     pub position: [f64; 3],
     /// Orientation in the body frame, `[w, x, y, z]`.
     pub quaternion_wxyz: [f64; 4],
@@ -97,7 +97,7 @@ pub struct Polyline {
     pub name: String,
     /// CSS colour.
     pub color: String,
-    /// `x, y, z` per point [m].
+    /// `x, y, z` per point \[m\].
     pub points: Vec<f64>,
 }
 
@@ -113,7 +113,7 @@ pub struct ViewerData {
     pub notes: Vec<String>,
     /// Body 0 is the fixed base; body `i + 1` moves with joint `i`.
     pub bodies: Vec<ViewBody>,
-    /// Time between displayed frames [s].
+    /// Time between displayed frames \[s\].
     pub dt: f64,
     /// Per displayed frame: `[x, y, z, qw, qx, qy, qz]` of each joint body in the world,
     /// concatenated in joint order.
@@ -239,7 +239,7 @@ pub fn interpolate(waypoints: &[Vec<f64>], frames_per_segment: usize) -> Vec<Vec
     out
 }
 
-/// Resamples a timed trajectory (`times` increasing, one configuration each) at `rate` [Hz] by
+/// Resamples a timed trajectory (`times` increasing, one configuration each) at `rate` \[Hz\] by
 /// linear interpolation, e.g. a 1 kHz simulation log down to 30 display frames per second.
 pub fn resample(times: &[f64], qs: &[Vec<f64>], rate: f64) -> Result<Vec<Vec<f64>>> {
     ensure!(

@@ -1,5 +1,5 @@
 //! Runs one fixture case's mesh–mesh query N times (for callgrind / perf).
-//! `cargo run --release --example prof_case -- NAME [collision|distance] [N]`
+//! `cargo run --release --example prof_case -- NAME [collision|distance] \[N\]`
 use armkit_collision::{distance, intersects, wire, Shape, TriangleMesh};
 use nalgebra::Vector3;
 use std::path::PathBuf;

@@ -1,15 +1,15 @@
 //! Axis-aligned bounding boxes and a balanced AABB tree with allocation-free traversals
 //! against one box: the broad phase over scene objects and the mesh–convex queries. Mesh–mesh
-//! queries use the OBB trees of [`crate::obb`] instead.
+//! queries use the OBB trees of the `obb` module instead.
 
 use nalgebra::{Isometry3, Point3, Vector3};
 
-/// An axis-aligned box [m], in whatever frame its owner states.
+/// An axis-aligned box \[m\], in whatever frame its owner states.
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct Aabb {
-    /// Minimum corner [m].
+    /// Minimum corner \[m\].
     pub min: Point3<f64>,
-    /// Maximum corner [m].
+    /// Maximum corner \[m\].
     pub max: Point3<f64>,
 }
 
@@ -22,7 +22,7 @@ impl Aabb {
         }
     }
 
-    /// Box from a centre and half extents [m].
+    /// Box from a centre and half extents \[m\].
     pub fn from_center(center: Point3<f64>, half: Vector3<f64>) -> Self {
         Self {
             min: center - half,
@@ -46,19 +46,19 @@ impl Aabb {
         self.max = self.max.sup(p);
     }
 
-    /// Centre [m].
+    /// Centre \[m\].
     #[inline]
     pub fn center(&self) -> Point3<f64> {
         nalgebra::center(&self.min, &self.max)
     }
 
-    /// Half extents [m].
+    /// Half extents \[m\].
     #[inline]
     pub fn half_extents(&self) -> Vector3<f64> {
         (self.max - self.min) * 0.5
     }
 
-    /// Box grown by `margin` [m] on every side.
+    /// Box grown by `margin` \[m\] on every side.
     #[inline]
     pub fn loosened(&self, margin: f64) -> Aabb {
         let m = Vector3::repeat(margin);
@@ -79,7 +79,7 @@ impl Aabb {
             && o.min.z <= self.max.z
     }
 
-    /// Euclidean distance between the boxes [m] (0 when they overlap).
+    /// Euclidean distance between the boxes \[m\] (0 when they overlap).
     #[inline]
     pub fn distance(&self, o: &Aabb) -> f64 {
         let dx = (o.min.x - self.max.x).max(self.min.x - o.max.x).max(0.0);

@@ -14,7 +14,7 @@
 //! Hence the cover is **conservative**: if every pair of parts of two covers (or a part and a
 //! convex shape) is farther apart than `gap`, so are the meshes; the minimum over part pairs of
 //! the convex distance is a lower bound on the mesh distance. It is used only to answer "no
-//! contact" / "not closer than the bound" early (see [`ConvexCover::apart`]), never for a
+//! contact" / "not closer than the bound" early (see `ConvexCover::apart`), never for a
 //! reported distance or contact, so answers do not change.
 //!
 //! Units and frames: metres; parts are given in the mesh's own frame (the frame of its
@@ -30,7 +30,7 @@ use crate::mesh::TriangleMesh;
 use crate::obb::{boxes_apart, GroupBox};
 use crate::shape::Shape;
 
-/// Slack [m] added to every gap, as for the single hull: rounding in the hull construction and
+/// Slack \[m\] added to every gap, as for the single hull: rounding in the hull construction and
 /// in GJK can never turn a contact into an early out.
 const SLACK: f64 = 1e-6;
 /// Triangles per part aimed at.
@@ -43,9 +43,9 @@ const MAX_PARTS: usize = 16;
 struct Part {
     /// The convex hull of the group's vertices, mesh frame.
     hull: SharedShape,
-    /// Centre of a sphere holding the part, mesh frame [m].
+    /// Centre of a sphere holding the part, mesh frame \[m\].
     center: Point3<f64>,
-    /// Radius of that sphere [m].
+    /// Radius of that sphere \[m\].
     radius: f64,
     /// The OBB-tree node box of the group, mesh frame (it holds the hull too).
     obb: GroupBox,
@@ -62,7 +62,7 @@ pub struct ConvexCover {
 struct Bound<'a> {
     shape: &'a SharedShape,
     pose: Pose,
-    /// Bounding sphere centre, world frame [m], and radius [m].
+    /// Bounding sphere centre, world frame \[m\], and radius \[m\].
     center: Point3<f64>,
     radius: f64,
     /// For a part: its group's box and the mesh's world pose.
@@ -157,9 +157,9 @@ impl ConvexCover {
         })
     }
 
-    /// Whether the mesh covered by `self` at `pose` is provably farther than `gap` [m] (≥ 0)
+    /// Whether the mesh covered by `self` at `pose` is provably farther than `gap` \[m\] (≥ 0)
     /// from the convex set `other` (a parry shape at parry pose `other_pose`, inside the sphere
-    /// of `other_radius` [m] about `other_center`, world frame) or, with `other_cover`, from
+    /// of `other_radius` \[m\] about `other_center`, world frame) or, with `other_cover`, from
     /// the mesh that cover covers: every part pair is farther apart than `gap` (bounding
     /// spheres first, then GJK with [`SLACK`]). Allocation-free.
     #[inline]
@@ -199,7 +199,7 @@ impl ConvexCover {
 }
 
 /// Whether `a` at `pose_a` and `b` at `pose_b` (world frame) are provably farther apart than
-/// `gap` [m] (≥ 0) through the convex cover of at least one of them ([`Shape::cover`]; the
+/// `gap` \[m\] (≥ 0) through the convex cover of at least one of them ([`Shape::cover`]; the
 /// other side's hull or convex shape otherwise): the test the queries run after the hull test.
 /// `false` when neither has a cover or it proves nothing; `true` implies the shapes are
 /// farther apart than `gap`.
@@ -217,7 +217,7 @@ pub fn proves_apart(
 pub(crate) enum OtherSide<'a> {
     /// Another mesh's cover at its world pose.
     Cover(&'a ConvexCover, &'a Isometry3<f64>),
-    /// A convex set (a shape or a hull) at a parry pose, inside the sphere of `radius` [m]
+    /// A convex set (a shape or a hull) at a parry pose, inside the sphere of `radius` \[m\]
     /// about `center` (world frame).
     Convex {
         shape: &'a SharedShape,

@@ -11,7 +11,7 @@ use crate::bvh::{Aabb, Bvh};
 use crate::error::{CollisionError, Result};
 use crate::obb::ObbTree;
 
-/// An indexed triangle mesh in its own frame [m], with its AABB and OBB trees over triangles.
+/// An indexed triangle mesh in its own frame \[m\], with its AABB and OBB trees over triangles.
 ///
 /// Meshes are surfaces: like FCL, a query reports contact when the surfaces touch, not when one
 /// mesh lies wholly inside another's closed volume.
@@ -25,7 +25,7 @@ pub struct TriangleMesh {
 }
 
 impl TriangleMesh {
-    /// Builds a mesh from vertices [m] and triangles (vertex indices, counter-clockwise seen
+    /// Builds a mesh from vertices \[m\] and triangles (vertex indices, counter-clockwise seen
     /// from outside). Triangles that repeat a vertex index are dropped. `source_name` names the
     /// mesh in errors.
     pub fn new(
@@ -143,7 +143,7 @@ impl TriangleMesh {
         Self::new(vertices, triangles, &name)
     }
 
-    /// Vertices in the mesh frame [m].
+    /// Vertices in the mesh frame \[m\].
     pub fn vertices(&self) -> &[Point3<f64>] {
         &self.vertices
     }
@@ -153,17 +153,17 @@ impl TriangleMesh {
         &self.triangles
     }
 
-    /// Largest distance of a vertex from the mesh origin [m].
+    /// Largest distance of a vertex from the mesh origin \[m\].
     pub fn bounding_radius(&self) -> f64 {
         self.bounding_radius
     }
 
-    /// Bounding box in the mesh frame [m].
+    /// Bounding box in the mesh frame \[m\].
     pub fn local_aabb(&self) -> Aabb {
         self.bvh.root_aabb()
     }
 
-    /// The three corners of triangle `i` in the mesh frame [m].
+    /// The three corners of triangle `i` in the mesh frame \[m\].
     #[inline]
     pub(crate) fn triangle(&self, i: u32) -> [Point3<f64>; 3] {
         let t = self.triangles[i as usize];

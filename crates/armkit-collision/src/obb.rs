@@ -44,11 +44,11 @@ const STACK: usize = 80;
 struct Node {
     /// Box axes as columns, mesh frame (orthonormal, right-handed).
     axes: Matrix3<f64>,
-    /// Box centre, mesh frame [m].
+    /// Box centre, mesh frame \[m\].
     center: Vector3<f64>,
-    /// Half extents along the axes [m].
+    /// Half extents along the axes \[m\].
     half: Vector3<f64>,
-    /// Half diagonal, the radius of the box's circumscribed sphere [m].
+    /// Half diagonal, the radius of the box's circumscribed sphere \[m\].
     radius: f64,
     /// Leaf: the triangle index; inner node: index of the first child (the second follows).
     index: u32,
@@ -57,7 +57,7 @@ struct Node {
 }
 
 impl Node {
-    /// Half diagonal [m], to choose which node of a pair to split.
+    /// Half diagonal \[m\], to choose which node of a pair to split.
     #[inline]
     fn size(&self) -> f64 {
         self.radius
@@ -73,7 +73,7 @@ pub(crate) struct ObbTree {
 }
 
 impl ObbTree {
-    /// Builds the tree over `triangles` (vertex indices into `vertices`, mesh frame [m]);
+    /// Builds the tree over `triangles` (vertex indices into `vertices`, mesh frame \[m\]);
     /// leaf indices are positions in `triangles`. `triangles` must not be empty.
     pub(crate) fn build(vertices: &[Point3<f64>], triangles: &[[u32; 3]]) -> Self {
         let centroids: Vec<Vector3<f64>> = triangles
@@ -141,7 +141,7 @@ impl ObbTree {
     }
 }
 
-/// A box frame (axes as columns, centre [m]) expressed in some mesh frame.
+/// A box frame (axes as columns, centre \[m\]) expressed in some mesh frame.
 type Frame = (Matrix3<f64>, Vector3<f64>);
 
 /// The relative rigid transform between the two meshes, both ways.
@@ -371,7 +371,7 @@ impl ObbTree {
     }
 
     /// Two-tree distance traversal: the smallest `leaf(triangle_a, triangle_b, best)` over
-    /// triangle pairs whose boxes may be closer than the running `best` [m] (start with the
+    /// triangle pairs whose boxes may be closer than the running `best` \[m\] (start with the
     /// given `best`, an upper bound), with B's mesh frame at `b_in_a` in A's. `leaf` returns
     /// the pair's distance, or `best` when it is no smaller. Stops once `best <= stop`.
     pub(crate) fn min_pair_distance(
@@ -432,7 +432,7 @@ struct Fit<'a> {
 }
 
 impl Fit<'_> {
-    /// Corners of the listed triangles, mesh frame [m].
+    /// Corners of the listed triangles, mesh frame \[m\].
     fn corners<'b>(&'b self, items: &'b [u32]) -> impl Iterator<Item = Vector3<f64>> + 'b {
         items.iter().flat_map(move |&t| {
             self.triangles[t as usize]
@@ -558,7 +558,7 @@ impl L4 {
 }
 
 /// A box frame in lane form: `rows[k]` holds the k-th components of the three box axes (so
-/// `rows[k][i]` is entry (k, i) of the axes matrix), `center` the centre [m].
+/// `rows[k][i]` is entry (k, i) of the axes matrix), `center` the centre \[m\].
 #[derive(Clone, Copy, Debug)]
 struct LaneFrame {
     rows: [L4; 3],
@@ -594,9 +594,9 @@ fn first3(v: L4) -> [f64; 3] {
 #[derive(Clone, Copy, Debug)]
 struct LaneNode {
     frame: LaneFrame,
-    /// Half extents along the box axes, lane 3 zero [m].
+    /// Half extents along the box axes, lane 3 zero \[m\].
     half: L4,
-    /// Radius of the circumscribed sphere [m].
+    /// Radius of the circumscribed sphere \[m\].
     radius: f64,
     /// Leaf: the triangle index; inner node: index of the first child.
     index: u32,
@@ -885,7 +885,7 @@ mod avx {
     }
 }
 
-/// An oriented box in a mesh frame: axes as columns, centre and half extents [m].
+/// An oriented box in a mesh frame: axes as columns, centre and half extents \[m\].
 #[derive(Clone, Copy, Debug)]
 pub(crate) struct GroupBox {
     pub axes: Matrix3<f64>,
@@ -909,7 +909,7 @@ pub(crate) fn boxes_apart(
     lower_bound(&(a.axes, a.center), &fb, &a.half, &b.half, gap) > gap
 }
 
-/// Lower bound [m] on the distance between boxes with half extents `a` and `b` and frames
+/// Lower bound \[m\] on the distance between boxes with half extents `a` and `b` and frames
 /// `fa` and `fb` (given in one mesh frame): the largest gap between the boxes'
 /// projections on A's 3 and B's 3 face normals and on one more direction, `q − p`, where `q`
 /// is B's point nearest to A's point `p0` nearest B's centre and `p` is A's point nearest

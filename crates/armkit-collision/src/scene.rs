@@ -22,7 +22,7 @@ pub struct SceneObject {
     pub shape: Arc<Shape>,
     /// Pose of the object frame in the world frame.
     pub pose: Isometry3<f64>,
-    /// World-frame bounding box [m].
+    /// World-frame bounding box \[m\].
     pub aabb: Aabb,
 }
 
@@ -109,7 +109,7 @@ impl Scene {
 
     /// Loads a MotionBenchMaker problem or scene: `box` (`half_extents`), `cylinder` (`radius`,
     /// `length` along local z), `sphere` (`radius`) and `mesh` (`file` relative to `mesh_dir`,
-    /// optional `scale`) arrays, each entry with `position` [m] and (except spheres)
+    /// optional `scale`) arrays, each entry with `position` \[m\] and (except spheres)
     /// `orientation_quat_xyzw`. Other fields are ignored; missing names become `box_0` etc.
     pub fn from_mbm_json(json: &str, mesh_dir: &Path) -> Result<Self> {
         let v: serde_json::Value =
@@ -202,7 +202,7 @@ impl Scene {
     }
 }
 
-/// Pose from a position [m] and a quaternion [x, y, z, w] (normalised here).
+/// Pose from a position \[m\] and a quaternion [x, y, z, w] (normalised here).
 pub(crate) fn pose(position: [f64; 3], xyzw: [f64; 4]) -> Result<Isometry3<f64>> {
     let q = Quaternion::new(xyzw[3], xyzw[0], xyzw[1], xyzw[2]);
     let n = q.norm();

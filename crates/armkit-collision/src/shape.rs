@@ -19,31 +19,31 @@ use crate::mesh::TriangleMesh;
 pub enum ShapeKind {
     /// Box centred on the origin.
     Box {
-        /// Half extents along x, y, z [m].
+        /// Half extents along x, y, z \[m\].
         half_extents: Vector3<f64>,
     },
     /// Sphere centred on the origin.
     Sphere {
-        /// Radius [m].
+        /// Radius \[m\].
         radius: f64,
     },
     /// Capsule along z, centred on the origin.
     Capsule {
-        /// Radius [m].
+        /// Radius \[m\].
         radius: f64,
-        /// Half the length of the axis segment, without the caps [m].
+        /// Half the length of the axis segment, without the caps \[m\].
         half_length: f64,
     },
     /// Cylinder along z, centred on the origin.
     Cylinder {
-        /// Radius [m].
+        /// Radius \[m\].
         radius: f64,
-        /// Half the length [m].
+        /// Half the length \[m\].
         half_length: f64,
     },
     /// Convex hull of points (solid).
     ConvexHull {
-        /// The hull's vertices [m].
+        /// The hull's vertices \[m\].
         points: Vec<Point3<f64>>,
     },
     /// Triangle mesh (a surface).
@@ -69,7 +69,7 @@ pub struct Shape {
 }
 
 impl Shape {
-    /// Box with half extents [m] (all finite and positive).
+    /// Box with half extents \[m\] (all finite and positive).
     pub fn cuboid(half_extents: Vector3<f64>) -> Result<Self> {
         check_positive(half_extents.x, "box half extent x")?;
         check_positive(half_extents.y, "box half extent y")?;
@@ -83,7 +83,7 @@ impl Shape {
         ))
     }
 
-    /// Sphere of radius [m].
+    /// Sphere of radius \[m\].
     pub fn sphere(radius: f64) -> Result<Self> {
         check_positive(radius, "sphere radius")?;
         Ok(Self::convex_shape(
@@ -95,7 +95,7 @@ impl Shape {
         ))
     }
 
-    /// Capsule along z: `radius` [m] and `length` [m] of the axis segment between the cap
+    /// Capsule along z: `radius` \[m\] and `length` \[m\] of the axis segment between the cap
     /// centres (URDF's `<capsule length>`).
     pub fn capsule(radius: f64, length: f64) -> Result<Self> {
         check_positive(radius, "capsule radius")?;
@@ -113,7 +113,7 @@ impl Shape {
         ))
     }
 
-    /// Cylinder along z of `radius` [m] and total `length` [m].
+    /// Cylinder along z of `radius` \[m\] and total `length` \[m\].
     pub fn cylinder(radius: f64, length: f64) -> Result<Self> {
         check_positive(radius, "cylinder radius")?;
         check_positive(length, "cylinder length")?;
@@ -135,7 +135,7 @@ impl Shape {
         ))
     }
 
-    /// Convex hull of points [m] (at least 4, not coplanar).
+    /// Convex hull of points \[m\] (at least 4, not coplanar).
     pub fn convex_hull(points: &[Point3<f64>]) -> Result<Self> {
         let degenerate = CollisionError::DegenerateHull {
             points: points.len(),
@@ -234,12 +234,12 @@ impl Shape {
         &self.kind
     }
 
-    /// Bounding box in the shape frame [m].
+    /// Bounding box in the shape frame \[m\].
     pub fn local_aabb(&self) -> Aabb {
         self.local_aabb
     }
 
-    /// Largest distance of a point of the shape from its frame origin [m].
+    /// Largest distance of a point of the shape from its frame origin \[m\].
     pub fn bounding_radius(&self) -> f64 {
         self.bounding_radius
     }

@@ -10,7 +10,7 @@ use crate::robot::RobotGeometry;
 use crate::scene::Scene;
 use crate::shape::ShapeKind;
 
-/// Scene primitives in structure-of-arrays form, world frame [m].
+/// Scene primitives in structure-of-arrays form, world frame \[m\].
 #[derive(Clone, Debug, Default)]
 pub struct SphereScene {
     // Bounding spheres of every obstacle (all kinds), for culling.
@@ -148,7 +148,7 @@ impl SphereScene {
 #[derive(Clone, Debug)]
 pub struct SphereRobot {
     link_count: usize,
-    /// Per sphere: owning link, local centre [m], radius [m]; sorted by link.
+    /// Per sphere: owning link, local centre \[m\], radius \[m\]; sorted by link.
     link: Vec<u32>,
     lx: Vec<f64>,
     ly: Vec<f64>,
@@ -192,7 +192,7 @@ impl SphereRobot {
         Self::new(robot.link_count(), &spheres, robot.self_pairs())
     }
 
-    /// From spheres `(link, centre in the link frame [m], radius [m])` and the link pairs to
+    /// From spheres `(link, centre in the link frame \[m\], radius \[m\])` and the link pairs to
     /// check for self-collision.
     pub fn new(
         link_count: usize,
@@ -302,7 +302,7 @@ impl SphereRobot {
         Ok(())
     }
 
-    /// Poses the spheres of one link from its world rotation matrix and translation [m]
+    /// Poses the spheres of one link from its world rotation matrix and translation \[m\]
     /// (`world_t_link`), without a quaternion round trip; planners call it straight from forward
     /// kinematics. `link` must be below the link count and the transform finite (inner loop:
     /// validate upstream); an out-of-range link is ignored.

@@ -11,7 +11,7 @@ use crate::solution::Status;
 /// Closures `Fn(&Isometry3<f64>) -> Vec<Vec<f64>>` implement it, so armkit's analytic IK plugs
 /// in as `&|pose| ik.solve_all(pose)`.
 pub trait InverseKinematics {
-    /// All configurations [rad] with `world_t_tool == pose`; empty when unreachable.
+    /// All configurations \[rad\] with `world_t_tool == pose`; empty when unreachable.
     fn solutions(&self, world_t_tool: &Isometry3<f64>) -> Vec<Vec<f64>>;
 }
 
@@ -28,7 +28,7 @@ pub struct Goal {
 }
 
 impl Goal {
-    /// A single goal configuration [rad].
+    /// A single goal configuration \[rad\].
     pub fn configuration(q: Vec<f64>) -> Self {
         Self {
             configurations: vec![q],

@@ -17,7 +17,7 @@ use crate::error::{PlanningError, Result};
 use crate::state_space::JointSpace;
 use crate::validity::StateValidityChecker;
 
-/// Default edge resolution [rad]: the largest distance between two checked states of an edge.
+/// Default edge resolution \[rad\]: the largest distance between two checked states of an edge.
 pub const DEFAULT_RESOLUTION: f64 = 1.0 / 32.0;
 
 /// What planners see: the state space, state validity (limits and collision), and edges.
@@ -74,13 +74,13 @@ impl<C: StateValidityChecker> DiscreteMotionValidator<C> {
         }
     }
 
-    /// Sets the resolution [rad] (finite, > 0).
+    /// Sets the resolution \[rad\] (finite, > 0).
     pub fn with_resolution(mut self, resolution: f64) -> Result<Self> {
         self.set_resolution(resolution)?;
         Ok(self)
     }
 
-    /// Changes the resolution [rad] (finite, > 0), e.g. to verify a path more densely than it
+    /// Changes the resolution \[rad\] (finite, > 0), e.g. to verify a path more densely than it
     /// was planned.
     pub fn set_resolution(&mut self, resolution: f64) -> Result<()> {
         if !(resolution.is_finite() && resolution > 0.0) {
@@ -94,7 +94,7 @@ impl<C: StateValidityChecker> DiscreteMotionValidator<C> {
         Ok(())
     }
 
-    /// The resolution [rad].
+    /// The resolution \[rad\].
     pub fn resolution(&self) -> f64 {
         self.resolution
     }
@@ -334,7 +334,7 @@ pub fn first_violation(
     None
 }
 
-/// Joint-space length of a path, the sum of the weighted distances of its segments [rad].
+/// Joint-space length of a path, the sum of the weighted distances of its segments \[rad\].
 pub fn path_length(space: &JointSpace, path: &[Vec<f64>]) -> f64 {
     path.windows(2).map(|w| space.distance(&w[0], &w[1])).sum()
 }

@@ -83,9 +83,9 @@ pub struct PlanOptions {
     pub seed: u64,
     /// Whether to simplify the path.
     pub simplify: bool,
-    /// Edge resolution of planning and simplification [rad].
+    /// Edge resolution of planning and simplification \[rad\].
     pub resolution: f64,
-    /// Resolution at which the final path is verified and, where it fails, repaired [rad]
+    /// Resolution at which the final path is verified and, where it fails, repaired \[rad\]
     /// (`None`: no verification). Discrete checking can clip an obstacle between two samples;
     /// the verification re-checks every segment in swept mode (pieces of this length, each
     /// covering its whole stretch of motion when the checker can bound it, as the sphere
@@ -184,7 +184,7 @@ pub fn plan_path(
     })
 }
 
-/// Default verification resolution [rad].
+/// Default verification resolution \[rad\].
 pub const VERIFY_RESOLUTION: f64 = 1.0 / 128.0;
 
 /// Checks every segment of `path` with `mv` (at its current resolution); each failing segment

@@ -22,7 +22,7 @@ pub struct Rrt {
 }
 
 impl Rrt {
-    /// Default step size [rad].
+    /// Default step size \[rad\].
     pub const DEFAULT_RANGE: f64 = 1.0;
     /// Default probability of sampling a goal.
     pub const DEFAULT_GOAL_BIAS: f64 = 0.05;
@@ -36,7 +36,7 @@ impl Rrt {
         }
     }
 
-    /// Sets the step size [rad] (finite, > 0).
+    /// Sets the step size \[rad\] (finite, > 0).
     pub fn with_range(mut self, range: f64) -> Result<Self> {
         self.range = check_range(range)?;
         Ok(self)

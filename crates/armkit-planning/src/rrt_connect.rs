@@ -33,15 +33,15 @@ pub struct RrtConnect {
     balance: bool,
 }
 
-/// Dynamic-domain radius given to a node at its first failed extension [rad].
+/// Dynamic-domain radius given to a node at its first failed extension \[rad\].
 const DOMAIN_RADIUS: f64 = 4.0;
-/// Smallest dynamic-domain radius [rad].
+/// Smallest dynamic-domain radius \[rad\].
 const DOMAIN_MIN_RADIUS: f64 = 1.0;
 /// Relative change of a node's radius per failure (shrink) or success (grow).
 const DOMAIN_RATE: f64 = 1e-4;
 
 impl RrtConnect {
-    /// Default extension range [rad].
+    /// Default extension range \[rad\].
     pub const DEFAULT_RANGE: f64 = 2.0;
 
     /// RRT-Connect with the default range, dynamic domain and balancing, and the given seed.
@@ -66,7 +66,7 @@ impl RrtConnect {
         self
     }
 
-    /// Sets the extension range [rad]: the longest edge added in one extension (finite, > 0).
+    /// Sets the extension range \[rad\]: the longest edge added in one extension (finite, > 0).
     pub fn with_range(mut self, range: f64) -> Result<Self> {
         self.range = crate::rrt::check_range(range)?;
         Ok(self)

@@ -29,7 +29,7 @@ pub struct RrtStar {
 }
 
 impl RrtStar {
-    /// Default step size [rad].
+    /// Default step size \[rad\].
     pub const DEFAULT_RANGE: f64 = 1.0;
     /// Default goal bias.
     pub const DEFAULT_GOAL_BIAS: f64 = 0.05;
@@ -46,7 +46,7 @@ impl RrtStar {
         }
     }
 
-    /// Sets the step size [rad] (finite, > 0), also the largest rewiring radius.
+    /// Sets the step size \[rad\] (finite, > 0), also the largest rewiring radius.
     pub fn with_range(mut self, range: f64) -> Result<Self> {
         self.range = check_range(range)?;
         Ok(self)

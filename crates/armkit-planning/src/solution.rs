@@ -39,7 +39,7 @@ pub struct CostSample {
     pub time: Duration,
     /// Iteration at which the cost was reached.
     pub iteration: u64,
-    /// Path length [rad] (weighted joint-space distance).
+    /// Path length \[rad\] (weighted joint-space distance).
     pub cost: f64,
 }
 

@@ -1,7 +1,7 @@
 //! The joint-space state space: position limits, per-joint distance weights, straight-line
 //! interpolation, continuous joints that wrap at ±π, and a seeded uniform sampler.
 //!
-//! Distances are weighted Euclidean, `sqrt(Σ wᵢ·Δqᵢ²)` [rad], with `Δqᵢ` the shortest signed
+//! Distances are weighted Euclidean, `sqrt(Σ wᵢ·Δqᵢ²)` \[rad\], with `Δqᵢ` the shortest signed
 //! angle for continuous joints. Every planner sees only this space, a validity checker and a
 //! motion validator (the OMPL design).
 
@@ -164,7 +164,7 @@ impl JointSpace {
         s
     }
 
-    /// Weighted distance [rad].
+    /// Weighted distance \[rad\].
     #[inline]
     pub fn distance(&self, a: &[f64], b: &[f64]) -> f64 {
         self.distance_squared(a, b).sqrt()

@@ -12,16 +12,16 @@ use armkit::spatial::Se3;
 pub enum Shape {
     /// Half-space below a plane: points with `(p − point)·normal < 0` are inside.
     Plane {
-        /// A point of the plane, world [m].
+        /// A point of the plane, world \[m\].
         point: Vector3<f64>,
         /// Outward unit normal, world.
         normal: Vector3<f64>,
     },
     /// A solid box.
     Box {
-        /// Pose of the box centre, `world_t_box` [m].
+        /// Pose of the box centre, `world_t_box` \[m\].
         world_t_box: Se3,
-        /// Half side lengths along the box axes [m].
+        /// Half side lengths along the box axes \[m\].
         half_extents: Vector3<f64>,
     },
 }
@@ -56,7 +56,7 @@ impl Surface {
         }
     }
 
-    /// A box at `world_t_box` with half side lengths `half_extents` [m].
+    /// A box at `world_t_box` with half side lengths `half_extents` \[m\].
     pub fn cuboid(
         world_t_box: Se3,
         half_extents: Vector3<f64>,
@@ -75,7 +75,7 @@ impl Surface {
         }
     }
 
-    /// Penetration depth [m] and outward normal (world) of point `p`, if inside.
+    /// Penetration depth \[m\] and outward normal (world) of point `p`, if inside.
     pub fn penetration(&self, p: &Vector3<f64>) -> Option<(f64, Vector3<f64>)> {
         match &self.shape {
             Shape::Plane { point, normal } => {
@@ -104,7 +104,7 @@ impl Surface {
         }
     }
 
-    /// Force on the tool point at `p` moving at `v` (world [m], [m/s]) [N, world].
+    /// Force on the tool point at `p` moving at `v` (world \[m\], [m/s]) [N, world].
     pub fn force(&self, p: &Vector3<f64>, v: &Vector3<f64>) -> Vector3<f64> {
         let Some((depth, n)) = self.penetration(p) else {
             return Vector3::zeros();

@@ -20,7 +20,7 @@ pub enum SimError {
     /// The numerical integration diverged.
     #[error("the simulation diverged at t = {time} s")]
     Diverged {
-        /// Simulated time [s].
+        /// Simulated time \[s\].
         time: f64,
     },
     /// A controller error.

@@ -7,20 +7,20 @@ use nalgebra::Vector3;
 /// `start + duration`. `ramp = 0` gives a step; `duration = ∞` holds it.
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct ScriptedForce {
-    /// Start time [s].
+    /// Start time \[s\].
     pub start: f64,
-    /// Total duration, ramps included [s].
+    /// Total duration, ramps included \[s\].
     pub duration: f64,
-    /// Ramp time at each end [s].
+    /// Ramp time at each end \[s\].
     pub ramp: f64,
-    /// Peak force, world axes [N].
+    /// Peak force, world axes \[N\].
     pub force: Vector3<f64>,
     /// Peak torque, world axes [N·m].
     pub torque: Vector3<f64>,
 }
 
 impl ScriptedForce {
-    /// A force step of `force` [N] at `start` [s], held.
+    /// A force step of `force` \[N\] at `start` \[s\], held.
     pub fn step(start: f64, force: Vector3<f64>) -> Self {
         Self {
             start,
@@ -31,7 +31,7 @@ impl ScriptedForce {
         }
     }
 
-    /// The profile's scale in [0, 1] at time `t` [s].
+    /// The profile's scale in [0, 1] at time `t` \[s\].
     pub fn scale(&self, t: f64) -> f64 {
         let s = t - self.start;
         let end = self.duration;

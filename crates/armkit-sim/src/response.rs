@@ -8,13 +8,13 @@ use serde::Serialize;
 pub struct StepMetrics {
     /// Peak overshoot as a fraction of the final value.
     pub overshoot: f64,
-    /// Last time the response is outside the ±2 % band around the ideal final value [s].
+    /// Last time the response is outside the ±2 % band around the ideal final value \[s\].
     pub settling_time: f64,
-    /// Final value [m] (for `k = 0`: the final velocity [m/s]).
+    /// Final value \[m\] (for `k = 0`: the final velocity [m/s]).
     pub final_value: f64,
 }
 
-/// `x(t)` [m] of the ideal response to a force step `f` [N] at `t = 0`, from rest.
+/// `x(t)` \[m\] of the ideal response to a force step `f` \[N\] at `t = 0`, from rest.
 pub fn ideal_displacement(m: f64, d: f64, k: f64, f: f64, t: f64) -> f64 {
     if t <= 0.0 {
         return 0.0;
@@ -75,7 +75,7 @@ pub fn metrics(samples: &[(f64, f64)], target: f64) -> StepMetrics {
     }
 }
 
-/// Metrics of the ideal response sampled every `dt` [s] up to `horizon` [s].
+/// Metrics of the ideal response sampled every `dt` \[s\] up to `horizon` \[s\].
 pub fn ideal_metrics(m: f64, d: f64, k: f64, f: f64, horizon: f64, dt: f64) -> StepMetrics {
     let n = (horizon / dt).ceil() as usize;
     let samples: Vec<(f64, f64)> = (0..=n)

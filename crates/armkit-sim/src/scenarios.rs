@@ -24,7 +24,7 @@ use crate::{
     Surface,
 };
 
-/// The UR5e-style start pose used by the scenarios: elbow up, tool pointing down [rad].
+/// The UR5e-style start pose used by the scenarios: elbow up, tool pointing down \[rad\].
 pub fn home_pose() -> Vec<f64> {
     vec![0.0, -FRAC_PI_2, FRAC_PI_2, -FRAC_PI_2, -FRAC_PI_2, 0.0]
 }
@@ -41,7 +41,7 @@ fn wrench_config(sim: &SimConfig) -> WrenchConfig {
 /// A step of the admittance experiment.
 #[derive(Clone, Debug, PartialEq)]
 pub struct AdmittanceStepConfig {
-    /// Virtual mass of the linear axes [kg].
+    /// Virtual mass of the linear axes \[kg\].
     pub mass: f64,
     /// Damping of the linear axes [N·s/m].
     pub damping: f64,
@@ -49,18 +49,18 @@ pub struct AdmittanceStepConfig {
     pub stiffness: f64,
     /// World axis of the force (0, 1, 2 = x, y, z).
     pub axis: usize,
-    /// Force step [N].
+    /// Force step \[N\].
     pub force: f64,
-    /// Time of the step [s].
+    /// Time of the step \[s\].
     pub step_time: f64,
-    /// Simulated time after the step [s].
+    /// Simulated time after the step \[s\].
     pub duration: f64,
     /// Simulator settings (start pose, sensor, seed).
     pub sim: SimConfig,
 }
 
 impl AdmittanceStepConfig {
-    /// A 10 N step along world x at 0.1 s, observed for `duration` [s], from the home pose.
+    /// A 10 N step along world x at 0.1 s, observed for `duration` \[s\], from the home pose.
     pub fn new(mass: f64, damping: f64, stiffness: f64, duration: f64) -> Self {
         Self {
             mass,
@@ -78,15 +78,15 @@ impl AdmittanceStepConfig {
 /// One sample of a step response.
 #[derive(Clone, Copy, Debug, PartialEq, Serialize)]
 pub struct StepSample {
-    /// Time since the step [s].
+    /// Time since the step \[s\].
     pub t: f64,
-    /// Ideal displacement [m].
+    /// Ideal displacement \[m\].
     pub ideal: f64,
-    /// Admittance goal displacement [m].
+    /// Admittance goal displacement \[m\].
     pub reference: f64,
-    /// Measured tool displacement [m].
+    /// Measured tool displacement \[m\].
     pub measured: f64,
-    /// Processed force along the axis [N].
+    /// Processed force along the axis \[N\].
     pub force: f64,
 }
 
@@ -105,9 +105,9 @@ pub struct AdmittanceStepReport {
     pub settling_time_error: f64,
     /// Relative final-value error (against `F/K`, or `F/D` for `K = 0`).
     pub final_value_error: f64,
-    /// Largest distance of the measured from the ideal displacement [m].
+    /// Largest distance of the measured from the ideal displacement \[m\].
     pub max_deviation: f64,
-    /// Wall-clock time per simulated second [s].
+    /// Wall-clock time per simulated second \[s\].
     pub wall_per_sim_second: f64,
     /// The response, one sample per cycle.
     #[serde(skip)]
@@ -234,11 +234,11 @@ fn stop_text(stop: StopReason) -> &'static str {
 /// Result of [`handguide`].
 #[derive(Clone, Debug, PartialEq, Serialize)]
 pub struct HandguideReport {
-    /// Final tool displacement, world [m].
+    /// Final tool displacement, world \[m\].
     pub displacement: [f64; 3],
-    /// Final displacement of the ideal mass–damper driven by the same force [m].
+    /// Final displacement of the ideal mass–damper driven by the same force \[m\].
     pub ideal_displacement: [f64; 3],
-    /// Largest distance between measured and ideal tool positions [m].
+    /// Largest distance between measured and ideal tool positions \[m\].
     pub max_deviation: f64,
     /// Peak tool speed [m/s].
     pub peak_speed: f64,
@@ -248,7 +248,7 @@ pub struct HandguideReport {
 }
 
 /// Hand guiding: zero stiffness, a hand pushes the tool along x, then y, then lets go; the
-/// tool should glide like the mass `mass` [kg] with damping `damping` [N·s/m].
+/// tool should glide like the mass `mass` \[kg\] with damping `damping` [N·s/m].
 pub fn handguide(
     model: &Model,
     mass: f64,
@@ -337,7 +337,7 @@ pub enum PathShape {
 /// The hybrid wiping experiment.
 #[derive(Clone, Debug, PartialEq)]
 pub struct HybridWipeConfig {
-    /// Target normal force [N].
+    /// Target normal force \[N\].
     pub force: f64,
     /// Surface stiffness [N/m].
     pub surface_stiffness: f64,
@@ -347,15 +347,15 @@ pub struct HybridWipeConfig {
     pub friction: f64,
     /// The path.
     pub path: PathShape,
-    /// Path length [m] (the circumference for a circle).
+    /// Path length \[m\] (the circumference for a circle).
     pub length: f64,
     /// Path speed [m/s].
     pub speed: f64,
-    /// Gap between the tool and the surface at the start [m].
+    /// Gap between the tool and the surface at the start \[m\].
     pub gap: f64,
-    /// Time in contact before the path starts [s].
+    /// Time in contact before the path starts \[s\].
     pub settle: f64,
-    /// Time after the end of the path [s].
+    /// Time after the end of the path \[s\].
     pub dwell: f64,
     /// Controller parameters (selection: world z).
     pub params: HybridParams,
@@ -364,7 +364,7 @@ pub struct HybridWipeConfig {
 }
 
 impl HybridWipeConfig {
-    /// Press `force` [N] on a plane of `stiffness` [N/m] (damping `2·√(k·1 kg)`, friction 0.3)
+    /// Press `force` \[N\] on a plane of `stiffness` [N/m] (damping `2·√(k·1 kg)`, friction 0.3)
     /// while following a 10 cm `path` at 2 cm/s.
     pub fn new(force: f64, stiffness: f64, path: PathShape) -> Self {
         Self {
@@ -389,23 +389,23 @@ impl HybridWipeConfig {
 pub struct HybridWipeReport {
     /// Surface stiffness [N/m].
     pub surface_stiffness: f64,
-    /// Time contact was established [s].
+    /// Time contact was established \[s\].
     pub contact_time: f64,
-    /// Start of the path (end of settling) [s].
+    /// Start of the path (end of settling) \[s\].
     pub motion_start: f64,
-    /// RMS of target − true normal force after settling [N].
+    /// RMS of target − true normal force after settling \[N\].
     pub force_rms_error: f64,
-    /// Largest |target − true normal force| after settling [N].
+    /// Largest |target − true normal force| after settling \[N\].
     pub force_max_error: f64,
-    /// RMS of target − sensed normal force after settling [N].
+    /// RMS of target − sensed normal force after settling \[N\].
     pub sensed_force_rms_error: f64,
-    /// Mean true normal force after settling [N].
+    /// Mean true normal force after settling \[N\].
     pub force_mean: f64,
-    /// RMS in-plane distance of the tool from the reference after settling [m].
+    /// RMS in-plane distance of the tool from the reference after settling \[m\].
     pub path_rms_error: f64,
-    /// Largest in-plane distance of the tool from the reference after settling [m].
+    /// Largest in-plane distance of the tool from the reference after settling \[m\].
     pub path_max_error: f64,
-    /// Peak-to-peak normal force over the last 0.5 s in contact [N] (a limit cycle shows here).
+    /// Peak-to-peak normal force over the last 0.5 s in contact \[N\] (a limit cycle shows here).
     pub force_peak_to_peak_end: f64,
     /// Losses of contact.
     pub contact_losses: u32,
@@ -565,17 +565,17 @@ pub fn hybrid_wipe(model: &Model, config: &HybridWipeConfig) -> Result<HybridWip
 /// Result of [`track_trajectory`].
 #[derive(Clone, Debug, PartialEq, Serialize)]
 pub struct TrackReport {
-    /// Duration of the trajectory [s].
+    /// Duration of the trajectory \[s\].
     pub duration: f64,
-    /// RMS joint tracking error over all joints and samples [rad].
+    /// RMS joint tracking error over all joints and samples \[rad\].
     pub rms_error: f64,
-    /// Largest joint tracking error [rad].
+    /// Largest joint tracking error \[rad\].
     pub max_error: f64,
-    /// Largest tool position error [m].
+    /// Largest tool position error \[m\].
     pub max_tool_error: f64,
-    /// Wall-clock time per simulated second [s].
+    /// Wall-clock time per simulated second \[s\].
     pub wall_per_sim_second: f64,
-    /// Per period: time [s], measured joint positions [rad] and tool position error [m].
+    /// Per period: time \[s\], measured joint positions \[rad\] and tool position error \[m\].
     #[serde(skip)]
     pub trace: Vec<(f64, Vec<f64>, f64)>,
 }

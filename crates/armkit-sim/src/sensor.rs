@@ -10,7 +10,7 @@ use rand_chacha::ChaCha8Rng;
 pub struct SensorConfig {
     /// Constant offset, sensor frame [N, N·m].
     pub bias: Vector6<f64>,
-    /// Standard deviation of the force noise per axis [N].
+    /// Standard deviation of the force noise per axis \[N\].
     pub force_noise: f64,
     /// Standard deviation of the torque noise per axis [N·m].
     pub torque_noise: f64,

@@ -19,16 +19,16 @@ use crate::{ScriptedForce, SensorConfig, SimError, Surface};
 /// A tool carried at the flange (a point mass; its rotational inertia is neglected).
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct ToolLoad {
-    /// Mass [kg].
+    /// Mass \[kg\].
     pub mass: f64,
-    /// Centre of mass in the sensor (flange) frame [m].
+    /// Centre of mass in the sensor (flange) frame \[m\].
     pub com: Vector3<f64>,
 }
 
 /// Configuration of a [`Simulator`].
 #[derive(Clone, Debug, PartialEq)]
 pub struct SimConfig {
-    /// Control period [s] (1e-3 for 1 kHz).
+    /// Control period \[s\] (1e-3 for 1 kHz).
     pub period: f64,
     /// Integration sub-steps per period.
     pub substeps: usize,
@@ -46,7 +46,7 @@ pub struct SimConfig {
     pub surfaces: Vec<Surface>,
     /// Scripted forces on the tool point.
     pub pushes: Vec<ScriptedForce>,
-    /// Initial joint positions [rad].
+    /// Initial joint positions \[rad\].
     pub q0: Vec<f64>,
 }
 
@@ -190,12 +190,12 @@ impl Simulator {
         &self.plant
     }
 
-    /// Simulated time [s].
+    /// Simulated time \[s\].
     pub fn time(&self) -> f64 {
         self.time
     }
 
-    /// True joint positions [rad].
+    /// True joint positions \[rad\].
     pub fn q(&self) -> &[f64] {
         &self.q
     }
@@ -222,7 +222,7 @@ impl Simulator {
         &self.external_world
     }
 
-    /// True contact force of the surfaces on the tool, world [N].
+    /// True contact force of the surfaces on the tool, world \[N\].
     pub fn contact_force(&self) -> &Vector3<f64> {
         &self.contact_world
     }

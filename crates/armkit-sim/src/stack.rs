@@ -17,7 +17,7 @@ use armkit::{Data, Model};
 /// Settings shared by the controller stacks.
 #[derive(Clone, Debug, PartialEq)]
 pub struct StackConfig {
-    /// Cycle period [s].
+    /// Cycle period \[s\].
     pub period: f64,
     /// Name of the force/torque sensor frame.
     pub sensor_frame: String,

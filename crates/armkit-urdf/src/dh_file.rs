@@ -4,19 +4,19 @@
 //! name = "my_arm"
 //! convention = "modified"        # or "standard"
 //! [[joint]]                      # one table per joint, base to tip
-//! a = 0.0                        # [m]   (modified: a[i-1])
-//! alpha = 0.0                    # [rad] (modified: alpha[i-1])
-//! d = 0.2405                     # [m]
-//! offset = 0.0                   # [rad], optional
+//! a = 0.0                        # \[m\]   (modified: a[i-1])
+//! alpha = 0.0                    # \[rad\] (modified: alpha[i-1])
+//! d = 0.2405                     # \[m\]
+//! offset = 0.0                   # \[rad\], optional
 //! type = "revolute"              # revolute | continuous | prismatic, optional
 //! lower = -3.1                   # position limits, optional (default unbounded)
 //! upper = 3.1
 //! velocity = 3.14                # [rad/s], optional
 //! effort = 150.0                 # [N·m], optional
-//! mass = 3.7                     # [kg], optional
-//! com = [0.0, -0.02, 0.0]        # [m] in DH link frame i
+//! mass = 3.7                     # \[kg\], optional
+//! com = [0.0, -0.02, 0.0]        # \[m\] in DH link frame i
 //! inertia = [ixx, iyy, izz, ixy, ixz, iyz]   # [kg·m²] about the CoM, link-frame axes
-//! radius = 0.05                  # [m], optional: collision spheres along the link
+//! radius = 0.05                  # \[m\], optional: collision spheres along the link
 //! [flange]                       # last DH frame → flange, optional
 //! xyz = [0.0, 0.0, 0.107]
 //! [tool]                         # flange → tool, optional

@@ -13,11 +13,11 @@ use crate::triangle;
 /// One contact between two shapes, world frame.
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct Contact {
-    /// Contact point [m], midway between the deepest points of the two shapes.
+    /// Contact point \[m\], midway between the deepest points of the two shapes.
     pub point: Point3<f64>,
     /// Unit contact normal, pointing from shape A towards shape B.
     pub normal: Vector3<f64>,
-    /// Penetration depth [m] (≥ 0; 0 for surfaces that only cross).
+    /// Penetration depth \[m\] (≥ 0; 0 for surfaces that only cross).
     pub depth: f64,
     /// The features in contact (triangle indices for meshes).
     pub features: FeaturePair,

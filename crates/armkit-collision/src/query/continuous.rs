@@ -32,7 +32,7 @@ impl PoseMotion {
         Isometry3::from_parts(Translation3::from(p), r)
     }
 
-    /// Upper bound on the speed [m per unit t] of any point within `radius` [m] of the moving
+    /// Upper bound on the speed [m per unit t] of any point within `radius` \[m\] of the moving
     /// frame's origin: |Δp| + θ·radius.
     pub fn speed_bound(&self, radius: f64) -> f64 {
         let dp = (self.end.translation.vector - self.start.translation.vector).norm();
@@ -44,7 +44,7 @@ impl PoseMotion {
 /// Options of conservative advancement.
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct ContinuousOptions {
-    /// Distance [m] at which the shapes count as in contact; the reported time is when the
+    /// Distance \[m\] at which the shapes count as in contact; the reported time is when the
     /// distance first drops to this (so slightly before the exact contact).
     pub tolerance: f64,
     /// Most advancement steps; if exhausted the current time is reported as a contact

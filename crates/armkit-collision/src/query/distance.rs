@@ -17,12 +17,12 @@ use crate::triangle;
 /// Result of a distance query, in the world frame.
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct DistanceResult {
-    /// Distance [m]. For two convex solids that overlap it is minus the penetration depth;
+    /// Distance \[m\]. For two convex solids that overlap it is minus the penetration depth;
     /// when a mesh (a surface) is involved it is 0 on contact.
     pub distance: f64,
-    /// Closest point on shape A, world frame [m] (deepest point when penetrating).
+    /// Closest point on shape A, world frame \[m\] (deepest point when penetrating).
     pub point_a: Point3<f64>,
-    /// Closest point on shape B, world frame [m].
+    /// Closest point on shape B, world frame \[m\].
     pub point_b: Point3<f64>,
 }
 

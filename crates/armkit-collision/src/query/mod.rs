@@ -61,12 +61,12 @@ pub(crate) fn convex_in_mesh<'a>(
     })
 }
 
-/// Slack [m] added to the gap in [`hulls_apart`], so that the rounding of the hull
+/// Slack \[m\] added to the gap in [`hulls_apart`], so that the rounding of the hull
 /// construction and of GJK can never turn a contact into an early-out.
 const HULL_SLACK: f64 = 1e-6;
 
 /// Whether a pair that involves a mesh with a cached convex hull is provably farther apart
-/// than `gap` [m] (≥ 0) through convex bounds (the hull for such a mesh, the shape itself when
+/// than `gap` \[m\] (≥ 0) through convex bounds (the hull for such a mesh, the shape itself when
 /// convex): the mesh lies inside its hull, so hulls farther apart than `gap` mean the shapes
 /// are too. `false` when there is no such bound or it proves nothing. Poses are world frame.
 #[inline]
@@ -90,7 +90,7 @@ pub(crate) fn hulls_apart(
 }
 
 /// Whether a pair that involves a mesh with a cached convex cover is provably farther apart
-/// than `gap` [m] (≥ 0) through the cover's parts: every part of one cover against every part
+/// than `gap` \[m\] (≥ 0) through the cover's parts: every part of one cover against every part
 /// of the other, or against the other side's convex bound (its hull, or the shape itself when
 /// convex). The second-level early out after [`hulls_apart`], for pairs whose hulls overlap;
 /// the parts contain the mesh, so this never changes an answer. Poses are world frame.

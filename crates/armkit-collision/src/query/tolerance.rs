@@ -8,7 +8,7 @@ use super::distance::distance_below;
 use crate::error::{check_positive, Result};
 use crate::shape::Shape;
 
-/// Whether `a` at `pose_a` and `b` at `pose_b` (world frame) are closer than `tolerance` [m]
+/// Whether `a` at `pose_a` and `b` at `pose_b` (world frame) are closer than `tolerance` \[m\]
 /// (finite, positive). Touching or overlapping shapes are closer than any tolerance.
 pub fn within_distance(
     a: &Shape,

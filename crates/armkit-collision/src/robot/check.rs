@@ -139,7 +139,7 @@ impl RobotState {
         Ok(!out.is_empty())
     }
 
-    /// Minimum distance [m] between the robot and the scene and between non-excluded link pairs
+    /// Minimum distance \[m\] between the robot and the scene and between non-excluded link pairs
     /// (negative penetration for overlapping convex shapes; infinite if there is nothing).
     pub fn min_distance(&self, robot: &RobotGeometry, scene: &Scene) -> Result<f64> {
         let mut best = f64::INFINITY;
@@ -224,7 +224,7 @@ impl RobotState {
         false
     }
 
-    /// Distance [m] from `link` to the nearest scene object if below `upper`, else `upper`.
+    /// Distance \[m\] from `link` to the nearest scene object if below `upper`, else `upper`.
     pub(crate) fn link_scene_distance(
         &self,
         robot: &RobotGeometry,
@@ -271,7 +271,7 @@ impl RobotState {
         }
     }
 
-    /// Distance [m] between links `a` and `b` if below `upper`, else `upper`.
+    /// Distance \[m\] between links `a` and `b` if below `upper`, else `upper`.
     pub(crate) fn link_pair_distance(
         &self,
         robot: &RobotGeometry,
@@ -310,7 +310,7 @@ impl RobotState {
 pub struct CheckReport {
     /// Whether the robot touches the scene or itself.
     pub collision: bool,
-    /// Minimum robot–scene / self distance [m] (negative when convex shapes penetrate; `null`
+    /// Minimum robot–scene / self distance \[m\] (negative when convex shapes penetrate; `null`
     /// in JSON when there is nothing to measure).
     pub min_distance: f64,
     /// Colliding pairs by name: [link, scene object] or [link, link].

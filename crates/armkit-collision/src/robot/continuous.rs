@@ -40,7 +40,7 @@ impl JointSegmentBound {
 
     /// Bound for a kinematic tree of revolute joints: `parent_of[l]` is link l's parent,
     /// `joint_of_link[l]` the index of the movable joint that connects l to its parent (`None`
-    /// for fixed joints and the root), and `origin_distance[l]` the length [m] of l's frame
+    /// for fixed joints and the root), and `origin_distance[l]` the length \[m\] of l's frame
     /// origin in its parent's frame. Link radii come from `robot`.
     pub fn serial_chain(
         robot: &RobotGeometry,

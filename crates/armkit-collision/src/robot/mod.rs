@@ -31,28 +31,28 @@ pub enum GeometrySpec {
         /// Scale per axis.
         scale: Vector3<f64>,
     },
-    /// Box; URDF gives full sizes, this takes half extents [m].
+    /// Box; URDF gives full sizes, this takes half extents \[m\].
     Box {
-        /// Half extents [m].
+        /// Half extents \[m\].
         half_extents: Vector3<f64>,
     },
-    /// Sphere of radius [m].
+    /// Sphere of radius \[m\].
     Sphere {
-        /// Radius [m].
+        /// Radius \[m\].
         radius: f64,
     },
     /// Cylinder along local z.
     Cylinder {
-        /// Radius [m].
+        /// Radius \[m\].
         radius: f64,
-        /// Total length [m].
+        /// Total length \[m\].
         length: f64,
     },
     /// Capsule along local z.
     Capsule {
-        /// Radius [m].
+        /// Radius \[m\].
         radius: f64,
-        /// Length of the axis segment between the cap centres [m].
+        /// Length of the axis segment between the cap centres \[m\].
         length: f64,
     },
 }
@@ -89,7 +89,7 @@ pub struct RobotGeometry {
     elements: Vec<LinkShape>,
     /// Per link, the range of its elements.
     link_ranges: Vec<(usize, usize)>,
-    /// Per link, radius of a sphere about the link origin holding all its geometry [m].
+    /// Per link, radius of a sphere about the link origin holding all its geometry \[m\].
     link_radius: Vec<f64>,
     /// link_count × link_count, `true` where the pair is not checked.
     excluded: Vec<bool>,
@@ -212,7 +212,7 @@ impl RobotGeometry {
         &self.elements
     }
 
-    /// Radius of a sphere about link `link`'s origin that holds all its geometry [m].
+    /// Radius of a sphere about link `link`'s origin that holds all its geometry \[m\].
     pub fn link_bounding_radius(&self, link: usize) -> f64 {
         self.link_radius.get(link).copied().unwrap_or(0.0)
     }

@@ -16,7 +16,7 @@ use super::f8::{F8, LANES};
 pub struct LaneFrame {
     /// `r[3·i + j]`: row `i`, column `j`.
     pub r: [F8; 9],
-    /// Translation [m].
+    /// Translation \[m\].
     pub t: [F8; 3],
 }
 
@@ -37,7 +37,7 @@ impl LaneFrame {
         t: [F8([0.0; LANES]); 3],
     };
 
-    /// Lane-wise `self · p` for a point `p` given in the frame [m].
+    /// Lane-wise `self · p` for a point `p` given in the frame \[m\].
     #[inline(always)]
     pub fn point(&self, p: &[f32; 3]) -> [F8; 3] {
         let r = &self.r;
@@ -67,10 +67,10 @@ struct LaneJoint {
     /// The shape of each column of `pr` (URDF placements are mostly quarter turns).
     columns: [Column; 3],
     prismatic: bool,
-    /// Largest distance [m] the joint frame's origin can be from its parent's: the offset, plus
+    /// Largest distance \[m\] the joint frame's origin can be from its parent's: the offset, plus
     /// the travel of a prismatic joint (infinite when unbounded).
     reach: f64,
-    /// The offset of the frame's origin from its parent's at zero travel [m] (in the turned
+    /// The offset of the frame's origin from its parent's at zero travel \[m\] (in the turned
     /// parent frame; for a root joint, in the world).
     offset: Vector3<f64>,
 }
@@ -169,12 +169,12 @@ impl LaneChain {
         self.joints.len()
     }
 
-    /// `Cᵀ · p`: a point `p` of joint `j`'s frame [m] in its turned frame.
+    /// `Cᵀ · p`: a point `p` of joint `j`'s frame \[m\] in its turned frame.
     pub fn to_turned(&self, j: usize, p: &Vector3<f64>) -> Vector3<f64> {
         self.turns[j].transpose() * p
     }
 
-    /// Lever arms of a point `p` of joint `k`'s turned frame [m] (its offset from that frame's
+    /// Lever arms of a point `p` of joint `k`'s turned frame \[m\] (its offset from that frame's
     /// origin): `out[j]` bounds, over every configuration, the speed of the point per unit speed
     /// of joint `j` — its distance from the axis of an ancestor (or `k` itself) when revolute,
     /// 1 when prismatic, 0 for joints that do not move it. So a point moves at most
@@ -192,9 +192,9 @@ impl LaneChain {
         }
     }
 
-    /// A sphere holding every position of the point `p` of joint `k`'s turned frame [m] over
+    /// A sphere holding every position of the point `p` of joint `k`'s turned frame \[m\] over
     /// all configurations: centred on the root joint's origin, which only a prismatic root can
-    /// move, with the distance bound of [`Self::lever_arms`] plus that travel. World frame [m].
+    /// move, with the distance bound of [`Self::lever_arms`] plus that travel. World frame \[m\].
     pub fn reach(&self, k: usize, p: &Vector3<f64>) -> (Vector3<f64>, f64) {
         let mut arm = p.norm();
         let mut i = k;

@@ -24,7 +24,7 @@ pub use spheres::LaneSpheres;
 /// stays below 1e-6 rad.
 pub const MAX_ANGLE: f64 = 16.0;
 
-/// Radius added to every robot sphere in single precision [m]. The rounding error of posing a
+/// Radius added to every robot sphere in single precision \[m\]. The rounding error of posing a
 /// sphere two metres from the origin through six joints is a few micrometres (single precision
 /// resolves 1.2e-7 m at one metre; the sines carry 3e-7 relative error).
 pub const PADDING: f32 = 2e-5;

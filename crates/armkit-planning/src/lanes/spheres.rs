@@ -17,7 +17,7 @@ use super::f8::{F8, M8};
 use super::PADDING;
 use crate::error::{PlanningError, Result};
 
-/// A scene primitive in single precision, world frame [m].
+/// A scene primitive in single precision, world frame \[m\].
 #[derive(Clone, Copy, Debug)]
 enum Obstacle {
     Sphere {
@@ -185,7 +185,7 @@ const SHARED_CULL: usize = 3;
 /// Two indices (links, or a link and its body).
 type IndexPair = (usize, usize);
 
-/// A sphere: centre [m] and radius [m].
+/// A sphere: centre \[m\] and radius \[m\].
 type Sphere = (Vector3<f64>, f64);
 
 /// The sphere about the mean centre that holds every sphere of `spheres`.
@@ -385,7 +385,7 @@ impl LaneSpheres {
     }
 
     /// Sets up [`Self::any_collision_swept`] for a straight joint-space segment of displacement
-    /// `dq` [rad or m per unit parameter]: every sphere's speed bound `Σⱼ leverⱼ·|dqⱼ|` [m].
+    /// `dq` [rad or m per unit parameter]: every sphere's speed bound `Σⱼ leverⱼ·|dqⱼ|` \[m\].
     /// Returns `false` when a bound is not finite (an unbounded prismatic joint).
     pub fn set_sweep(&mut self, dq: &[f64]) -> bool {
         let dof = self.dof;
