@@ -1,9 +1,9 @@
 //! Robot spheres against scene primitives for [`LANES`] configurations at once.
 //!
-//! Three levels of bounding spheres: a body (the links that move with one joint), a link, and
-//! the link's spheres. Per obstacle, a body's bounding sphere is tested first (against the
-//! obstacle's bounding sphere, then its exact shape), then each link's, then the spheres.
-//! Self-collision goes the same way over the checked link pairs, grouped by body pair. Every
+//! Three levels of bounding spheres. Per obstacle, a body's (the links that move with one
+//! joint) is tested first (against the obstacle's bounding sphere, then its exact shape), then
+//! those of its clusters (four consecutive spheres), then the spheres. Self-collision goes
+//! body, link, sphere over the checked link pairs, grouped by body pair. Every
 //! test yields a mask of the lanes where it holds, and a level is entered only for the lanes
 //! its parent passed, so eight configurations cost little more than one when they are far
 //! apart. Spheres are posed only when a test needs them. Every radius is inflated by
@@ -129,6 +129,21 @@ struct LaneLink {
     end: usize,
 }
 
+/// A few consecutive spheres of one body, the middle level of the scene test (finer than the
+/// body, coarser than its spheres, and blind to link boundaries).
+#[derive(Clone, Copy, Debug)]
+struct Cluster {
+    /// Bounding sphere in the body's frame, radius padded.
+    centre: [f32; 3],
+    radius: f32,
+    /// Its spheres: `first..end` in [`LaneSpheres`]'s arrays.
+    first: usize,
+    end: usize,
+}
+
+/// Spheres per [`Cluster`].
+const CLUSTER: usize = 4;
+
 /// The checked link pairs between two bodies: `first..end` in [`LaneSpheres::link_pairs`].
 #[derive(Clone, Copy, Debug)]
 struct BodyPair {
@@ -153,6 +168,9 @@ pub struct LaneSpheres {
     /// appended after the real ones.
     merged: Vec<(usize, usize)>,
     obstacles: Vec<LaneObstacle>,
+    /// Clusters of every body (`clusters[first..end]` for `body_clusters[b] = (first, end)`).
+    clusters: Vec<Cluster>,
+    body_clusters: Vec<(usize, usize)>,
     /// Per body, the obstacles it can reach in some configuration (`relevant[first..end]` for
     /// `body_obstacles[b] = (first, end)`); the others are never tested against it.
     relevant: Vec<u16>,
@@ -160,6 +178,9 @@ pub struct LaneSpheres {
     // Scratch: posed body and link centres and spheres, and what has been posed.
     body_world: Vec<[F8; 3]>,
     link_world: Vec<[F8; 3]>,
+    cluster_world: Vec<[F8; 3]>,
+    clusters_posed: Vec<bool>,
+    cluster_spheres_posed: Vec<bool>,
     world: Vec<[F8; 3]>,
     /// Per sphere, the lanes where it reaches the bounding sphere of the other body of the body
     /// pair being checked.
@@ -174,6 +195,7 @@ pub struct LaneSpheres {
     // half-width of each lane's parameter interval.
     speed: Vec<f32>,
     link_speed: Vec<f32>,
+    cluster_speed: Vec<f32>,
     body_speed: Vec<f32>,
     half: F8,
 }
@@ -288,6 +310,36 @@ impl LaneSpheres {
             .collect();
         pairs.sort_by_key(|&(a, b)| (links[a].body, links[b].body, a, b));
         let (body_pairs, pairs, merged) = group_pairs(&bodies, &mut links, &pairs);
+        let mut clusters = Vec::new();
+        let mut body_clusters = Vec::with_capacity(bodies.len());
+        for body in &bodies {
+            let first_cluster = clusters.len();
+            if body.first < body.end {
+                let (start, stop) = (links[body.first].first, links[body.end - 1].end);
+                let mut i = start;
+                while i < stop {
+                    let end = (i + CLUSTER).min(stop);
+                    let group: Vec<Sphere> = (i..end)
+                        .map(|k| {
+                            let c = centres[k];
+                            (
+                                Vector3::new(c[0] as f64, c[1] as f64, c[2] as f64),
+                                radii[k] as f64,
+                            )
+                        })
+                        .collect();
+                    let (c, r) = bound(&group);
+                    clusters.push(Cluster {
+                        centre: to_f32(&c),
+                        radius: r as f32 + PADDING,
+                        first: i,
+                        end,
+                    });
+                    i = end;
+                }
+            }
+            body_clusters.push((first_cluster, clusters.len()));
+        }
         let mut obstacles = Vec::with_capacity(scene.objects().len());
         for o in scene.objects() {
             let rot = o.pose.rotation.to_rotation_matrix().into_inner();
@@ -352,6 +404,12 @@ impl LaneSpheres {
             body_obstacles.push((first, relevant.len()));
         }
         Ok(Self {
+            cluster_world: vec![[F8::default(); 3]; clusters.len()],
+            clusters_posed: vec![false; bodies.len()],
+            cluster_spheres_posed: vec![false; clusters.len()],
+            cluster_speed: vec![0.0; clusters.len()],
+            clusters,
+            body_clusters,
             relevant,
             body_obstacles,
             body_world: vec![[F8::default(); 3]; bodies.len()],
@@ -395,6 +453,11 @@ impl LaneSpheres {
         }
         for (link, speed) in self.links.iter().zip(self.link_speed.iter_mut()) {
             *speed = self.speed[link.first..link.end]
+                .iter()
+                .fold(0.0f32, |m, &v| m.max(v));
+        }
+        for (cluster, speed) in self.clusters.iter().zip(self.cluster_speed.iter_mut()) {
+            *speed = self.speed[cluster.first..cluster.end]
                 .iter()
                 .fold(0.0f32, |m, &v| m.max(v));
         }
@@ -454,6 +517,10 @@ impl LaneSpheres {
     fn collide<const SWEPT: bool>(&mut self, frames: &LaneFrames) -> bool {
         self.links_posed.iter_mut().for_each(|p| *p = false);
         self.spheres_posed.iter_mut().for_each(|p| *p = false);
+        self.clusters_posed.iter_mut().for_each(|p| *p = false);
+        self.cluster_spheres_posed
+            .iter_mut()
+            .for_each(|p| *p = false);
         for b in (0..self.bodies.len()).rev() {
             let body = self.bodies[b];
             let centre = frame_of(frames, &body).point(&body.centre);
@@ -470,16 +537,23 @@ impl LaneSpheres {
                 if !lanes.any() {
                     continue;
                 }
-                self.pose_links(frames, b);
-                for l in body.first..body.end {
-                    let link = self.links[l];
-                    let radius = self.link_radius::<SWEPT>(l);
-                    let lanes = lanes & obstacle.touches(&self.link_world[l], radius);
+                self.pose_clusters(frames, b);
+                let (cf, ce) = self.body_clusters[b];
+                for c in cf..ce {
+                    let cluster = self.clusters[c];
+                    let radius = self.grown::<SWEPT>(cluster.radius, self.cluster_speed[c]);
+                    let lanes = lanes & obstacle.touches(&self.cluster_world[c], radius);
                     if !lanes.any() {
                         continue;
                     }
-                    self.pose_spheres(frames, l);
-                    for s in link.first..link.end {
+                    if !self.cluster_spheres_posed[c] {
+                        let frame = frame_of(frames, &body);
+                        for s in cluster.first..cluster.end {
+                            self.world[s] = frame.point(&self.centres[s]);
+                        }
+                        self.cluster_spheres_posed[c] = true;
+                    }
+                    for s in cluster.first..cluster.end {
                         let radius = self.sphere_radius::<SWEPT>(s);
                         if (lanes & obstacle.touches(&self.world[s], radius)).any() {
                             return true;
@@ -526,6 +600,20 @@ impl LaneSpheres {
             }
         }
         false
+    }
+
+    /// Poses the cluster bounding spheres of body `b` (once per batch).
+    #[inline(always)]
+    fn pose_clusters(&mut self, frames: &LaneFrames, b: usize) {
+        if self.clusters_posed[b] {
+            return;
+        }
+        let frame = frame_of(frames, &self.bodies[b]);
+        let (first, end) = self.body_clusters[b];
+        for c in first..end {
+            self.cluster_world[c] = frame.point(&self.clusters[c].centre);
+        }
+        self.clusters_posed[b] = true;
     }
 
     /// Poses the link bounding spheres of body `b` (once per batch).
