@@ -198,6 +198,9 @@ pub struct LaneSpheres {
     cluster_speed: Vec<f32>,
     body_speed: Vec<f32>,
     half: F8,
+    /// The displacement the speeds were computed for, and whether they are all finite.
+    sweep_dq: Vec<f64>,
+    sweep_finite: bool,
 }
 
 /// Body pairs with at least this many link pairs first cull the first body's spheres against
@@ -422,6 +425,8 @@ impl LaneSpheres {
             link_speed: vec![0.0; links.len()],
             body_speed: vec![0.0; bodies.len()],
             half: F8::splat(0.0),
+            sweep_dq: Vec::with_capacity(dof),
+            sweep_finite: false,
             links_posed: vec![false; bodies.len()],
             spheres_posed: vec![false; links.len()],
             bodies,
@@ -446,6 +451,12 @@ impl LaneSpheres {
     /// `dq` [rad or m per unit parameter]: every sphere's speed bound `Σⱼ leverⱼ·|dqⱼ|` \[m\].
     /// Returns `false` when a bound is not finite (an unbounded prismatic joint).
     pub fn set_sweep(&mut self, dq: &[f64]) -> bool {
+        // Every batch of one segment comes with the same displacement.
+        if self.sweep_dq.as_slice() == dq {
+            return self.sweep_finite;
+        }
+        self.sweep_dq.clear();
+        self.sweep_dq.extend_from_slice(dq);
         let dof = self.dof;
         for (s, speed) in self.speed.iter_mut().enumerate() {
             let lever = &self.lever[s * dof..(s + 1) * dof];
@@ -469,7 +480,8 @@ impl LaneSpheres {
         for &(l, body) in &self.merged {
             self.link_speed[l] = self.body_speed[body];
         }
-        self.speed.iter().all(|v| v.is_finite())
+        self.sweep_finite = self.speed.iter().all(|v| v.is_finite());
+        self.sweep_finite
     }
 
     /// Whether, in any lane, the robot posed by `frames` with every sphere grown by its speed
