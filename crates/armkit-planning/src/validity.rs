@@ -253,11 +253,12 @@ impl SphereChecker {
     /// [`LaneSpheres::set_sweep`].
     fn lanes_collide(&mut self, half: Option<F8>) -> bool {
         #[cfg(target_arch = "x86_64")]
-        if std::arch::is_x86_feature_detected!("avx2") {
-            // SAFETY: the CPU supports AVX2, the only feature the function enables.
+        if std::arch::is_x86_feature_detected!("avx2") && std::arch::is_x86_feature_detected!("fma")
+        {
+            // SAFETY: the CPU supports AVX2 and FMA, the only features the function enables.
             return unsafe { lanes_collide_avx2(self, half) };
         }
-        lanes_collide_portable(self, half)
+        lanes_collide_portable::<NATIVE_FMA>(self, half)
     }
 
     /// Gathers configurations `batch` (at most [`LANES`], `dim` each) into `q_lanes`, repeating
@@ -361,19 +362,25 @@ impl StateValidityChecker for SphereChecker {
     }
 }
 
-/// [`lanes_collide_portable`] compiled for AVX2: one instruction per eight lanes.
+/// Whether the build target always has fused multiply-add (every aarch64 CPU does).
+const NATIVE_FMA: bool = cfg!(any(target_arch = "aarch64", target_feature = "fma"));
+
+/// [`lanes_collide_portable`] compiled for AVX2 and FMA: one instruction per eight lanes,
+/// multiply-adds fused.
 #[cfg(target_arch = "x86_64")]
-#[target_feature(enable = "avx2")]
+#[target_feature(enable = "avx2,fma")]
 unsafe fn lanes_collide_avx2(c: &mut SphereChecker, half: Option<F8>) -> bool {
-    lanes_collide_portable(c, half)
+    lanes_collide_portable::<true>(c, half)
 }
 
+/// Forward kinematics and sphere tests of the gathered batch; `FUSED` only where the CPU has
+/// FMA (elsewhere a fused multiply-add is a slow library call).
 #[inline(always)]
-fn lanes_collide_portable(c: &mut SphereChecker, half: Option<F8>) -> bool {
-    c.chain.forward(&c.q_lanes, &mut c.frames);
+fn lanes_collide_portable<const FUSED: bool>(c: &mut SphereChecker, half: Option<F8>) -> bool {
+    c.chain.forward::<FUSED>(&c.q_lanes, &mut c.frames);
     match half {
-        None => c.lanes.any_collision(&c.frames),
-        Some(h) => c.lanes.any_collision_swept(&c.frames, h),
+        None => c.lanes.any_collision::<FUSED>(&c.frames),
+        Some(h) => c.lanes.any_collision_swept::<FUSED>(&c.frames, h),
     }
 }
 

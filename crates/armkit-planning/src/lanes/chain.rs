@@ -37,15 +37,20 @@ impl LaneFrame {
         t: [F8([0.0; LANES]); 3],
     };
 
-    /// Lane-wise `self · p` for a point `p` given in the frame \[m\].
+    /// Lane-wise `self · p` for a point `p` given in the frame \[m\] (fused multiply-adds
+    /// when `FUSED`).
     #[inline(always)]
-    pub fn point(&self, p: &[f32; 3]) -> [F8; 3] {
-        let r = &self.r;
-        [
-            r[0] * p[0] + r[1] * p[1] + r[2] * p[2] + self.t[0],
-            r[3] * p[0] + r[4] * p[1] + r[5] * p[2] + self.t[1],
-            r[6] * p[0] + r[7] * p[1] + r[8] * p[2] + self.t[2],
-        ]
+    pub fn point<const FUSED: bool>(&self, p: &[f32; 3]) -> [F8; 3] {
+        // No closures or `array::from_fn` on this path: a part not inlined into the caller
+        // would lose its target features (and call a library `fmaf`).
+        let (r, t) = (&self.r, &self.t);
+        let (x, y, z) = (F8::splat(p[0]), F8::splat(p[1]), F8::splat(p[2]));
+        let mut out = [F8::default(); 3];
+        for (k, o) in out.iter_mut().enumerate() {
+            let tz = r[3 * k + 2].mul_add::<FUSED>(z, t[k]);
+            *o = r[3 * k].mul_add::<FUSED>(x, r[3 * k + 1].mul_add::<FUSED>(y, tz));
+        }
+        out
     }
 }
 
@@ -214,9 +219,10 @@ impl LaneChain {
     }
 
     /// Poses every turned joint frame for the configurations `q[j][l]` (joint `j`, lane `l`;
-    /// finite, `|q| ≤` [`super::MAX_ANGLE`]). Allocation-free.
+    /// finite, `|q| ≤` [`super::MAX_ANGLE`]), with fused multiply-adds when `FUSED`.
+    /// Allocation-free.
     #[inline(always)]
-    pub fn forward(&self, q: &[[f64; LANES]], out: &mut LaneFrames) {
+    pub fn forward<const FUSED: bool>(&self, q: &[[f64; LANES]], out: &mut LaneFrames) {
         for (i, joint) in self.joints.iter().enumerate() {
             // Parents come first: read the parent's frame in place, write joint i's.
             let (done, rest) = out.frames.split_at_mut(i);
@@ -232,11 +238,13 @@ impl LaneChain {
                     m[3 * row + col] = match *kind {
                         Column::Axis(k, false) => g[3 * row + k],
                         Column::Axis(k, true) => -g[3 * row + k],
-                        Column::General => {
-                            g[3 * row] * pr[col]
-                                + g[3 * row + 1] * pr[3 + col]
-                                + g[3 * row + 2] * pr[6 + col]
-                        }
+                        Column::General => g[3 * row].mul_add::<FUSED>(
+                            F8::splat(pr[col]),
+                            g[3 * row + 1].mul_add::<FUSED>(
+                                F8::splat(pr[3 + col]),
+                                g[3 * row + 2] * pr[6 + col],
+                            ),
+                        ),
                     };
                 }
             }
@@ -244,22 +252,23 @@ impl LaneChain {
             for (k, &offset) in pt.iter().enumerate() {
                 if offset != 0.0 {
                     for row in 0..3 {
-                        t[row] = t[row] + g[3 * row + k] * offset;
+                        t[row] = g[3 * row + k].mul_add::<FUSED>(F8::splat(offset), t[row]);
                     }
                 }
             }
             if joint.prismatic {
                 for row in 0..3 {
-                    t[row] = t[row] + m[3 * row + 2] * F8(q[i].map(|v| v as f32));
+                    t[row] = m[3 * row + 2].mul_add::<FUSED>(F8(q[i].map(|v| v as f32)), t[row]);
                 }
                 frame.r = m;
             } else {
                 // M · Rz(q): columns (c·m0 + s·m1, c·m1 − s·m0, m2).
-                let (s, c) = F8::sin_cos(&q[i]);
+                let (s, c) = F8::sin_cos::<FUSED>(&q[i]);
+                let minus_s = -s;
                 for row in 0..3 {
                     let (m0, m1) = (m[3 * row], m[3 * row + 1]);
-                    frame.r[3 * row] = c * m0 + s * m1;
-                    frame.r[3 * row + 1] = c * m1 - s * m0;
+                    frame.r[3 * row] = c.mul_add::<FUSED>(m0, s * m1);
+                    frame.r[3 * row + 1] = c.mul_add::<FUSED>(m1, minus_s * m0);
                     frame.r[3 * row + 2] = m[3 * row + 2];
                 }
             }
@@ -290,7 +299,9 @@ mod tests {
                     *v = ((j * 7 + l * 13) as f64 * 0.731).sin() * 3.0;
                 }
             }
-            chain.forward(&q, &mut frames);
+            let mut fused = chain.frames();
+            chain.forward::<false>(&q, &mut frames);
+            chain.forward::<true>(&q, &mut fused);
             let probe = Vector3::new(0.1, -0.2, 0.3);
             for l in 0..LANES {
                 let ql: Vec<f64> = q.iter().map(|col| col[l]).collect();
@@ -298,14 +309,17 @@ mod tests {
                 for (j, placement) in placements.iter().enumerate() {
                     let expected = placement.transform_point(&probe);
                     let p = chain.to_turned(j, &probe);
-                    let got = frames.joint(j).point(&[p.x as f32, p.y as f32, p.z as f32]);
+                    let p = [p.x as f32, p.y as f32, p.z as f32];
+                    let got = frames.joint(j).point::<false>(&p);
+                    let got_fused = fused.joint(j).point::<true>(&p);
                     for k in 0..3 {
-                        assert!(
-                            (got[k].0[l] as f64 - expected[k]).abs() < 5e-6,
-                            "joint {j} lane {l}: {} vs {}",
-                            got[k].0[l],
-                            expected[k]
-                        );
+                        for got in [got[k].0[l], got_fused[k].0[l]] {
+                            assert!(
+                                (got as f64 - expected[k]).abs() < 5e-6,
+                                "joint {j} lane {l}: {got} vs {}",
+                                expected[k]
+                            );
+                        }
                     }
                 }
             }

@@ -1,5 +1,7 @@
 //! [`F8`]: eight `f32` lanes with element-wise arithmetic written as fixed-length loops, which
-//! the compiler turns into one AVX instruction (or two SSE instructions) each.
+//! the compiler turns into one AVX instruction (or two SSE instructions) each. Plain loops, no
+//! closures: every operation must inline into the caller compiled for AVX2 and FMA, since a
+//! function left out of line keeps the baseline target features.
 
 use std::ops::{Add, Mul, Neg, Sub};
 
@@ -28,6 +30,27 @@ impl F8 {
     #[inline(always)]
     pub fn splat(v: f32) -> Self {
         Self([v; LANES])
+    }
+
+    /// Lane-wise `self · b + c`: fused (one instruction, one rounding) when `FUSED`, for code
+    /// compiled where the CPU has FMA; a multiply and an add otherwise.
+    #[inline(always)]
+    pub fn mul_add<const FUSED: bool>(self, b: Self, c: Self) -> Self {
+        if !FUSED {
+            return self * b + c;
+        }
+        let (a, b, c) = (self.0, b.0, c.0);
+        let mut out = [0.0f32; LANES];
+        for l in 0..LANES {
+            out[l] = a[l].mul_add(b[l], c[l]);
+        }
+        F8(out)
+    }
+
+    /// Lane-wise `|self|² = x² + y² + z²` of a vector of lanes.
+    #[inline(always)]
+    pub fn norm2<const FUSED: bool>(v: &[Self; 3]) -> Self {
+        v[2].mul_add::<FUSED>(v[2], v[1].mul_add::<FUSED>(v[1], v[0] * v[0]))
     }
 
     /// Lane-wise `max(self, o)` (`o` when either is NaN).
@@ -59,7 +82,11 @@ impl F8 {
     /// The lanes where `self < o`.
     #[inline(always)]
     pub fn lt(self, o: Self) -> M8 {
-        M8(std::array::from_fn(|l| -i32::from(self.0[l] < o.0[l])))
+        let mut out = [0i32; LANES];
+        for l in 0..LANES {
+            out[l] = -i32::from(self.0[l] < o.0[l]);
+        }
+        M8(out)
     }
 
     /// Sines and cosines of `f64` angles \[rad\], `|x| ≤` [`super::MAX_ANGLE`], in single precision:
@@ -67,7 +94,7 @@ impl F8 {
     /// `sinf`/`cosf` minimax polynomials on `[−π/4, π/4]` (error below 5e-7 at |x| ≤ 8 and
     /// 1e-6 at 16, the rounding of x included).
     #[inline(always)]
-    pub fn sin_cos(x: &[f64; LANES]) -> (Self, Self) {
+    pub fn sin_cos<const FUSED: bool>(x: &[f64; LANES]) -> (Self, Self) {
         // Round to nearest by adding and removing 1.5·2^23; the low mantissa bits of the
         // shifted value are the quadrant.
         const SHIFTER: f32 = 12_582_912.0;
@@ -76,19 +103,31 @@ impl F8 {
         const DP3: f32 = 7.549_79e-8;
         // Converted in a loop of its own, so the arithmetic below runs on eight f32 lanes (a
         // mixed f64/f32 loop is vectorised four lanes wide).
-        let x: [f32; LANES] = std::array::from_fn(|l| x[l] as f32);
-        let mut s = [0.0f32; LANES];
-        let mut c = [0.0f32; LANES];
+        let mut xf = [0.0f32; LANES];
         for l in 0..LANES {
-            let x = x[l];
-            let shifted = x * std::f32::consts::FRAC_2_PI + SHIFTER;
-            let quadrant = shifted.to_bits();
-            let k = shifted - SHIFTER;
-            let r = ((x - k * DP1) - k * DP2) - k * DP3;
-            let z = r * r;
-            let sr = r + r * z * (-1.666_665_5e-1 + z * (8.332_161e-3 + z * -1.951_529_6e-4));
-            let cr = 1.0 - 0.5 * z
-                + z * z * (4.166_664_6e-2 + z * (-1.388_731_6e-3 + z * 2.443_315_7e-5));
+            xf[l] = x[l] as f32;
+        }
+        let x = Self(xf);
+        let c = Self::splat;
+        let shifted = x.mul_add::<FUSED>(c(std::f32::consts::FRAC_2_PI), c(SHIFTER));
+        let k = shifted - c(SHIFTER);
+        let minus_k = -k;
+        let r = minus_k.mul_add::<FUSED>(
+            c(DP3),
+            minus_k.mul_add::<FUSED>(c(DP2), minus_k.mul_add::<FUSED>(c(DP1), x)),
+        );
+        let z = r * r;
+        let sp = z.mul_add::<FUSED>(c(-1.951_529_6e-4), c(8.332_161e-3));
+        let sp = z.mul_add::<FUSED>(sp, c(-1.666_665_5e-1));
+        let sr = (r * z).mul_add::<FUSED>(sp, r);
+        let cp = z.mul_add::<FUSED>(c(2.443_315_7e-5), c(-1.388_731_6e-3));
+        let cp = z.mul_add::<FUSED>(cp, c(4.166_664_6e-2));
+        let cr = (z * z).mul_add::<FUSED>(cp, z.mul_add::<FUSED>(c(-0.5), c(1.0)));
+        let mut s = [0.0f32; LANES];
+        let mut co = [0.0f32; LANES];
+        for l in 0..LANES {
+            let quadrant = shifted.0[l].to_bits();
+            let (sr, cr) = (sr.0[l], cr.0[l]);
             let (sv, cv) = if quadrant & 1 == 0 {
                 (sr, cr)
             } else {
@@ -98,9 +137,9 @@ impl F8 {
             let s_sign = (quadrant & 2) << 30;
             let c_sign = (quadrant.wrapping_add(1) & 2) << 30;
             s[l] = f32::from_bits(sv.to_bits() ^ s_sign);
-            c[l] = f32::from_bits(cv.to_bits() ^ c_sign);
+            co[l] = f32::from_bits(cv.to_bits() ^ c_sign);
         }
-        (Self(s), Self(c))
+        (Self(s), Self(co))
     }
 }
 
@@ -125,7 +164,11 @@ impl std::ops::BitAnd for M8 {
     type Output = Self;
     #[inline(always)]
     fn bitand(self, o: Self) -> Self {
-        Self(std::array::from_fn(|l| self.0[l] & o.0[l]))
+        let mut out = self.0;
+        for l in 0..LANES {
+            out[l] &= o.0[l];
+        }
+        Self(out)
     }
 }
 
@@ -185,7 +228,11 @@ mod tests {
             for (l, v) in x.iter_mut().enumerate() {
                 *v = -16.0 + 32.0 * ((i * LANES + l) as f64 / (20_000.0 * LANES as f64));
             }
-            let (s, c) = F8::sin_cos(&x);
+            let (s, c) = F8::sin_cos::<false>(&x);
+            let (fs, fc) = F8::sin_cos::<true>(&x);
+            for l in 0..LANES {
+                assert!((fs.0[l] - s.0[l]).abs() < 1e-6 && (fc.0[l] - c.0[l]).abs() < 1e-6);
+            }
             for ((x, s), c) in x.iter().zip(s.0).zip(c.0) {
                 worst = worst
                     .max((s as f64 - x.sin()).abs())

@@ -47,7 +47,7 @@ struct LaneObstacle {
 impl LaneObstacle {
     /// The lanes where a sphere at `p` of radius `r` touches the obstacle.
     #[inline(always)]
-    fn touches(&self, p: &[F8; 3], r: F8) -> M8 {
+    fn touches<const FUSED: bool>(&self, p: &[F8; 3], r: F8) -> M8 {
         let c = self.centre;
         let d = [
             p[0] - F8::splat(c[0]),
@@ -57,14 +57,17 @@ impl LaneObstacle {
         match self.shape {
             Obstacle::Sphere { radius } => {
                 let rr = r + F8::splat(radius);
-                (d[0] * d[0] + d[1] * d[1] + d[2] * d[2]).lt(rr * rr)
+                F8::norm2::<FUSED>(&d).lt(rr * rr)
             }
             Obstacle::Box { rows, half } => {
                 let mut e2 = F8::splat(0.0);
                 for k in 0..3 {
-                    let l = d[0] * rows[3 * k] + d[1] * rows[3 * k + 1] + d[2] * rows[3 * k + 2];
+                    let l = d[0].mul_add::<FUSED>(
+                        F8::splat(rows[3 * k]),
+                        d[1].mul_add::<FUSED>(F8::splat(rows[3 * k + 1]), d[2] * rows[3 * k + 2]),
+                    );
                     let e = (l.abs() - F8::splat(half[k])).max(F8::splat(0.0));
-                    e2 = e2 + e * e;
+                    e2 = e.mul_add::<FUSED>(e, e2);
                 }
                 e2.lt(r * r)
             }
@@ -74,16 +77,20 @@ impl LaneObstacle {
                 radius,
                 capsule,
             } => {
-                let axial = d[0] * axis[0] + d[1] * axis[1] + d[2] * axis[2];
-                let radial2 =
-                    (d[0] * d[0] + d[1] * d[1] + d[2] * d[2] - axial * axial).max(F8::splat(0.0));
+                let axial = d[0].mul_add::<FUSED>(
+                    F8::splat(axis[0]),
+                    d[1].mul_add::<FUSED>(F8::splat(axis[1]), d[2] * axis[2]),
+                );
+                let radial2 = (-axial)
+                    .mul_add::<FUSED>(axial, F8::norm2::<FUSED>(&d))
+                    .max(F8::splat(0.0));
                 let dz = (axial.abs() - F8::splat(half_length)).max(F8::splat(0.0));
                 if capsule {
                     let rr = r + F8::splat(radius);
-                    return (radial2 + dz * dz).lt(rr * rr);
+                    return dz.mul_add::<FUSED>(dz, radial2).lt(rr * rr);
                 }
                 let dr = (radial2.sqrt() - F8::splat(radius)).max(F8::splat(0.0));
-                (dz * dz + dr * dr).lt(r * r)
+                dz.mul_add::<FUSED>(dz, dr * dr).lt(r * r)
             }
         }
     }
@@ -91,15 +98,15 @@ impl LaneObstacle {
     /// The lanes where the bounding spheres of the obstacle and of a sphere at `p`, radius
     /// `r`, meet.
     #[inline(always)]
-    fn near(&self, p: &[F8; 3], r: F8) -> M8 {
+    fn near<const FUSED: bool>(&self, p: &[F8; 3], r: F8) -> M8 {
         let c = self.centre;
-        let (dx, dy, dz) = (
+        let d = [
             p[0] - F8::splat(c[0]),
             p[1] - F8::splat(c[1]),
             p[2] - F8::splat(c[2]),
-        );
+        ];
         let rr = r + F8::splat(self.bounding_radius);
-        (dx * dx + dy * dy + dz * dz).lt(rr * rr)
+        F8::norm2::<FUSED>(&d).lt(rr * rr)
     }
 }
 
@@ -400,7 +407,7 @@ impl LaneSpheres {
             let radius = F8::splat((reach + body.radius as f64) as f32 + PADDING);
             let first = relevant.len();
             for (o, obstacle) in obstacles.iter().enumerate() {
-                if !reach.is_finite() || obstacle.touches(&centre, radius).any() {
+                if !reach.is_finite() || obstacle.touches::<false>(&centre, radius).any() {
                     relevant.push(o as u16);
                 }
             }
@@ -443,8 +450,8 @@ impl LaneSpheres {
     /// Whether any lane's robot, posed by `frames`, touches the scene or itself.
     /// Allocation-free.
     #[inline(always)]
-    pub fn any_collision(&mut self, frames: &LaneFrames) -> bool {
-        self.collide::<false>(frames)
+    pub fn any_collision<const FUSED: bool>(&mut self, frames: &LaneFrames) -> bool {
+        self.collide::<false, FUSED>(frames)
     }
 
     /// Sets up [`Self::any_collision_swept`] for a straight joint-space segment of displacement
@@ -492,9 +499,13 @@ impl LaneSpheres {
     /// collision checking for single and multiple articulated robots in complex
     /// environments", IEEE T-RO 2005).
     #[inline(always)]
-    pub fn any_collision_swept(&mut self, frames: &LaneFrames, half: F8) -> bool {
+    pub fn any_collision_swept<const FUSED: bool>(
+        &mut self,
+        frames: &LaneFrames,
+        half: F8,
+    ) -> bool {
         self.half = half;
-        self.collide::<true>(frames)
+        self.collide::<true, FUSED>(frames)
     }
 
     /// Radius `r` grown, when `SWEPT`, by `speed` times each lane's half-width.
@@ -526,7 +537,7 @@ impl LaneSpheres {
     }
 
     #[inline(always)]
-    fn collide<const SWEPT: bool>(&mut self, frames: &LaneFrames) -> bool {
+    fn collide<const SWEPT: bool, const FUSED: bool>(&mut self, frames: &LaneFrames) -> bool {
         self.links_posed.iter_mut().for_each(|p| *p = false);
         self.spheres_posed.iter_mut().for_each(|p| *p = false);
         self.clusters_posed.iter_mut().for_each(|p| *p = false);
@@ -535,39 +546,39 @@ impl LaneSpheres {
             .for_each(|p| *p = false);
         for b in (0..self.bodies.len()).rev() {
             let body = self.bodies[b];
-            let centre = frame_of(frames, &body).point(&body.centre);
+            let centre = frame_of(frames, &body).point::<FUSED>(&body.centre);
             self.body_world[b] = centre;
             let body_radius = self.body_radius::<SWEPT>(b);
             let (first, end) = self.body_obstacles[b];
             for k in first..end {
                 let obstacle = self.obstacles[usize::from(self.relevant[k])];
-                let near = obstacle.near(&centre, body_radius);
+                let near = obstacle.near::<FUSED>(&centre, body_radius);
                 if !near.any() {
                     continue;
                 }
-                let lanes = near & obstacle.touches(&centre, body_radius);
+                let lanes = near & obstacle.touches::<FUSED>(&centre, body_radius);
                 if !lanes.any() {
                     continue;
                 }
-                self.pose_clusters(frames, b);
+                self.pose_clusters::<FUSED>(frames, b);
                 let (cf, ce) = self.body_clusters[b];
                 for c in cf..ce {
                     let cluster = self.clusters[c];
                     let radius = self.grown::<SWEPT>(cluster.radius, self.cluster_speed[c]);
-                    let lanes = lanes & obstacle.touches(&self.cluster_world[c], radius);
+                    let lanes = lanes & obstacle.touches::<FUSED>(&self.cluster_world[c], radius);
                     if !lanes.any() {
                         continue;
                     }
                     if !self.cluster_spheres_posed[c] {
                         let frame = frame_of(frames, &body);
                         for s in cluster.first..cluster.end {
-                            self.world[s] = frame.point(&self.centres[s]);
+                            self.world[s] = frame.point::<FUSED>(&self.centres[s]);
                         }
                         self.cluster_spheres_posed[c] = true;
                     }
                     for s in cluster.first..cluster.end {
                         let radius = self.sphere_radius::<SWEPT>(s);
-                        if (lanes & obstacle.touches(&self.world[s], radius)).any() {
+                        if (lanes & obstacle.touches::<FUSED>(&self.world[s], radius)).any() {
                             return true;
                         }
                     }
@@ -577,7 +588,7 @@ impl LaneSpheres {
         for p in 0..self.body_pairs.len() {
             let pair = self.body_pairs[p];
             let (ba, rb) = (self.bodies[pair.a], self.body_radius::<SWEPT>(pair.b));
-            let lanes = overlap(
+            let lanes = overlap::<FUSED>(
                 &self.body_world[pair.a],
                 &self.body_world[pair.b],
                 self.body_radius::<SWEPT>(pair.a) + rb,
@@ -585,8 +596,8 @@ impl LaneSpheres {
             if !lanes.any() {
                 continue;
             }
-            self.pose_links(frames, pair.a);
-            self.pose_links(frames, pair.b);
+            self.pose_links::<FUSED>(frames, pair.a);
+            self.pose_links::<FUSED>(frames, pair.b);
             for &(l, body) in &self.merged {
                 if body == pair.a || body == pair.b {
                     self.link_world[l] = self.body_world[body];
@@ -596,17 +607,17 @@ impl LaneSpheres {
             if shared {
                 let cb = self.body_world[pair.b];
                 for l in ba.first..ba.end {
-                    self.pose_spheres(frames, l);
+                    self.pose_spheres::<FUSED>(frames, l);
                     let link = self.links[l];
                     for s in link.first..link.end {
                         let rr = self.sphere_radius::<SWEPT>(s) + rb;
-                        self.reach[s] = overlap(&self.world[s], &cb, rr);
+                        self.reach[s] = overlap::<FUSED>(&self.world[s], &cb, rr);
                     }
                 }
             }
             for k in pair.first..pair.end {
                 let (a, b) = self.link_pairs[k];
-                if self.links_collide::<SWEPT>(frames, a, b, lanes, shared) {
+                if self.links_collide::<SWEPT, FUSED>(frames, a, b, lanes, shared) {
                     return true;
                 }
             }
@@ -616,42 +627,42 @@ impl LaneSpheres {
 
     /// Poses the cluster bounding spheres of body `b` (once per batch).
     #[inline(always)]
-    fn pose_clusters(&mut self, frames: &LaneFrames, b: usize) {
+    fn pose_clusters<const FUSED: bool>(&mut self, frames: &LaneFrames, b: usize) {
         if self.clusters_posed[b] {
             return;
         }
         let frame = frame_of(frames, &self.bodies[b]);
         let (first, end) = self.body_clusters[b];
         for c in first..end {
-            self.cluster_world[c] = frame.point(&self.clusters[c].centre);
+            self.cluster_world[c] = frame.point::<FUSED>(&self.clusters[c].centre);
         }
         self.clusters_posed[b] = true;
     }
 
     /// Poses the link bounding spheres of body `b` (once per batch).
     #[inline(always)]
-    fn pose_links(&mut self, frames: &LaneFrames, b: usize) {
+    fn pose_links<const FUSED: bool>(&mut self, frames: &LaneFrames, b: usize) {
         if self.links_posed[b] {
             return;
         }
         let body = self.bodies[b];
         let frame = frame_of(frames, &body);
         for l in body.first..body.end {
-            self.link_world[l] = frame.point(&self.links[l].centre);
+            self.link_world[l] = frame.point::<FUSED>(&self.links[l].centre);
         }
         self.links_posed[b] = true;
     }
 
     /// Poses the spheres of link `l` (once per batch).
     #[inline(always)]
-    fn pose_spheres(&mut self, frames: &LaneFrames, l: usize) {
+    fn pose_spheres<const FUSED: bool>(&mut self, frames: &LaneFrames, l: usize) {
         if self.spheres_posed[l] {
             return;
         }
         let link = self.links[l];
         let frame = frame_of(frames, &self.bodies[link.body]);
         for s in link.first..link.end {
-            self.world[s] = frame.point(&self.centres[s]);
+            self.world[s] = frame.point::<FUSED>(&self.centres[s]);
         }
         self.spheres_posed[l] = true;
     }
@@ -659,7 +670,7 @@ impl LaneSpheres {
     /// Whether links `a` and `b` (link centres posed) touch in any of `lanes`; with `shared`,
     /// only the spheres of `a` whose [`Self::reach`] is set are tested.
     #[inline(always)]
-    fn links_collide<const SWEPT: bool>(
+    fn links_collide<const SWEPT: bool, const FUSED: bool>(
         &mut self,
         frames: &LaneFrames,
         a: usize,
@@ -670,12 +681,13 @@ impl LaneSpheres {
         let (la, lb) = (self.links[a], self.links[b]);
         let cb = self.link_world[b];
         let rb = self.link_radius::<SWEPT>(b);
-        let lanes = lanes & overlap(&self.link_world[a], &cb, self.link_radius::<SWEPT>(a) + rb);
+        let lanes =
+            lanes & overlap::<FUSED>(&self.link_world[a], &cb, self.link_radius::<SWEPT>(a) + rb);
         if !lanes.any() {
             return false;
         }
-        self.pose_spheres(frames, a);
-        self.pose_spheres(frames, b);
+        self.pose_spheres::<FUSED>(frames, a);
+        self.pose_spheres::<FUSED>(frames, b);
         for i in la.first..la.end {
             let lanes = if shared { lanes & self.reach[i] } else { lanes };
             if !lanes.any() {
@@ -684,13 +696,13 @@ impl LaneSpheres {
             let p = self.world[i];
             // Cull by link b's bounding sphere before testing its spheres.
             let ri = self.sphere_radius::<SWEPT>(i);
-            let lanes = lanes & overlap(&p, &cb, ri + rb);
+            let lanes = lanes & overlap::<FUSED>(&p, &cb, ri + rb);
             if !lanes.any() {
                 continue;
             }
             for j in lb.first..lb.end {
                 let rr = ri + self.sphere_radius::<SWEPT>(j);
-                if (lanes & overlap(&p, &self.world[j], rr)).any() {
+                if (lanes & overlap::<FUSED>(&p, &self.world[j], rr)).any() {
                     return true;
                 }
             }
@@ -778,7 +790,6 @@ fn frame_of<'a>(frames: &'a LaneFrames, body: &Body) -> &'a LaneFrame {
 
 /// The lanes where spheres at `p` and `q` whose radii sum to `rr` overlap.
 #[inline(always)]
-fn overlap(p: &[F8; 3], q: &[F8; 3], rr: F8) -> M8 {
-    let (dx, dy, dz) = (p[0] - q[0], p[1] - q[1], p[2] - q[2]);
-    (dx * dx + dy * dy + dz * dz).lt(rr * rr)
+fn overlap<const FUSED: bool>(p: &[F8; 3], q: &[F8; 3], rr: F8) -> M8 {
+    F8::norm2::<FUSED>(&[p[0] - q[0], p[1] - q[1], p[2] - q[2]]).lt(rr * rr)
 }
