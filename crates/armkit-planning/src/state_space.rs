@@ -9,8 +9,6 @@ use std::f64::consts::PI;
 
 use armkit::model::JointKind;
 use armkit::Model;
-use rand::{Rng, SeedableRng};
-use rand_chacha::ChaCha8Rng;
 
 use crate::error::{check_vector, PlanningError, Result};
 
@@ -206,38 +204,104 @@ impl JointSpace {
     }
 }
 
-/// A seeded uniform sampler (ChaCha8): the same seed gives the same sequence on every platform.
+/// A seeded uniform sampler: xoshiro256++ (D. Blackman and S. Vigna, "Scrambled linear
+/// pseudorandom number generators", ACM TOMS 2021), seeded through SplitMix64. The same seed
+/// gives the same sequence on every platform; a draw costs a few integer instructions.
 #[derive(Clone, Debug)]
 pub struct Sampler {
-    rng: ChaCha8Rng,
+    s: [u64; 4],
 }
 
 impl Sampler {
     /// A sampler from a seed.
     pub fn new(seed: u64) -> Self {
+        let mut x = seed;
+        let mut next = || {
+            // SplitMix64 (Steele, Lea and Flood 2014): never yields an all-zero state.
+            x = x.wrapping_add(0x9e37_79b9_7f4a_7c15);
+            let mut z = x;
+            z = (z ^ (z >> 30)).wrapping_mul(0xbf58_476d_1ce4_e5b9);
+            z = (z ^ (z >> 27)).wrapping_mul(0x94d0_49bb_1331_11eb);
+            z ^ (z >> 31)
+        };
         Self {
-            rng: ChaCha8Rng::seed_from_u64(seed),
+            s: [next(), next(), next(), next()],
         }
+    }
+
+    /// The next 64 random bits.
+    #[inline]
+    fn next_u64(&mut self) -> u64 {
+        let s = &mut self.s;
+        let out = (s[0].wrapping_add(s[3])).rotate_left(23).wrapping_add(s[0]);
+        let t = s[1] << 17;
+        s[2] ^= s[0];
+        s[3] ^= s[1];
+        s[1] ^= s[2];
+        s[0] ^= s[3];
+        s[2] ^= t;
+        s[3] = s[3].rotate_left(45);
+        out
     }
 
     /// Writes a uniform sample of the space into `out`.
     #[inline]
     pub fn sample(&mut self, space: &JointSpace, out: &mut [f64]) {
         for (i, o) in out.iter_mut().enumerate().take(space.dim()) {
-            let u: f64 = self.rng.random();
+            let u = self.unit();
             *o = space.lower[i] + u * (space.upper[i] - space.lower[i]);
         }
     }
 
-    /// A uniform number in [0, 1).
+    /// A uniform number in [0, 1): the top 53 bits as a fraction.
     #[inline]
     pub fn unit(&mut self) -> f64 {
-        self.rng.random()
+        (self.next_u64() >> 11) as f64 * (1.0 / (1u64 << 53) as f64)
     }
 
-    /// A uniform index in `0..n` (`n > 0`).
+    /// A uniform index in `0..n` (`n > 0`): the high word of a 64 × 64-bit product (bias
+    /// below `n / 2⁶⁴`).
     #[inline]
     pub fn index(&mut self, n: usize) -> usize {
-        self.rng.random_range(0..n.max(1))
+        ((u128::from(self.next_u64()) * n.max(1) as u128) >> 64) as usize
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn sampler_is_seeded_uniform_and_in_range() {
+        let (mut a, mut b) = (Sampler::new(7), Sampler::new(7));
+        let mut c = Sampler::new(8);
+        let n = 200_000;
+        let (mut sum, mut differ) = (0.0, 0);
+        let mut bins = [0u32; 10];
+        for _ in 0..n {
+            let u = a.unit();
+            assert_eq!(u, b.unit());
+            assert!((0.0..1.0).contains(&u));
+            differ += usize::from(u != c.unit());
+            sum += u;
+            bins[(u * 10.0) as usize] += 1;
+        }
+        assert!(differ > n - 10, "seeds 7 and 8 agree too often");
+        // Mean within 5 standard deviations (σ = 1/√(12 n)).
+        assert!((sum / n as f64 - 0.5).abs() < 5.0 / (12.0 * n as f64).sqrt());
+        let expected = n as f64 / 10.0;
+        let chi2: f64 = bins
+            .iter()
+            .map(|&k| (k as f64 - expected).powi(2) / expected)
+            .sum();
+        assert!(chi2 < 30.0, "chi² {chi2} over 9 degrees of freedom");
+        let mut hits = [0u32; 7];
+        for _ in 0..70_000 {
+            hits[a.index(7)] += 1;
+        }
+        assert!(
+            hits.iter().all(|&h| (9_000..11_000).contains(&h)),
+            "{hits:?}"
+        );
     }
 }
