@@ -174,26 +174,29 @@ pub struct LaneSpheres {
     /// Whole bodies taken as one link for self-collision: `(link index, body)`, the links
     /// appended after the real ones.
     merged: Vec<(usize, usize)>,
-    obstacles: Vec<LaneObstacle>,
     /// Clusters of every body (`clusters[first..end]` for `body_clusters[b] = (first, end)`).
     clusters: Vec<Cluster>,
     body_clusters: Vec<(usize, usize)>,
-    /// Per body, the obstacles it can reach in some configuration (`relevant[first..end]` for
-    /// `body_obstacles[b] = (first, end)`); the others are never tested against it.
-    relevant: Vec<u16>,
+    /// Per body, copies of the obstacles it can reach in some configuration
+    /// (`reachable[first..end]` for `body_obstacles[b] = (first, end)`, contiguous so the scene
+    /// test walks one slice); the others are never tested against it.
+    reachable: Vec<LaneObstacle>,
     body_obstacles: Vec<(usize, usize)>,
     // Scratch: posed body and link centres and spheres, and what has been posed.
     body_world: Vec<[F8; 3]>,
     link_world: Vec<[F8; 3]>,
     cluster_world: Vec<[F8; 3]>,
-    clusters_posed: Vec<bool>,
-    cluster_spheres_posed: Vec<bool>,
+    clusters_posed: Vec<u32>,
+    cluster_spheres_posed: Vec<u32>,
     world: Vec<[F8; 3]>,
     /// Per sphere, the lanes where it reaches the bounding sphere of the other body of the body
     /// pair being checked.
     reach: Vec<M8>,
-    links_posed: Vec<bool>,
-    spheres_posed: Vec<bool>,
+    links_posed: Vec<u32>,
+    spheres_posed: Vec<u32>,
+    /// Stamp of the batch being checked: an entry of a `*_posed` array equal to it was posed
+    /// in this batch (no clearing between batches).
+    epoch: u32,
     /// Joint count, and per sphere its lever arms (`dof` values, see
     /// [`LaneChain::lever_arms`]).
     dof: usize,
@@ -387,11 +390,8 @@ impl LaneSpheres {
                 shape,
             });
         }
-        if obstacles.len() > usize::from(u16::MAX) {
-            return Err(unsupported("more than 65535 obstacles"));
-        }
         // Which obstacles each body can reach: test the sphere holding all its positions.
-        let mut relevant = Vec::new();
+        let mut reachable = Vec::new();
         let mut body_obstacles = Vec::with_capacity(bodies.len());
         for body in &bodies {
             let c = Vector3::new(
@@ -405,22 +405,22 @@ impl LaneSpheres {
             };
             let centre = to_f32(&centre).map(F8::splat);
             let radius = F8::splat((reach + body.radius as f64) as f32 + PADDING);
-            let first = relevant.len();
-            for (o, obstacle) in obstacles.iter().enumerate() {
+            let first = reachable.len();
+            for obstacle in &obstacles {
                 if !reach.is_finite() || obstacle.touches::<false>(&centre, radius).any() {
-                    relevant.push(o as u16);
+                    reachable.push(*obstacle);
                 }
             }
-            body_obstacles.push((first, relevant.len()));
+            body_obstacles.push((first, reachable.len()));
         }
         Ok(Self {
             cluster_world: vec![[F8::default(); 3]; clusters.len()],
-            clusters_posed: vec![false; bodies.len()],
-            cluster_spheres_posed: vec![false; clusters.len()],
+            clusters_posed: vec![0; bodies.len()],
+            cluster_spheres_posed: vec![0; clusters.len()],
             cluster_speed: vec![0.0; clusters.len()],
             clusters,
             body_clusters,
-            relevant,
+            reachable,
             body_obstacles,
             body_world: vec![[F8::default(); 3]; bodies.len()],
             link_world: vec![[F8::default(); 3]; links.len()],
@@ -434,8 +434,9 @@ impl LaneSpheres {
             half: F8::splat(0.0),
             sweep_dq: Vec::with_capacity(dof),
             sweep_finite: false,
-            links_posed: vec![false; bodies.len()],
-            spheres_posed: vec![false; links.len()],
+            links_posed: vec![0; bodies.len()],
+            spheres_posed: vec![0; links.len()],
+            epoch: 0,
             bodies,
             links,
             centres,
@@ -443,7 +444,6 @@ impl LaneSpheres {
             body_pairs,
             link_pairs: pairs,
             merged,
-            obstacles,
         })
     }
 
@@ -538,12 +538,19 @@ impl LaneSpheres {
 
     #[inline(always)]
     fn collide<const SWEPT: bool, const FUSED: bool>(&mut self, frames: &LaneFrames) -> bool {
-        self.links_posed.iter_mut().for_each(|p| *p = false);
-        self.spheres_posed.iter_mut().for_each(|p| *p = false);
-        self.clusters_posed.iter_mut().for_each(|p| *p = false);
-        self.cluster_spheres_posed
-            .iter_mut()
-            .for_each(|p| *p = false);
+        self.epoch = self.epoch.wrapping_add(1);
+        if self.epoch == 0 {
+            // After 2³² batches: clear the stamps once.
+            for stamps in [
+                &mut self.links_posed,
+                &mut self.spheres_posed,
+                &mut self.clusters_posed,
+                &mut self.cluster_spheres_posed,
+            ] {
+                stamps.iter_mut().for_each(|p| *p = 0);
+            }
+            self.epoch = 1;
+        }
         for b in (0..self.bodies.len()).rev() {
             let body = self.bodies[b];
             let centre = frame_of(frames, &body).point::<FUSED>(&body.centre);
@@ -551,11 +558,11 @@ impl LaneSpheres {
             let body_radius = self.body_radius::<SWEPT>(b);
             let (first, end) = self.body_obstacles[b];
             for k in first..end {
-                let obstacle = self.obstacles[usize::from(self.relevant[k])];
-                let near = obstacle.near::<FUSED>(&centre, body_radius);
+                let near = self.reachable[k].near::<FUSED>(&centre, body_radius);
                 if !near.any() {
                     continue;
                 }
+                let obstacle = self.reachable[k];
                 let lanes = near & obstacle.touches::<FUSED>(&centre, body_radius);
                 if !lanes.any() {
                     continue;
@@ -569,12 +576,12 @@ impl LaneSpheres {
                     if !lanes.any() {
                         continue;
                     }
-                    if !self.cluster_spheres_posed[c] {
+                    if self.cluster_spheres_posed[c] != self.epoch {
                         let frame = frame_of(frames, &body);
                         for s in cluster.first..cluster.end {
                             self.world[s] = frame.point::<FUSED>(&self.centres[s]);
                         }
-                        self.cluster_spheres_posed[c] = true;
+                        self.cluster_spheres_posed[c] = self.epoch;
                     }
                     for s in cluster.first..cluster.end {
                         let radius = self.sphere_radius::<SWEPT>(s);
@@ -628,7 +635,7 @@ impl LaneSpheres {
     /// Poses the cluster bounding spheres of body `b` (once per batch).
     #[inline(always)]
     fn pose_clusters<const FUSED: bool>(&mut self, frames: &LaneFrames, b: usize) {
-        if self.clusters_posed[b] {
+        if self.clusters_posed[b] == self.epoch {
             return;
         }
         let frame = frame_of(frames, &self.bodies[b]);
@@ -636,13 +643,13 @@ impl LaneSpheres {
         for c in first..end {
             self.cluster_world[c] = frame.point::<FUSED>(&self.clusters[c].centre);
         }
-        self.clusters_posed[b] = true;
+        self.clusters_posed[b] = self.epoch;
     }
 
     /// Poses the link bounding spheres of body `b` (once per batch).
     #[inline(always)]
     fn pose_links<const FUSED: bool>(&mut self, frames: &LaneFrames, b: usize) {
-        if self.links_posed[b] {
+        if self.links_posed[b] == self.epoch {
             return;
         }
         let body = self.bodies[b];
@@ -650,13 +657,13 @@ impl LaneSpheres {
         for l in body.first..body.end {
             self.link_world[l] = frame.point::<FUSED>(&self.links[l].centre);
         }
-        self.links_posed[b] = true;
+        self.links_posed[b] = self.epoch;
     }
 
     /// Poses the spheres of link `l` (once per batch).
     #[inline(always)]
     fn pose_spheres<const FUSED: bool>(&mut self, frames: &LaneFrames, l: usize) {
-        if self.spheres_posed[l] {
+        if self.spheres_posed[l] == self.epoch {
             return;
         }
         let link = self.links[l];
@@ -664,7 +671,7 @@ impl LaneSpheres {
         for s in link.first..link.end {
             self.world[s] = frame.point::<FUSED>(&self.centres[s]);
         }
-        self.spheres_posed[l] = true;
+        self.spheres_posed[l] = self.epoch;
     }
 
     /// Whether links `a` and `b` (link centres posed) touch in any of `lanes`; with `shared`,
