@@ -41,6 +41,10 @@ enum Obstacle {
 struct LaneObstacle {
     centre: [f32; 3],
     bounding_radius: f32,
+    /// In a body's copy ([`LaneSpheres::reachable`]): that body's bounding radius plus
+    /// `bounding_radius`, and its square (the unswept bounding-sphere test).
+    near_radius: f32,
+    near_radius2: f32,
     shape: Obstacle,
 }
 
@@ -95,18 +99,16 @@ impl LaneObstacle {
         }
     }
 
-    /// The lanes where the bounding spheres of the obstacle and of a sphere at `p`, radius
-    /// `r`, meet.
+    /// The lanes where a point `p` is closer than `sqrt(rr2)` to the obstacle's centre.
     #[inline(always)]
-    fn near<const FUSED: bool>(&self, p: &[F8; 3], r: F8) -> M8 {
+    fn near<const FUSED: bool>(&self, p: &[F8; 3], rr2: F8) -> M8 {
         let c = self.centre;
         let d = [
             p[0] - F8::splat(c[0]),
             p[1] - F8::splat(c[1]),
             p[2] - F8::splat(c[2]),
         ];
-        let rr = r + F8::splat(self.bounding_radius);
-        F8::norm2::<FUSED>(&d).lt(rr * rr)
+        F8::norm2::<FUSED>(&d).lt(rr2)
     }
 }
 
@@ -158,6 +160,9 @@ struct BodyPair {
     b: usize,
     first: usize,
     end: usize,
+    /// Sum of the two bodies' bounding radii, and its square.
+    radius_sum: f32,
+    radius_sum2: f32,
 }
 
 /// Sphere robot and primitive scene for lane-wise checking.
@@ -387,6 +392,8 @@ impl LaneSpheres {
             obstacles.push(LaneObstacle {
                 centre: to_f32(&o.pose.translation.vector),
                 bounding_radius: o.shape.bounding_radius() as f32 + PADDING,
+                near_radius: 0.0,
+                near_radius2: 0.0,
                 shape,
             });
         }
@@ -408,7 +415,12 @@ impl LaneSpheres {
             let first = reachable.len();
             for obstacle in &obstacles {
                 if !reach.is_finite() || obstacle.touches::<false>(&centre, radius).any() {
-                    reachable.push(*obstacle);
+                    let near_radius = obstacle.bounding_radius + body.radius;
+                    reachable.push(LaneObstacle {
+                        near_radius,
+                        near_radius2: near_radius * near_radius,
+                        ..*obstacle
+                    });
                 }
             }
             body_obstacles.push((first, reachable.len()));
@@ -551,18 +563,49 @@ impl LaneSpheres {
             }
             self.epoch = 1;
         }
+        // The obstacle and pair lists are moved out for the walk, so it can borrow them while
+        // posing into the scratch arrays.
+        let reachable = std::mem::take(&mut self.reachable);
+        let hit = self.scene_hit::<SWEPT, FUSED>(frames, &reachable);
+        self.reachable = reachable;
+        if hit {
+            return true;
+        }
+        let body_pairs = std::mem::take(&mut self.body_pairs);
+        let hit = self.self_hit::<SWEPT, FUSED>(frames, &body_pairs);
+        self.body_pairs = body_pairs;
+        hit
+    }
+
+    /// Whether any lane's robot touches the scene (`reachable`: [`Self::reachable`]).
+    #[inline(always)]
+    fn scene_hit<const SWEPT: bool, const FUSED: bool>(
+        &mut self,
+        frames: &LaneFrames,
+        reachable: &[LaneObstacle],
+    ) -> bool {
         for b in (0..self.bodies.len()).rev() {
             let body = self.bodies[b];
             let centre = frame_of(frames, &body).point::<FUSED>(&body.centre);
             self.body_world[b] = centre;
             let body_radius = self.body_radius::<SWEPT>(b);
+            let grow = if SWEPT {
+                self.half * self.body_speed[b]
+            } else {
+                F8::splat(0.0)
+            };
             let (first, end) = self.body_obstacles[b];
-            for k in first..end {
-                let near = self.reachable[k].near::<FUSED>(&centre, body_radius);
+            for obstacle in &reachable[first..end] {
+                let rr2 = if SWEPT {
+                    let rr = F8::splat(obstacle.near_radius) + grow;
+                    rr * rr
+                } else {
+                    F8::splat(obstacle.near_radius2)
+                };
+                let near = obstacle.near::<FUSED>(&centre, rr2);
                 if !near.any() {
                     continue;
                 }
-                let obstacle = self.reachable[k];
                 let lanes = near & obstacle.touches::<FUSED>(&centre, body_radius);
                 if !lanes.any() {
                     continue;
@@ -577,10 +620,12 @@ impl LaneSpheres {
                         continue;
                     }
                     if self.cluster_spheres_posed[c] != self.epoch {
-                        let frame = frame_of(frames, &body);
-                        for s in cluster.first..cluster.end {
-                            self.world[s] = frame.point::<FUSED>(&self.centres[s]);
-                        }
+                        let (first, end) = (cluster.first, cluster.end);
+                        pose::<FUSED>(
+                            frame_of(frames, &body),
+                            &self.centres[first..end],
+                            &mut self.world[first..end],
+                        );
                         self.cluster_spheres_posed[c] = self.epoch;
                     }
                     for s in cluster.first..cluster.end {
@@ -592,17 +637,31 @@ impl LaneSpheres {
                 }
             }
         }
-        for p in 0..self.body_pairs.len() {
-            let pair = self.body_pairs[p];
-            let (ba, rb) = (self.bodies[pair.a], self.body_radius::<SWEPT>(pair.b));
-            let lanes = overlap::<FUSED>(
-                &self.body_world[pair.a],
-                &self.body_world[pair.b],
-                self.body_radius::<SWEPT>(pair.a) + rb,
-            );
+        false
+    }
+
+    /// Whether any lane's robot touches itself (`body_pairs`: [`Self::body_pairs`]; bodies
+    /// posed by [`Self::scene_hit`]).
+    #[inline(always)]
+    fn self_hit<const SWEPT: bool, const FUSED: bool>(
+        &mut self,
+        frames: &LaneFrames,
+        body_pairs: &[BodyPair],
+    ) -> bool {
+        for pair in body_pairs {
+            let rr2 = if SWEPT {
+                let grow = self.half * (self.body_speed[pair.a] + self.body_speed[pair.b]);
+                let rr = F8::splat(pair.radius_sum) + grow;
+                rr * rr
+            } else {
+                F8::splat(pair.radius_sum2)
+            };
+            let (wa, wb) = (&self.body_world[pair.a], &self.body_world[pair.b]);
+            let lanes = F8::norm2::<FUSED>(&[wa[0] - wb[0], wa[1] - wb[1], wa[2] - wb[2]]).lt(rr2);
             if !lanes.any() {
                 continue;
             }
+            let (ba, rb) = (self.bodies[pair.a], self.body_radius::<SWEPT>(pair.b));
             self.pose_links::<FUSED>(frames, pair.a);
             self.pose_links::<FUSED>(frames, pair.b);
             for &(l, body) in &self.merged {
@@ -619,6 +678,7 @@ impl LaneSpheres {
                     for s in link.first..link.end {
                         let rr = self.sphere_radius::<SWEPT>(s) + rb;
                         self.reach[s] = overlap::<FUSED>(&self.world[s], &cb, rr);
+                        one_at_a_time(&self.reach[s]);
                     }
                 }
             }
@@ -640,8 +700,12 @@ impl LaneSpheres {
         }
         let frame = frame_of(frames, &self.bodies[b]);
         let (first, end) = self.body_clusters[b];
-        for c in first..end {
-            self.cluster_world[c] = frame.point::<FUSED>(&self.clusters[c].centre);
+        for (w, c) in self.cluster_world[first..end]
+            .iter_mut()
+            .zip(&self.clusters[first..end])
+        {
+            *w = frame.point::<FUSED>(&c.centre);
+            one_at_a_time(w);
         }
         self.clusters_posed[b] = self.epoch;
     }
@@ -654,8 +718,12 @@ impl LaneSpheres {
         }
         let body = self.bodies[b];
         let frame = frame_of(frames, &body);
-        for l in body.first..body.end {
-            self.link_world[l] = frame.point::<FUSED>(&self.links[l].centre);
+        for (w, l) in self.link_world[body.first..body.end]
+            .iter_mut()
+            .zip(&self.links[body.first..body.end])
+        {
+            *w = frame.point::<FUSED>(&l.centre);
+            one_at_a_time(w);
         }
         self.links_posed[b] = self.epoch;
     }
@@ -667,10 +735,11 @@ impl LaneSpheres {
             return;
         }
         let link = self.links[l];
-        let frame = frame_of(frames, &self.bodies[link.body]);
-        for s in link.first..link.end {
-            self.world[s] = frame.point::<FUSED>(&self.centres[s]);
-        }
+        pose::<FUSED>(
+            frame_of(frames, &self.bodies[link.body]),
+            &self.centres[link.first..link.end],
+            &mut self.world[link.first..link.end],
+        );
         self.spheres_posed[l] = self.epoch;
     }
 
@@ -778,11 +847,14 @@ fn group_pairs(
         } else {
             grouped.extend_from_slice(&pairs[k..end]);
         }
+        let radius_sum = bodies[ba].radius + bodies[bb].radius;
         body_pairs.push(BodyPair {
             a: ba,
             b: bb,
             first,
             end: grouped.len(),
+            radius_sum,
+            radius_sum2: radius_sum * radius_sum,
         });
         k = end;
     }
@@ -793,6 +865,24 @@ fn group_pairs(
 #[inline(always)]
 fn frame_of<'a>(frames: &'a LaneFrames, body: &Body) -> &'a LaneFrame {
     body.joint.map_or(&LaneFrame::IDENTITY, |j| frames.joint(j))
+}
+
+/// Poses the points `local` of `frame` into `world`.
+#[inline(always)]
+fn pose<const FUSED: bool>(frame: &LaneFrame, local: &[[f32; 3]], world: &mut [[F8; 3]]) {
+    for (w, c) in world.iter_mut().zip(local) {
+        *w = frame.point::<FUSED>(c);
+        one_at_a_time(w);
+    }
+}
+
+/// Keeps the compiler from vectorising a loop over spheres or links across its iterations:
+/// each iteration is already eight lanes wide, and the cross-iteration version (gathers and
+/// shuffles sized for long loops) costs several times more on these loops of one to ten
+/// items. An opaque use of the item just written, which costs no instruction of its own.
+#[inline(always)]
+fn one_at_a_time<T>(item: &T) {
+    std::hint::black_box(item);
 }
 
 /// The lanes where spheres at `p` and `q` whose radii sum to `rr` overlap.
