@@ -446,7 +446,7 @@ impl LaneSpheres {
             half: F8::splat(0.0),
             sweep_dq: Vec::with_capacity(dof),
             sweep_finite: false,
-            links_posed: vec![0; bodies.len()],
+            links_posed: vec![0; links.len()],
             spheres_posed: vec![0; links.len()],
             epoch: 0,
             bodies,
@@ -662,13 +662,6 @@ impl LaneSpheres {
                 continue;
             }
             let (ba, rb) = (self.bodies[pair.a], self.body_radius::<SWEPT>(pair.b));
-            self.pose_links::<FUSED>(frames, pair.a);
-            self.pose_links::<FUSED>(frames, pair.b);
-            for &(l, body) in &self.merged {
-                if body == pair.a || body == pair.b {
-                    self.link_world[l] = self.body_world[body];
-                }
-            }
             let shared = pair.end - pair.first >= SHARED_CULL;
             if shared {
                 let cb = self.body_world[pair.b];
@@ -710,22 +703,16 @@ impl LaneSpheres {
         self.clusters_posed[b] = self.epoch;
     }
 
-    /// Poses the link bounding spheres of body `b` (once per batch).
+    /// The posed centre of link `l`'s bounding sphere (posed once per batch).
     #[inline(always)]
-    fn pose_links<const FUSED: bool>(&mut self, frames: &LaneFrames, b: usize) {
-        if self.links_posed[b] == self.epoch {
-            return;
+    fn link_centre<const FUSED: bool>(&mut self, frames: &LaneFrames, l: usize) -> [F8; 3] {
+        if self.links_posed[l] != self.epoch {
+            let link = self.links[l];
+            self.link_world[l] =
+                frame_of(frames, &self.bodies[link.body]).point::<FUSED>(&link.centre);
+            self.links_posed[l] = self.epoch;
         }
-        let body = self.bodies[b];
-        let frame = frame_of(frames, &body);
-        for (w, l) in self.link_world[body.first..body.end]
-            .iter_mut()
-            .zip(&self.links[body.first..body.end])
-        {
-            *w = frame.point::<FUSED>(&l.centre);
-            one_at_a_time(w);
-        }
-        self.links_posed[b] = self.epoch;
+        self.link_world[l]
     }
 
     /// Poses the spheres of link `l` (once per batch).
@@ -755,15 +742,14 @@ impl LaneSpheres {
         shared: bool,
     ) -> bool {
         let (la, lb) = (self.links[a], self.links[b]);
-        let cb = self.link_world[b];
+        let ca = self.link_centre::<FUSED>(frames, a);
+        let cb = self.link_centre::<FUSED>(frames, b);
         let rb = self.link_radius::<SWEPT>(b);
-        let lanes =
-            lanes & overlap::<FUSED>(&self.link_world[a], &cb, self.link_radius::<SWEPT>(a) + rb);
+        let lanes = lanes & overlap::<FUSED>(&ca, &cb, self.link_radius::<SWEPT>(a) + rb);
         if !lanes.any() {
             return false;
         }
         self.pose_spheres::<FUSED>(frames, a);
-        self.pose_spheres::<FUSED>(frames, b);
         for i in la.first..la.end {
             let lanes = if shared { lanes & self.reach[i] } else { lanes };
             if !lanes.any() {
@@ -776,6 +762,8 @@ impl LaneSpheres {
             if !lanes.any() {
                 continue;
             }
+            // Link b's spheres only once one of a's comes near.
+            self.pose_spheres::<FUSED>(frames, b);
             for j in lb.first..lb.end {
                 let rr = ri + self.sphere_radius::<SWEPT>(j);
                 if (lanes & overlap::<FUSED>(&p, &self.world[j], rr)).any() {
