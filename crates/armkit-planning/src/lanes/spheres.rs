@@ -163,6 +163,9 @@ struct BodyPair {
     /// Sum of the two bodies' bounding radii, and its square.
     radius_sum: f32,
     radius_sum2: f32,
+    /// Whether the pair is one pair of links whose bounding spheres are the bodies' (merged
+    /// links, or bodies of one link): the body test is then their link test.
+    whole: bool,
 }
 
 /// Sphere robot and primitive scene for lane-wise checking.
@@ -662,6 +665,14 @@ impl LaneSpheres {
                 continue;
             }
             let (ba, rb) = (self.bodies[pair.a], self.body_radius::<SWEPT>(pair.b));
+            if pair.whole {
+                let (a, b) = self.link_pairs[pair.first];
+                let cb = self.body_world[pair.b];
+                if self.spheres_collide::<SWEPT, FUSED>(frames, a, b, lanes, &cb, rb, false) {
+                    return true;
+                }
+                continue;
+            }
             let shared = pair.end - pair.first >= SHARED_CULL;
             if shared {
                 let cb = self.body_world[pair.b];
@@ -730,8 +741,8 @@ impl LaneSpheres {
         self.spheres_posed[l] = self.epoch;
     }
 
-    /// Whether links `a` and `b` (link centres posed) touch in any of `lanes`; with `shared`,
-    /// only the spheres of `a` whose [`Self::reach`] is set are tested.
+    /// Whether links `a` and `b` touch in any of `lanes`: their bounding spheres, then their
+    /// spheres; with `shared`, only the spheres of `a` whose [`Self::reach`] is set are tested.
     #[inline(always)]
     fn links_collide<const SWEPT: bool, const FUSED: bool>(
         &mut self,
@@ -741,7 +752,6 @@ impl LaneSpheres {
         lanes: M8,
         shared: bool,
     ) -> bool {
-        let (la, lb) = (self.links[a], self.links[b]);
         let ca = self.link_centre::<FUSED>(frames, a);
         let cb = self.link_centre::<FUSED>(frames, b);
         let rb = self.link_radius::<SWEPT>(b);
@@ -749,6 +759,25 @@ impl LaneSpheres {
         if !lanes.any() {
             return false;
         }
+        self.spheres_collide::<SWEPT, FUSED>(frames, a, b, lanes, &cb, rb, shared)
+    }
+
+    /// Whether the spheres of links `a` and `b` touch in any of `lanes`, link `b`'s bounding
+    /// sphere being at `cb` with radius `rb`; with `shared`, only the spheres of `a` whose
+    /// [`Self::reach`] is set are tested.
+    #[allow(clippy::too_many_arguments)] // the link test's results, passed on
+    #[inline(always)]
+    fn spheres_collide<const SWEPT: bool, const FUSED: bool>(
+        &mut self,
+        frames: &LaneFrames,
+        a: usize,
+        b: usize,
+        lanes: M8,
+        cb: &[F8; 3],
+        rb: F8,
+        shared: bool,
+    ) -> bool {
+        let (la, lb) = (self.links[a], self.links[b]);
         self.pose_spheres::<FUSED>(frames, a);
         for i in la.first..la.end {
             let lanes = if shared { lanes & self.reach[i] } else { lanes };
@@ -758,7 +787,7 @@ impl LaneSpheres {
             let p = self.world[i];
             // Cull by link b's bounding sphere before testing its spheres.
             let ri = self.sphere_radius::<SWEPT>(i);
-            let lanes = lanes & overlap::<FUSED>(&p, &cb, ri + rb);
+            let lanes = lanes & overlap::<FUSED>(&p, cb, ri + rb);
             if !lanes.any() {
                 continue;
             }
@@ -843,6 +872,7 @@ fn group_pairs(
             end: grouped.len(),
             radius_sum,
             radius_sum2: radius_sum * radius_sum,
+            whole: end - k == na * nb,
         });
         k = end;
     }
