@@ -251,14 +251,15 @@ impl SphereChecker {
     /// Whether any of the (up to [`LANES`]) configurations gathered in `q_lanes` collides;
     /// with `half`, grown over pieces of those half-widths of the segment set up by
     /// [`LaneSpheres::set_sweep`].
-    fn lanes_collide(&mut self, half: Option<F8>) -> bool {
+    /// `None` when a joint value of `input` is outside the range the lanes take.
+    fn lanes_collide(&mut self, input: LaneInput, half: Option<F8>) -> Option<bool> {
         #[cfg(target_arch = "x86_64")]
         if std::arch::is_x86_feature_detected!("avx2") && std::arch::is_x86_feature_detected!("fma")
         {
             // SAFETY: the CPU supports AVX2 and FMA, the only features the function enables.
-            return unsafe { lanes_collide_avx2(self, half) };
+            return unsafe { lanes_collide_avx2(self, input, half) };
         }
-        lanes_collide_portable::<NATIVE_FMA>(self, half)
+        lanes_collide_portable::<NATIVE_FMA>(self, input, half)
     }
 
     /// Gathers configurations `batch` (at most [`LANES`], `dim` each) into `q_lanes`, repeating
@@ -305,7 +306,7 @@ impl StateValidityChecker for SphereChecker {
             if !self.gather(batch, dim) {
                 return qs.chunks_exact(dim).all(|q| self.is_valid(q));
             }
-            if self.lanes_collide(None) {
+            if self.lanes_collide(LaneInput::Gathered, None) == Some(true) {
                 return false;
             }
         }
@@ -318,15 +319,11 @@ impl StateValidityChecker for SphereChecker {
             return Some(false);
         }
         for batch in ts.chunks(LANES) {
-            for (lanes, (&aj, &dj)) in self.q_lanes.iter_mut().zip(a.iter().zip(d)) {
-                for (l, v) in lanes.iter_mut().enumerate() {
-                    *v = aj + batch[l.min(batch.len() - 1)] * dj;
-                }
+            let mut t = [0.0; LANES];
+            for (l, v) in t.iter_mut().enumerate() {
+                *v = batch[l.min(batch.len() - 1)];
             }
-            if !self.q_lanes.iter().flatten().all(|v| v.abs() <= MAX_ANGLE) {
-                return None;
-            }
-            if self.lanes_collide(None) {
+            if self.lanes_collide(LaneInput::Along { a, d, t }, None)? {
                 return Some(false);
             }
         }
@@ -354,7 +351,7 @@ impl StateValidityChecker for SphereChecker {
             let h = F8(std::array::from_fn(|l| {
                 halves[l.min(halves.len() - 1)] as f32
             }));
-            if self.lanes_collide(Some(h)) {
+            if self.lanes_collide(LaneInput::Gathered, Some(h)) == Some(true) {
                 return Some(false);
             }
         }
@@ -365,23 +362,57 @@ impl StateValidityChecker for SphereChecker {
 /// Whether the build target always has fused multiply-add (every aarch64 CPU does).
 const NATIVE_FMA: bool = cfg!(any(target_arch = "aarch64", target_feature = "fma"));
 
+/// The configurations of one lane check.
+#[derive(Clone, Copy, Debug)]
+enum LaneInput<'a> {
+    /// Already in [`SphereChecker::q_lanes`] (and in range).
+    Gathered,
+    /// The states `a + t[l]·d` of a straight segment, built in the lanes.
+    Along {
+        a: &'a [f64],
+        d: &'a [f64],
+        t: [f64; LANES],
+    },
+}
+
 /// [`lanes_collide_portable`] compiled for AVX2 and FMA: one instruction per eight lanes,
 /// multiply-adds fused.
 #[cfg(target_arch = "x86_64")]
 #[target_feature(enable = "avx2,fma")]
-unsafe fn lanes_collide_avx2(c: &mut SphereChecker, half: Option<F8>) -> bool {
-    lanes_collide_portable::<true>(c, half)
+unsafe fn lanes_collide_avx2(
+    c: &mut SphereChecker,
+    input: LaneInput,
+    half: Option<F8>,
+) -> Option<bool> {
+    lanes_collide_portable::<true>(c, input, half)
 }
 
-/// Forward kinematics and sphere tests of the gathered batch; `FUSED` only where the CPU has
-/// FMA (elsewhere a fused multiply-add is a slow library call).
+/// Forward kinematics and sphere tests of a batch; `FUSED` only where the CPU has FMA
+/// (elsewhere a fused multiply-add is a slow library call). `None` when a joint value is
+/// outside the range the lanes take.
 #[inline(always)]
-fn lanes_collide_portable<const FUSED: bool>(c: &mut SphereChecker, half: Option<F8>) -> bool {
+fn lanes_collide_portable<const FUSED: bool>(
+    c: &mut SphereChecker,
+    input: LaneInput,
+    half: Option<F8>,
+) -> Option<bool> {
+    if let LaneInput::Along { a, d, t } = input {
+        let mut in_range = true;
+        for (lanes, (&aj, &dj)) in c.q_lanes.iter_mut().zip(a.iter().zip(d)) {
+            for (v, &tl) in lanes.iter_mut().zip(&t) {
+                *v = aj + tl * dj;
+                in_range &= v.abs() <= MAX_ANGLE;
+            }
+        }
+        if !in_range {
+            return None;
+        }
+    }
     c.chain.forward::<FUSED>(&c.q_lanes, &mut c.frames);
-    match half {
+    Some(match half {
         None => c.lanes.any_collision::<FUSED>(&c.frames),
         Some(h) => c.lanes.any_collision_swept::<FUSED>(&c.frames, h),
-    }
+    })
 }
 
 /// Robot–scene and self-collision checking for any geometry (parry narrow phase).
