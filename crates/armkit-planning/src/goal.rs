@@ -100,6 +100,15 @@ fn validate(
     for g in &goal.configurations {
         crate::error::check_vector("goal", g, dim)?;
     }
+    // Usually all are valid: one batch answers for the start and every goal.
+    let all: Vec<f64> = std::iter::once(start)
+        .chain(goal.configurations.iter().map(Vec::as_slice))
+        .flatten()
+        .copied()
+        .collect();
+    if mv.all_valid(&all) {
+        return Ok(Ok((0..goal.configurations.len()).collect()));
+    }
     if !mv.is_valid(start) {
         return Ok(Err(Status::InvalidStart));
     }

@@ -26,6 +26,13 @@ pub trait MotionValidator {
     fn space(&self) -> &JointSpace;
     /// Whether `q` lies inside the limits and is collision-free.
     fn is_valid(&mut self, q: &[f64]) -> bool;
+    /// Whether every configuration of `qs` (`dim` values each, back to back) is valid; a
+    /// checker may answer conservatively (`false` for a set [`Self::is_valid`] would pass), so
+    /// callers fall back to [`Self::is_valid`] on `false`.
+    fn all_valid(&mut self, qs: &[f64]) -> bool {
+        let dim = self.space().dim();
+        qs.chunks(dim).all(|q| self.is_valid(q))
+    }
     /// Whether the segment `a → b` is free, `b` included; `a` is taken as already valid and
     /// both as inside the limits (the joint box is convex, so the segment is too).
     fn check_motion(&mut self, a: &[f64], b: &[f64]) -> bool;
@@ -135,6 +142,15 @@ impl<C: StateValidityChecker> MotionValidator for DiscreteMotionValidator<C> {
         }
         self.checks += 1;
         self.checker.is_valid(q)
+    }
+
+    fn all_valid(&mut self, qs: &[f64]) -> bool {
+        let dim = self.space.dim();
+        if qs.len() % dim != 0 || !qs.chunks(dim).all(|q| self.space.contains(q)) {
+            return false;
+        }
+        self.checks += (qs.len() / dim) as u64;
+        self.checker.all_valid(qs, dim)
     }
 
     fn check_motion(&mut self, a: &[f64], b: &[f64]) -> bool {
