@@ -622,15 +622,7 @@ impl LaneSpheres {
                     if !lanes.any() {
                         continue;
                     }
-                    if self.cluster_spheres_posed[c] != self.epoch {
-                        let (first, end) = (cluster.first, cluster.end);
-                        pose::<FUSED>(
-                            frame_of(frames, &body),
-                            &self.centres[first..end],
-                            &mut self.world[first..end],
-                        );
-                        self.cluster_spheres_posed[c] = self.epoch;
-                    }
+                    self.pose_cluster_spheres::<FUSED>(frames, b, c);
                     for s in cluster.first..cluster.end {
                         let radius = self.sphere_radius::<SWEPT>(s);
                         if (lanes & obstacle.touches::<FUSED>(&self.world[s], radius)).any() {
@@ -666,9 +658,7 @@ impl LaneSpheres {
             }
             let (ba, rb) = (self.bodies[pair.a], self.body_radius::<SWEPT>(pair.b));
             if pair.whole {
-                let (a, b) = self.link_pairs[pair.first];
-                let cb = self.body_world[pair.b];
-                if self.spheres_collide::<SWEPT, FUSED>(frames, a, b, lanes, &cb, rb, false) {
+                if self.bodies_collide::<SWEPT, FUSED>(frames, pair.a, pair.b, lanes) {
                     return true;
                 }
                 continue;
@@ -712,6 +702,65 @@ impl LaneSpheres {
             one_at_a_time(w);
         }
         self.clusters_posed[b] = self.epoch;
+    }
+
+    /// Poses the spheres of cluster `c` of body `b` (once per batch).
+    #[inline(always)]
+    fn pose_cluster_spheres<const FUSED: bool>(&mut self, frames: &LaneFrames, b: usize, c: usize) {
+        if self.cluster_spheres_posed[c] == self.epoch {
+            return;
+        }
+        let (first, end) = (self.clusters[c].first, self.clusters[c].end);
+        pose::<FUSED>(
+            frame_of(frames, &self.bodies[b]),
+            &self.centres[first..end],
+            &mut self.world[first..end],
+        );
+        self.cluster_spheres_posed[c] = self.epoch;
+    }
+
+    /// Whether bodies `a` and `b` touch in any of `lanes` (their bounding spheres overlapping
+    /// there), all of their spheres against each other: each sphere of `a` against the body
+    /// `b`, then against `b`'s clusters, then their spheres.
+    #[inline(always)]
+    fn bodies_collide<const SWEPT: bool, const FUSED: bool>(
+        &mut self,
+        frames: &LaneFrames,
+        a: usize,
+        b: usize,
+        lanes: M8,
+    ) -> bool {
+        let (rb, cb) = (self.body_radius::<SWEPT>(b), self.body_world[b]);
+        let (bf, be) = self.body_clusters[b];
+        let (af, ae) = self.body_clusters[a];
+        for ca in af..ae {
+            self.pose_cluster_spheres::<FUSED>(frames, a, ca);
+            let c1 = self.clusters[ca];
+            for i in c1.first..c1.end {
+                let (p, ri) = (self.world[i], self.sphere_radius::<SWEPT>(i));
+                let lanes = lanes & overlap::<FUSED>(&p, &cb, ri + rb);
+                if !lanes.any() {
+                    continue;
+                }
+                self.pose_clusters::<FUSED>(frames, b);
+                for cc in bf..be {
+                    let rc = self.grown::<SWEPT>(self.clusters[cc].radius, self.cluster_speed[cc]);
+                    let lanes = lanes & overlap::<FUSED>(&p, &self.cluster_world[cc], ri + rc);
+                    if !lanes.any() {
+                        continue;
+                    }
+                    self.pose_cluster_spheres::<FUSED>(frames, b, cc);
+                    let c2 = self.clusters[cc];
+                    for j in c2.first..c2.end {
+                        let rr = ri + self.sphere_radius::<SWEPT>(j);
+                        if (lanes & overlap::<FUSED>(&p, &self.world[j], rr)).any() {
+                            return true;
+                        }
+                    }
+                }
+            }
+        }
+        false
     }
 
     /// The posed centre of link `l`'s bounding sphere (posed once per batch).
