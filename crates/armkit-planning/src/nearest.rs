@@ -103,6 +103,10 @@ impl Tree {
                     best = (i as u32, acc);
                 }
             }
+        } else if self.len() < LANES {
+            // Too few nodes for a block (the common case while dynamic-domain sampling rejects
+            // most samples near a small tree).
+            best = scan(&self.states, d, q, w, 0, best);
         } else {
             // Blocks of LANES nodes, joint by joint: independent lanes, vectorised; each lane
             // keeps its own best (a select, no branch), reduced after the scan.
@@ -133,18 +137,8 @@ impl Tree {
                     best = (lane_i[k], lane_d[k]);
                 }
             }
-            for i in blocks * LANES..n {
-                let s = &self.states[i * d..(i + 1) * d];
-                let acc: f64 = s
-                    .iter()
-                    .zip(q)
-                    .zip(w)
-                    .map(|((a, b), w)| w * (a - b) * (a - b))
-                    .sum();
-                if acc < best.1 {
-                    best = (i as u32, acc);
-                }
-            }
+            let tail = blocks * LANES;
+            best = scan(&self.states[tail * d..], d, q, w, tail, best);
         }
         (best.1.is_finite()).then_some(best)
     }
@@ -169,4 +163,27 @@ impl Tree {
         }
         out[start..].reverse();
     }
+}
+
+/// Node-major scan of `states` (`d` values per node, the first being node `first`) for the
+/// node nearest to `q` under weights `w`; returns `best` (index, squared distance) improved.
+#[inline(always)]
+fn scan(
+    states: &[f64],
+    d: usize,
+    q: &[f64],
+    w: &[f64],
+    first: usize,
+    mut best: (u32, f64),
+) -> (u32, f64) {
+    for (i, s) in states.chunks_exact(d).enumerate() {
+        let mut acc = 0.0;
+        for ((a, b), w) in s.iter().zip(q).zip(w) {
+            acc += w * (a - b) * (a - b);
+        }
+        if acc < best.1 {
+            best = ((first + i) as u32, acc);
+        }
+    }
+    best
 }
