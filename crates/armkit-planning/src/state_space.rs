@@ -244,12 +244,19 @@ impl Sampler {
         out
     }
 
-    /// Writes a uniform sample of the space into `out`.
+    /// Writes a uniform sample of the space into `out`: two joints per 64 random bits, 32 bits
+    /// each (a resolution of 2⁻³² of the joint's range).
     #[inline]
     pub fn sample(&mut self, space: &JointSpace, out: &mut [f64]) {
-        for (i, o) in out.iter_mut().enumerate().take(space.dim()) {
-            let u = self.unit();
-            *o = space.lower[i] + u * (space.upper[i] - space.lower[i]);
+        const SCALE: f64 = 1.0 / (1u64 << 32) as f64;
+        let dim = space.dim().min(out.len());
+        let (lower, upper) = (&space.lower[..dim], &space.upper[..dim]);
+        for (k, o) in out[..dim].chunks_mut(2).enumerate() {
+            let bits = self.next_u64();
+            let halves = [(bits >> 32) as f64 * SCALE, (bits as u32) as f64 * SCALE];
+            for ((v, u), i) in o.iter_mut().zip(halves).zip(2 * k..) {
+                *v = lower[i] + u * (upper[i] - lower[i]);
+            }
         }
     }
 
@@ -303,5 +310,20 @@ mod tests {
             hits.iter().all(|&h| (9_000..11_000).contains(&h)),
             "{hits:?}"
         );
+        // Joint samples: inside the limits, every joint (both halves of a draw) uniform.
+        let space = JointSpace::new(&[-1.0, 0.0, 2.0], &[1.0, 4.0, 3.0]).unwrap();
+        let mut q = [0.0; 3];
+        let mut joint_bins = [[0u32; 10]; 3];
+        for _ in 0..100_000 {
+            a.sample(&space, &mut q);
+            for (j, v) in q.iter().enumerate() {
+                let (lo, hi) = (space.lower()[j], space.upper()[j]);
+                assert!((lo..hi).contains(v));
+                joint_bins[j][((v - lo) / (hi - lo) * 10.0) as usize] += 1;
+            }
+        }
+        for bins in &joint_bins {
+            assert!(bins.iter().all(|&k| (9_500..10_500).contains(&k)), "{bins:?}");
+        }
     }
 }
