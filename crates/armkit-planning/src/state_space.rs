@@ -323,7 +323,10 @@ mod tests {
             }
         }
         for bins in &joint_bins {
-            assert!(bins.iter().all(|&k| (9_500..10_500).contains(&k)), "{bins:?}");
+            assert!(
+                bins.iter().all(|&k| (9_500..10_500).contains(&k)),
+                "{bins:?}"
+            );
         }
     }
 }
