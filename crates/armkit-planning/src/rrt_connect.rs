@@ -119,11 +119,24 @@ impl RrtConnect {
                 return Ok(finish(mv, &clock, checks0, Vec::new(), None, iteration));
             }
             iteration += 1;
-            sampler.sample(&space, &mut q_rand);
-            // Extend tree `a` one step towards the sample.
-            let Some((near, d2)) = a.nearest(&space, &q_rand) else {
-                continue;
+            let (near, d2) = if self.dynamic_domain && a.len() == 1 && ra[0].is_finite() {
+                // A lone node with a domain: drop the sample as soon as its first joints put it
+                // outside (most samples, while a tree is stuck at its root).
+                match sampler.sample_near(&space, &mut q_rand, a.state(0), ra[0]) {
+                    Some(d2) => (0, d2),
+                    None => {
+                        self.next_tree(&mut a, &mut b, &mut ra, &mut rb, &mut a_is_start);
+                        continue;
+                    }
+                }
+            } else {
+                sampler.sample(&space, &mut q_rand);
+                let Some(nearest) = a.nearest(&space, &q_rand) else {
+                    continue;
+                };
+                nearest
             };
+            // Extend tree `a` one step towards the sample.
             let domain2 = ra[near as usize];
             if self.dynamic_domain && d2 > domain2 {
                 // Outside the nearest node's domain: drop the sample, check nothing.

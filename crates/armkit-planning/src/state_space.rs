@@ -260,6 +260,36 @@ impl Sampler {
         }
     }
 
+    /// Like [`Self::sample`], but gives up as soon as the joints drawn so far put the sample
+    /// farther than `sqrt(radius2)` from `centre` (weighted distance, wrapping joints
+    /// included): `None` then, else the squared distance. Rejection sampling of the ball
+    /// without drawing the joints of a sample already rejected. Allocation-free.
+    #[inline]
+    pub fn sample_near(
+        &mut self,
+        space: &JointSpace,
+        out: &mut [f64],
+        centre: &[f64],
+        radius2: f64,
+    ) -> Option<f64> {
+        const SCALE: f64 = 1.0 / (1u64 << 32) as f64;
+        let dim = space.dim().min(out.len()).min(centre.len());
+        let mut d2 = 0.0;
+        for (k, o) in out[..dim].chunks_mut(2).enumerate() {
+            let bits = self.next_u64();
+            let halves = [(bits >> 32) as f64 * SCALE, (bits as u32) as f64 * SCALE];
+            for ((v, u), i) in o.iter_mut().zip(halves).zip(2 * k..) {
+                *v = space.lower[i] + u * (space.upper[i] - space.lower[i]);
+                let d = space.joint_difference(i, centre[i], *v);
+                d2 += space.weights[i] * d * d;
+            }
+            if d2 > radius2 {
+                return None;
+            }
+        }
+        Some(d2)
+    }
+
     /// A uniform number in [0, 1): the top 53 bits as a fraction.
     #[inline]
     pub fn unit(&mut self) -> f64 {
@@ -327,6 +357,48 @@ mod tests {
                 bins.iter().all(|&k| (9_500..10_500).contains(&k)),
                 "{bins:?}"
             );
+        }
+    }
+
+    #[test]
+    fn sample_near_is_rejection_sampling_of_the_ball() {
+        let space = JointSpace::new(&[-3.0; 6], &[3.0; 6]).unwrap();
+        let centre = [0.5, -1.0, 0.0, 2.0, -0.5, 1.0];
+        let r2 = 16.0;
+        let (mut near, mut plain) = (Sampler::new(11), Sampler::new(12));
+        let mut q = [0.0; 6];
+        let n = 40_000;
+        let (mut accepted, mut inside) = (0usize, 0usize);
+        let (mut mean, mut mean_ref) = ([0.0; 6], [0.0; 6]);
+        for _ in 0..n {
+            if let Some(d2) = near.sample_near(&space, &mut q, &centre, r2) {
+                accepted += 1;
+                assert!((d2 - space.distance_squared(&q, &centre)).abs() < 1e-12);
+                assert!(d2 <= r2 && space.contains(&q));
+                for (m, v) in mean.iter_mut().zip(&q) {
+                    *m += v;
+                }
+            }
+            plain.sample(&space, &mut q);
+            if space.distance_squared(&q, &centre) <= r2 {
+                inside += 1;
+                for (m, v) in mean_ref.iter_mut().zip(&q) {
+                    *m += v;
+                }
+            }
+        }
+        // Same acceptance as drawing whole samples and testing them (within 5 σ).
+        let (p, p_ref) = (accepted as f64 / n as f64, inside as f64 / n as f64);
+        let sigma = (p_ref * (1.0 - p_ref) / n as f64).sqrt();
+        assert!(
+            (p - p_ref).abs() < 5.0 * sigma * 2f64.sqrt(),
+            "{p} vs {p_ref}"
+        );
+        // The same distribution: uniform in the ball clipped by the box (means within 0.05 of
+        // each other, a few standard errors).
+        for (m, m_ref) in mean.iter().zip(&mean_ref) {
+            let (m, m_ref) = (m / accepted as f64, m_ref / inside as f64);
+            assert!((m - m_ref).abs() < 0.05, "mean {m} vs {m_ref}");
         }
     }
 }
