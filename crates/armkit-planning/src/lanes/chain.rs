@@ -54,14 +54,6 @@ impl LaneFrame {
     }
 }
 
-/// A column of a constant rotation: a signed coordinate axis (row `k`, negated or not), which
-/// costs no arithmetic to multiply by, or any other unit vector.
-#[derive(Clone, Copy, Debug, PartialEq)]
-enum Column {
-    Axis(usize, bool),
-    General,
-}
-
 /// One joint's constants, in single precision.
 #[derive(Clone, Copy, Debug)]
 struct LaneJoint {
@@ -69,8 +61,6 @@ struct LaneJoint {
     /// `P = C_parentᵀ · placement · C`, row-major rotation and translation.
     pr: [f32; 9],
     pt: [f32; 3],
-    /// The shape of each column of `pr` (URDF placements are mostly quarter turns).
-    columns: [Column; 3],
     prismatic: bool,
     /// Largest distance \[m\] the joint frame's origin can be from its parent's: the offset, plus
     /// the travel of a prismatic joint (infinite when unbounded).
@@ -80,20 +70,9 @@ struct LaneJoint {
     offset: Vector3<f64>,
 }
 
-/// Placement entries this close to 0 or ±1 are taken as exact (URDFs write π/2 as
-/// 1.57079632679, whose cosine is 4.9e-12).
+/// Placement offsets this close to 0 are taken as 0 and skipped (URDFs write π/2 as
+/// 1.57079632679, whose cosine is 4.9e-12, so turned offsets keep such residues).
 const EXACT: f64 = 1e-9;
-
-fn column_kind(r: &Matrix3<f64>, c: usize) -> Column {
-    let col = r.column(c);
-    for k in 0..3 {
-        let others_zero = (0..3).all(|i| i == k || col[i].abs() < EXACT);
-        if others_zero && (col[k].abs() - 1.0).abs() < EXACT {
-            return Column::Axis(k, col[k] < 0.0);
-        }
-    }
-    Column::General
-}
 
 /// The turned joint tree of a model.
 #[derive(Clone, Debug)]
@@ -148,7 +127,6 @@ impl LaneChain {
                 let parent_turn = j.parent.map_or(Matrix3::identity(), |p| turns[p]);
                 let r = parent_turn.transpose() * j.placement.rotation * turns[i];
                 let t = parent_turn.transpose() * j.placement.translation;
-                let columns = std::array::from_fn(|c| column_kind(&r, c));
                 let t = t.map(|v| if v.abs() < EXACT { 0.0 } else { v });
                 let travel = if j.kind == JointKind::Prismatic {
                     j.limits.lower.abs().max(j.limits.upper.abs())
@@ -159,7 +137,6 @@ impl LaneChain {
                     parent: j.parent,
                     pr: std::array::from_fn(|k| r[(k / 3, k % 3)] as f32),
                     pt: std::array::from_fn(|k| t[k] as f32),
-                    columns,
                     prismatic: j.kind == JointKind::Prismatic,
                     reach: t.norm() + travel,
                     offset: t,
@@ -230,22 +207,17 @@ impl LaneChain {
             let frame = &mut rest[0];
             let (pr, pt) = (&joint.pr, &joint.pt);
             let g = &parent.r;
-            // M = G_parent · P_rot; t = G_parent · P_t + t_parent. Axis columns are copies;
-            // zero offsets are skipped (the branches go the same way on every call).
+            // M = G_parent · P_rot; t = G_parent · P_t + t_parent. Every entry by multiply-adds,
+            // quarter-turn placements included: fewer instructions than copying the columns
+            // they select, which takes a branch per entry.
             let mut m = [F8::splat(0.0); 9];
-            for (col, kind) in joint.columns.iter().enumerate() {
-                for row in 0..3 {
-                    m[3 * row + col] = match *kind {
-                        Column::Axis(k, false) => g[3 * row + k],
-                        Column::Axis(k, true) => -g[3 * row + k],
-                        Column::General => g[3 * row].mul_add::<FUSED>(
-                            F8::splat(pr[col]),
-                            g[3 * row + 1].mul_add::<FUSED>(
-                                F8::splat(pr[3 + col]),
-                                g[3 * row + 2] * pr[6 + col],
-                            ),
-                        ),
-                    };
+            for row in 0..3 {
+                for col in 0..3 {
+                    m[3 * row + col] = g[3 * row].mul_add::<FUSED>(
+                        F8::splat(pr[col]),
+                        g[3 * row + 1]
+                            .mul_add::<FUSED>(F8::splat(pr[3 + col]), g[3 * row + 2] * pr[6 + col]),
+                    );
                 }
             }
             let mut t = parent.t;
