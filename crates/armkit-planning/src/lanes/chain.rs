@@ -70,8 +70,8 @@ struct LaneJoint {
     offset: Vector3<f64>,
 }
 
-/// Placement offsets this close to 0 are taken as 0 and skipped (URDFs write π/2 as
-/// 1.57079632679, whose cosine is 4.9e-12, so turned offsets keep such residues).
+/// Placement offsets this close to 0 are taken as 0 (URDFs write π/2 as 1.57079632679, whose
+/// cosine is 4.9e-12, so turned offsets keep such residues).
 const EXACT: f64 = 1e-9;
 
 /// The turned joint tree of a model.
@@ -208,8 +208,8 @@ impl LaneChain {
             let (pr, pt) = (&joint.pr, &joint.pt);
             let g = &parent.r;
             // M = G_parent · P_rot; t = G_parent · P_t + t_parent. Every entry by multiply-adds,
-            // quarter-turn placements included: fewer instructions than copying the columns
-            // they select, which takes a branch per entry.
+            // quarter turns and zero offsets included: fewer instructions than copying the
+            // columns they select or skipping the zeros, which takes a branch each.
             let mut m = [F8::splat(0.0); 9];
             for row in 0..3 {
                 for col in 0..3 {
@@ -222,10 +222,8 @@ impl LaneChain {
             }
             let mut t = parent.t;
             for (k, &offset) in pt.iter().enumerate() {
-                if offset != 0.0 {
-                    for row in 0..3 {
-                        t[row] = g[3 * row + k].mul_add::<FUSED>(F8::splat(offset), t[row]);
-                    }
+                for row in 0..3 {
+                    t[row] = g[3 * row + k].mul_add::<FUSED>(F8::splat(offset), t[row]);
                 }
             }
             if joint.prismatic {
