@@ -720,8 +720,8 @@ impl LaneSpheres {
     }
 
     /// Whether bodies `a` and `b` touch in any of `lanes` (their bounding spheres overlapping
-    /// there), all of their spheres against each other: each sphere of `a` against the body
-    /// `b`, then against `b`'s clusters, then their spheres.
+    /// there), all of their spheres against each other: each cluster of `a` against the body
+    /// `b`, its spheres against `b`, then against `b`'s clusters, then their spheres.
     #[inline(always)]
     fn bodies_collide<const SWEPT: bool, const FUSED: bool>(
         &mut self,
@@ -733,7 +733,13 @@ impl LaneSpheres {
         let (rb, cb) = (self.body_radius::<SWEPT>(b), self.body_world[b]);
         let (bf, be) = self.body_clusters[b];
         let (af, ae) = self.body_clusters[a];
+        self.pose_clusters::<FUSED>(frames, a);
         for ca in af..ae {
+            let ra = self.grown::<SWEPT>(self.clusters[ca].radius, self.cluster_speed[ca]);
+            let lanes = lanes & overlap::<FUSED>(&self.cluster_world[ca], &cb, ra + rb);
+            if !lanes.any() {
+                continue;
+            }
             self.pose_cluster_spheres::<FUSED>(frames, a, ca);
             let c1 = self.clusters[ca];
             for i in c1.first..c1.end {
