@@ -182,6 +182,12 @@ impl JointSpace {
         }
     }
 
+    /// Joint `i`'s value at fraction `u` ∈ [0, 1) of its range \[rad or m\].
+    #[inline]
+    pub fn at_fraction(&self, i: usize, u: f64) -> f64 {
+        self.lower[i] + u * (self.upper[i] - self.lower[i])
+    }
+
     /// Whether `q` has the right length, is finite and lies within the limits (continuous
     /// joints: any finite value).
     pub fn contains(&self, q: &[f64]) -> bool {
@@ -248,13 +254,10 @@ impl Sampler {
     /// each (a resolution of 2⁻³² of the joint's range).
     #[inline]
     pub fn sample(&mut self, space: &JointSpace, out: &mut [f64]) {
-        const SCALE: f64 = 1.0 / (1u64 << 32) as f64;
         let dim = space.dim().min(out.len());
         let (lower, upper) = (&space.lower[..dim], &space.upper[..dim]);
         for (k, o) in out[..dim].chunks_mut(2).enumerate() {
-            let bits = self.next_u64();
-            let halves = [(bits >> 32) as f64 * SCALE, (bits as u32) as f64 * SCALE];
-            for ((v, u), i) in o.iter_mut().zip(halves).zip(2 * k..) {
+            for ((v, u), i) in o.iter_mut().zip(self.two_units()).zip(2 * k..) {
                 *v = lower[i] + u * (upper[i] - lower[i]);
             }
         }
@@ -272,14 +275,11 @@ impl Sampler {
         centre: &[f64],
         radius2: f64,
     ) -> Option<f64> {
-        const SCALE: f64 = 1.0 / (1u64 << 32) as f64;
         let dim = space.dim().min(out.len()).min(centre.len());
         let mut d2 = 0.0;
         for (k, o) in out[..dim].chunks_mut(2).enumerate() {
-            let bits = self.next_u64();
-            let halves = [(bits >> 32) as f64 * SCALE, (bits as u32) as f64 * SCALE];
-            for ((v, u), i) in o.iter_mut().zip(halves).zip(2 * k..) {
-                *v = space.lower[i] + u * (space.upper[i] - space.lower[i]);
+            for ((v, u), i) in o.iter_mut().zip(self.two_units()).zip(2 * k..) {
+                *v = space.at_fraction(i, u);
                 let d = space.joint_difference(i, centre[i], *v);
                 d2 += space.weights[i] * d * d;
             }
@@ -288,6 +288,14 @@ impl Sampler {
             }
         }
         Some(d2)
+    }
+
+    /// Two uniform numbers in [0, 1) from one 64-bit draw, 32 bits each.
+    #[inline]
+    fn two_units(&mut self) -> [f64; 2] {
+        const SCALE: f64 = 1.0 / (1u64 << 32) as f64;
+        let bits = self.next_u64();
+        [(bits >> 32) as f64 * SCALE, (bits as u32) as f64 * SCALE]
     }
 
     /// A uniform number in [0, 1): the top 53 bits as a fraction.
