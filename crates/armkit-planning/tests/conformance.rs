@@ -4,13 +4,14 @@
 //! the parry-based checker, not the sphere checker the planners used). Also RRT*'s anytime
 //! convergence to a known optimum, determinism, and bad input.
 
-use std::path::PathBuf;
 use std::time::{Duration, Instant};
 
-use armkit::Model;
 use armkit_collision::Scene;
 use armkit_planning::*;
 use serde_json::Value;
+
+mod common;
+use common::{mbm, mbm_dir};
 
 const RECHECK: f64 = 1.0 / 128.0;
 
@@ -460,40 +461,6 @@ fn an_unsolvable_problem_honours_the_time_budget() {
 }
 
 // ---------------------------------------------------------------- MotionBenchMaker UR5
-
-fn mbm_dir() -> PathBuf {
-    PathBuf::from(env!("CARGO_MANIFEST_DIR")).join("../../tests/fixtures/mbm")
-}
-
-struct Mbm {
-    model: Model,
-    arm: ArmGeometry,
-    problems: Value,
-}
-
-fn mbm() -> Mbm {
-    let dir = mbm_dir();
-    let model =
-        armkit_urdf::load_urdf(&dir.join("ur5_spherized.urdf"), &Default::default()).unwrap();
-    let srdf = std::fs::read_to_string(dir.join("ur5.srdf")).unwrap();
-    let arm = ArmGeometry::from_model(&model, Some(&srdf)).unwrap();
-    let problems: Value =
-        serde_json::from_str(&std::fs::read_to_string(dir.join("ur5_problems.json")).unwrap())
-            .unwrap();
-    let names: Vec<&str> = problems["joints"]
-        .as_array()
-        .unwrap()
-        .iter()
-        .map(|v| v.as_str().unwrap())
-        .collect();
-    let model_names: Vec<&str> = model.joints.iter().map(|j| j.name.as_str()).collect();
-    assert_eq!(names, model_names);
-    Mbm {
-        model,
-        arm,
-        problems,
-    }
-}
 
 fn q(v: &Value) -> Vec<f64> {
     v.as_array()

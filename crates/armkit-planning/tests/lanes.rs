@@ -9,21 +9,17 @@ use armkit_planning::lanes::LANES;
 use armkit_planning::*;
 use serde_json::Value;
 
-fn mbm_dir() -> PathBuf {
-    PathBuf::from(env!("CARGO_MANIFEST_DIR")).join("../../tests/fixtures/mbm")
-}
+mod common;
+use common::{mbm_dir, Mbm};
 
 /// The fixture folder, the spherized UR5 with its SRDF exclusions, and the problems file.
 fn mbm() -> (PathBuf, armkit::Model, ArmGeometry, Value) {
-    let dir = mbm_dir();
-    let model =
-        armkit_urdf::load_urdf(&dir.join("ur5_spherized.urdf"), &Default::default()).unwrap();
-    let srdf = std::fs::read_to_string(dir.join("ur5.srdf")).unwrap();
-    let arm = ArmGeometry::from_model(&model, Some(&srdf)).unwrap();
-    let problems: Value =
-        serde_json::from_str(&std::fs::read_to_string(dir.join("ur5_problems.json")).unwrap())
-            .unwrap();
-    (dir, model, arm, problems)
+    let Mbm {
+        model,
+        arm,
+        problems,
+    } = common::mbm();
+    (mbm_dir(), model, arm, problems)
 }
 
 #[test]
