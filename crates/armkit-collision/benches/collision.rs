@@ -114,15 +114,8 @@ fn mesh_robot_bench(c: &mut Criterion) {
     let mut robot =
         armkit_collision::RobotGeometry::from_elements(urdf.links.clone(), &urdf.elements).unwrap();
     robot.exclude_adjacent(&urdf.parent_of).unwrap();
-    let problems: Value =
-        serde_json::from_str(&std::fs::read_to_string(fix.join("mbm/ur5_problems.json")).unwrap())
-            .unwrap();
-    let scene =
-        Scene::from_mbm_value(&problems["problems"]["table_pick"][0], &fix.join("mbm")).unwrap();
-    let base = Isometry3::from_parts(
-        nalgebra::Translation3::new(0.0, 0.0, 0.9144),
-        nalgebra::UnitQuaternion::from_euler_angles(0.0, 0.0, 1.57),
-    );
+    let scene = common::table_pick_scene();
+    let base = common::mbm_base();
     let mut rng = rand_chacha::ChaCha8Rng::seed_from_u64(2);
     let poses: Vec<Vec<Isometry3<f64>>> = (0..256)
         .map(|_| {

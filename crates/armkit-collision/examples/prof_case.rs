@@ -1,14 +1,16 @@
 //! Runs one fixture case's mesh–mesh query N times (for callgrind / perf).
 //! `cargo run --release --example prof_case -- NAME [collision|distance] \[N\]`
-use armkit_collision::{distance, intersects, wire, Shape, TriangleMesh};
-use nalgebra::Vector3;
-use std::path::PathBuf;
+use armkit_collision::{distance, intersects};
+
+#[path = "../tests/common/mod.rs"]
+mod common;
+
 fn main() {
     let args: Vec<String> = std::env::args().collect();
     let name = &args[1];
     let kind = args.get(2).map_or("collision", |s| s.as_str());
     let n: usize = args.get(3).map_or(100000, |s| s.parse().unwrap());
-    let fix = PathBuf::from(env!("CARGO_MANIFEST_DIR")).join("../../tests/fixtures");
+    let fix = common::fixtures();
     let cases: serde_json::Value =
         serde_json::from_str(&std::fs::read_to_string(fix.join("collision_cases.json")).unwrap())
             .unwrap();
@@ -18,29 +20,7 @@ fn main() {
         .iter()
         .find(|c| c["name"] == name.as_str())
         .unwrap();
-    let m = |k: &str| {
-        Shape::mesh(std::sync::Arc::new(
-            TriangleMesh::load(
-                &fix.join(
-                    cases["meshes"][c[k].as_str().unwrap()]["file"]
-                        .as_str()
-                        .unwrap(),
-                ),
-                Vector3::repeat(1.0),
-            )
-            .unwrap(),
-        ))
-    };
-    let p = |k: &str| {
-        let f: Vec<f64> = c[k]
-            .as_array()
-            .unwrap()
-            .iter()
-            .flat_map(|r| r.as_array().unwrap().iter().map(|x| x.as_f64().unwrap()))
-            .collect();
-        wire::isometry_from_row_major(&f).unwrap()
-    };
-    let (a, b, pa, pb) = (m("A"), m("B"), p("pose_A"), p("pose_B"));
+    let (a, b, pa, pb) = common::case_pair(&cases, c);
     let mut h = 0usize;
     for _ in 0..n {
         if kind == "collision" {

@@ -44,16 +44,7 @@ fn robot_checks_do_not_allocate() {
     let soa = SphereScene::from_scene(&scene).unwrap();
     let mut spheres = SphereRobot::from_robot(&robot).unwrap();
     let mut state = RobotState::new(&robot);
-    let configs: Vec<Vec<Isometry3<f64>>> = (0..64)
-        .map(|i| {
-            let q: Vec<f64> = (0..6)
-                .map(|j| ((i * 7 + j * 13) % 31) as f64 * 0.2 - 3.0)
-                .collect();
-            let mut poses = vec![Isometry3::identity(); robot.link_count()];
-            urdf.fk(&q, &mut poses);
-            poses
-        })
-        .collect();
+    let configs = urdf.sweep_poses(64);
     let before = ALLOCS.load(Ordering::Relaxed);
     let mut hits = 0;
     for poses in &configs {
@@ -102,7 +93,6 @@ fn robot_checks_do_not_allocate() {
 /// checks and the pair queries that go through the cover do not allocate. Called from the one
 /// test of this file, so no other test allocates while the counter is read.
 fn mesh_robot_checks_with_covers_do_not_allocate() {
-    let fix = common::fixtures();
     let urdf = common::ur5();
     let mut robot = armkit_collision::RobotGeometry::from_elements_with_covers(
         urdf.links.clone(),
@@ -111,22 +101,9 @@ fn mesh_robot_checks_with_covers_do_not_allocate() {
     .unwrap();
     robot.exclude_adjacent(&urdf.parent_of).unwrap();
     assert!(robot.elements().iter().any(|e| e.shape.cover().is_some()));
-    let problems: Value =
-        serde_json::from_str(&std::fs::read_to_string(fix.join("mbm/ur5_problems.json")).unwrap())
-            .unwrap();
-    let scene =
-        Scene::from_mbm_value(&problems["problems"]["table_pick"][0], &fix.join("mbm")).unwrap();
+    let scene = common::table_pick_scene();
     let mut state = RobotState::new(&robot);
-    let configs: Vec<Vec<Isometry3<f64>>> = (0..64)
-        .map(|i| {
-            let q: Vec<f64> = (0..6)
-                .map(|j| ((i * 7 + j * 13) % 31) as f64 * 0.2 - 3.0)
-                .collect();
-            let mut poses = vec![Isometry3::identity(); robot.link_count()];
-            urdf.fk(&q, &mut poses);
-            poses
-        })
-        .collect();
+    let configs = urdf.sweep_poses(64);
     let covered: Vec<_> = robot
         .elements()
         .iter()

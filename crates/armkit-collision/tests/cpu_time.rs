@@ -7,10 +7,9 @@
 mod common;
 use armkit_collision::robot::RobotState;
 use armkit_collision::{
-    distance, intersects, robot, wire, RobotGeometry, Scene, Shape, SphereRobot, SphereScene,
-    TriangleMesh,
+    distance, intersects, robot, RobotGeometry, Scene, SphereRobot, SphereScene,
 };
-use nalgebra::{Isometry3, Translation3, UnitQuaternion, Vector3};
+use nalgebra::Isometry3;
 use rand::{Rng, SeedableRng};
 use std::path::PathBuf;
 fn ticks() -> u64 {
@@ -118,12 +117,8 @@ fn cpu_time_report() {
         let urdf = common::load(&fix.join("ur5/ur5_robot.urdf"), &common::UR5_JOINTS);
         let mut robot = RobotGeometry::from_elements(urdf.links.clone(), &urdf.elements).unwrap();
         robot.exclude_adjacent(&urdf.parent_of).unwrap();
-        let scene = Scene::from_mbm_value(&problems["problems"]["table_pick"][0], &fix.join("mbm"))
-            .unwrap();
-        let base = Isometry3::from_parts(
-            Translation3::new(0.0, 0.0, 0.9144),
-            UnitQuaternion::from_euler_angles(0.0, 0.0, 1.57),
-        );
+        let scene = common::table_pick_scene();
+        let base = common::mbm_base();
         let poses: Vec<Vec<Isometry3<f64>>> = (0..256)
             .map(|_| {
                 let q: Vec<f64> = (0..6)
@@ -162,29 +157,7 @@ fn cpu_time_report() {
         {
             continue;
         }
-        let m = |k: &str| {
-            Shape::mesh(std::sync::Arc::new(
-                TriangleMesh::load(
-                    &fix.join(
-                        cases["meshes"][c[k].as_str().unwrap()]["file"]
-                            .as_str()
-                            .unwrap(),
-                    ),
-                    Vector3::repeat(1.0),
-                )
-                .unwrap(),
-            ))
-        };
-        let p = |k: &str| {
-            let f: Vec<f64> = c[k]
-                .as_array()
-                .unwrap()
-                .iter()
-                .flat_map(|r| r.as_array().unwrap().iter().map(|x| x.as_f64().unwrap()))
-                .collect();
-            wire::isometry_from_row_major(&f).unwrap()
-        };
-        let (a, b, pa, pb) = (m("A"), m("B"), p("pose_A"), p("pose_B"));
+        let (a, b, pa, pb) = common::case_pair(&cases, c);
         cpu(&format!("mesh_collision/{name}"), || {
             std::hint::black_box(intersects(&a, &pa, &b, &pb).unwrap());
         });

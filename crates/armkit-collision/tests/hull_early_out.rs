@@ -75,9 +75,8 @@ mod common;
 fn ur5_cover_keeps_answers() {
     use armkit_collision::convex_cover::proves_apart;
     use armkit_collision::robot::RobotState;
-    use armkit_collision::{LinkShape, RobotGeometry, Scene, ShapeKind};
+    use armkit_collision::{LinkShape, RobotGeometry, ShapeKind};
 
-    let fix = common::fixtures();
     let urdf = common::ur5();
     let mut covered =
         RobotGeometry::from_elements_with_covers(urdf.links.clone(), &urdf.elements).unwrap();
@@ -121,15 +120,8 @@ fn ur5_cover_keeps_answers() {
             _ => (*e.shape).clone(),
         })
         .collect();
-    let problems: serde_json::Value =
-        serde_json::from_str(&std::fs::read_to_string(fix.join("mbm/ur5_problems.json")).unwrap())
-            .unwrap();
-    let scene =
-        Scene::from_mbm_value(&problems["problems"]["table_pick"][0], &fix.join("mbm")).unwrap();
-    let base = Isometry3::from_parts(
-        Translation3::new(0.0, 0.0, 0.9144),
-        UnitQuaternion::from_euler_angles(0.0, 0.0, 1.57),
-    );
+    let scene = common::table_pick_scene();
+    let base = common::mbm_base();
     let robots = [&covered, &hulled, &plain];
     let mut states: Vec<RobotState> = robots.iter().map(|r| RobotState::new(r)).collect();
     let mut rng = rand_chacha::ChaCha8Rng::seed_from_u64(11);

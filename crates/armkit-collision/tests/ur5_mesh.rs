@@ -7,8 +7,8 @@ use std::collections::BTreeSet;
 use std::path::PathBuf;
 
 use armkit_collision::robot::{PairTarget, RobotState};
-use armkit_collision::{distance, intersects, Scene};
-use nalgebra::{Isometry3, Translation3, UnitQuaternion};
+use armkit_collision::{distance, intersects};
+use nalgebra::Isometry3;
 use serde_json::Value;
 
 const JOINTS: [&str; 6] = common::UR5_JOINTS;
@@ -23,15 +23,8 @@ fn mesh_ur5_matches_fcl_on_1000_configurations() {
     let reference: Value =
         serde_json::from_str(&std::fs::read_to_string(fix.join("ur5_mesh_fcl.json")).unwrap())
             .unwrap();
-    let problems: Value =
-        serde_json::from_str(&std::fs::read_to_string(fix.join("mbm/ur5_problems.json")).unwrap())
-            .unwrap();
-    let scene =
-        Scene::from_mbm_value(&problems["problems"]["table_pick"][0], &fix.join("mbm")).unwrap();
-    let base = Isometry3::from_parts(
-        Translation3::new(0.0, 0.0, 0.9144),
-        UnitQuaternion::from_euler_angles(0.0, 0.0, 1.57),
-    );
+    let scene = common::table_pick_scene();
+    let base = common::mbm_base();
     let pairs: Vec<(usize, usize)> = reference["self_pairs"]
         .as_array()
         .unwrap()

@@ -1,5 +1,7 @@
-//! Test-only URDF reader and forward kinematics (joint origins xyz/rpy, revolute axes, fixed
-//! joints). It stands in for armkit's own URDF loader and FK until those are merged.
+//! Shared by this crate's tests, benchmarks and examples: a test-only URDF reader and forward
+//! kinematics (joint origins xyz/rpy, revolute axes, fixed joints; the crate does not depend on
+//! armkit's own), and loaders for the fixtures (the MotionBenchMaker scene and base placement,
+//! the mesh pairs of `collision_cases.json`).
 #![allow(dead_code)]
 
 use std::collections::HashMap;
@@ -239,5 +241,76 @@ impl Urdf {
             .collect();
         println!("always-colliding pairs excluded: {names:?}");
         r
+    }
+}
+
+/// Where the MotionBenchMaker scenes put the UR5's base: 0.9144 m up, yawed 1.57 rad (the
+/// fixed `offset_joint` of `mbm/ur5_spherized.urdf`).
+pub fn mbm_base() -> Isometry3<f64> {
+    Isometry3::from_parts(
+        Translation3::new(0.0, 0.0, 0.9144),
+        UnitQuaternion::from_euler_angles(0.0, 0.0, 1.57),
+    )
+}
+
+/// The scene of the first `table_pick` problem of `mbm/ur5_problems.json`.
+pub fn table_pick_scene() -> armkit_collision::Scene {
+    let fix = fixtures();
+    let problems: serde_json::Value =
+        serde_json::from_str(&std::fs::read_to_string(fix.join("mbm/ur5_problems.json")).unwrap())
+            .unwrap();
+    armkit_collision::Scene::from_mbm_value(
+        &problems["problems"]["table_pick"][0],
+        &fix.join("mbm"),
+    )
+    .unwrap()
+}
+
+/// The two meshes and world poses of case `case` of `collision_cases.json` (`cases`: the
+/// whole file).
+pub fn case_pair(
+    cases: &serde_json::Value,
+    case: &serde_json::Value,
+) -> (
+    armkit_collision::Shape,
+    armkit_collision::Shape,
+    Isometry3<f64>,
+    Isometry3<f64>,
+) {
+    let fix = fixtures();
+    let mesh = |k: &str| {
+        let file = cases["meshes"][case[k].as_str().unwrap()]["file"]
+            .as_str()
+            .unwrap();
+        armkit_collision::Shape::mesh(std::sync::Arc::new(
+            armkit_collision::TriangleMesh::load(&fix.join(file), Vector3::repeat(1.0)).unwrap(),
+        ))
+    };
+    let pose = |k: &str| {
+        let flat: Vec<f64> = case[k]
+            .as_array()
+            .unwrap()
+            .iter()
+            .flat_map(|r| r.as_array().unwrap().iter().map(|x| x.as_f64().unwrap()))
+            .collect();
+        armkit_collision::wire::isometry_from_row_major(&flat).unwrap()
+    };
+    (mesh("A"), mesh("B"), pose("pose_A"), pose("pose_B"))
+}
+
+impl Urdf {
+    /// Link poses of `n` configurations spread deterministically over [−3, 3.2] rad per joint,
+    /// base at the origin.
+    pub fn sweep_poses(&self, n: usize) -> Vec<Vec<Isometry3<f64>>> {
+        (0..n)
+            .map(|i| {
+                let q: Vec<f64> = (0..UR5_JOINTS.len())
+                    .map(|j| ((i * 7 + j * 13) % 31) as f64 * 0.2 - 3.0)
+                    .collect();
+                let mut poses = vec![Isometry3::identity(); self.links.len()];
+                self.fk(&q, &mut poses);
+                poses
+            })
+            .collect()
     }
 }
