@@ -248,10 +248,10 @@ impl SphereChecker {
         })
     }
 
-    /// Whether any of the (up to [`LANES`]) configurations gathered in `q_lanes` collides;
-    /// with `half`, grown over pieces of those half-widths of the segment set up by
-    /// [`LaneSpheres::set_sweep`].
-    /// `None` when a joint value of `input` is outside the range the lanes take.
+    /// Whether any of the (up to [`LANES`]) configurations of `input` collides; with `half`,
+    /// grown over pieces of those half-widths of the segment set up by
+    /// [`LaneSpheres::set_sweep`]. `None` when a joint value of `input` is outside the range
+    /// the lanes take (never for [`LaneInput::Gathered`], which `gather` range-checked).
     fn lanes_collide(&mut self, input: LaneInput, half: Option<F8>) -> Option<bool> {
         #[cfg(target_arch = "x86_64")]
         if std::arch::is_x86_feature_detected!("avx2") && std::arch::is_x86_feature_detected!("fma")
