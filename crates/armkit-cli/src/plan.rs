@@ -286,6 +286,8 @@ pub fn bench_plan(args: &BenchPlanArgs) -> anyhow::Result<Value> {
     let termination = Termination::time(budget);
     let mut summary = Map::new();
     let mut all = SceneStats::default();
+    // The robot's precomputation once; each problem only adds its scene.
+    let robot = SphereChecker::new(&model, &arm, &Scene::new())?;
     for (scene_name, list) in scenes {
         let mut stats = SceneStats::default();
         for (i, p) in list
@@ -308,7 +310,7 @@ pub fn bench_plan(args: &BenchPlanArgs) -> anyhow::Result<Value> {
                 .map(|g| config(g, "goal"))
                 .collect::<anyhow::Result<Vec<_>>>()?;
             let goal = Goal::any_of(goals)?;
-            let checker = SphereChecker::new(&model, &arm, &scene)?;
+            let checker = robot.with_scene(&scene)?;
             let fresh = DiscreteMotionValidator::new(space.clone(), checker);
             let mut times = Vec::with_capacity(args.repeat as usize);
             let mut run = None;

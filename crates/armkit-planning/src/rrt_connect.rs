@@ -119,7 +119,18 @@ impl RrtConnect {
                 return Ok(finish(mv, &clock, checks0, Vec::new(), None, iteration));
             }
             iteration += 1;
-            let (near, d2) = if self.dynamic_domain && a.len() == 1 && ra[0].is_finite() {
+            let lone = self.dynamic_domain && a.len() == 1 && ra[0].is_finite();
+            let kept = self.balance && b.len() > 1;
+            let direct = if lone && kept {
+                sampler.sample_in_ball(&space, &mut q_rand, a.state(0), ra[0])
+            } else {
+                None
+            };
+            let (near, d2) = if let Some(d2) = direct {
+                // A lone node with a domain, extended again after every dropped sample (the
+                // other tree is larger): the first sample its domain keeps, drawn directly.
+                (0, d2)
+            } else if lone {
                 // A lone node with a domain: drop the sample as soon as its first joints put it
                 // outside (most samples, while a tree is stuck at its root).
                 match sampler.sample_near(&space, &mut q_rand, a.state(0), ra[0]) {

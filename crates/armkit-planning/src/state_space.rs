@@ -290,6 +290,45 @@ impl Sampler {
         Some(d2)
     }
 
+    /// A uniform sample of the part of the ball of radius `sqrt(radius2)` about `centre`
+    /// (weighted distance) inside the joint limits, and its squared distance to `centre`:
+    /// uniform in the box that bounds that part, rejected until inside the ball (about two
+    /// draws in six dimensions, against hundreds for uniform samples of the whole space when
+    /// the ball is small). `None` for spaces with continuous joints (their ball wraps) or
+    /// after 64 rejections. Allocation-free.
+    #[inline]
+    pub fn sample_in_ball(
+        &mut self,
+        space: &JointSpace,
+        out: &mut [f64],
+        centre: &[f64],
+        radius2: f64,
+    ) -> Option<f64> {
+        if space.has_continuous() {
+            return None;
+        }
+        let dim = space.dim().min(out.len()).min(centre.len());
+        let radius = radius2.sqrt();
+        'draw: for _ in 0..64 {
+            let mut d2 = 0.0;
+            for (k, o) in out[..dim].chunks_mut(2).enumerate() {
+                for ((v, u), i) in o.iter_mut().zip(self.two_units()).zip(2 * k..) {
+                    let half = radius / space.weights[i].sqrt();
+                    let lo = space.lower[i].max(centre[i] - half);
+                    let hi = space.upper[i].min(centre[i] + half);
+                    *v = lo + u * (hi - lo);
+                    let d = *v - centre[i];
+                    d2 += space.weights[i] * d * d;
+                }
+                if d2 > radius2 {
+                    continue 'draw;
+                }
+            }
+            return Some(d2);
+        }
+        None
+    }
+
     /// Two uniform numbers in [0, 1) from one 64-bit draw, 32 bits each.
     #[inline]
     fn two_units(&mut self) -> [f64; 2] {
@@ -366,6 +405,55 @@ mod tests {
                 "{bins:?}"
             );
         }
+    }
+
+    #[test]
+    fn sample_in_ball_is_uniform_in_the_ball_clipped_by_the_limits() {
+        // Weighted joints, and a ball reaching past the limits on several joints.
+        let space = JointSpace::new(&[-3.0; 6], &[3.0; 6])
+            .unwrap()
+            .with_weights(&[1.0, 2.0, 1.0, 0.5, 1.0, 1.0])
+            .unwrap();
+        let centre = [0.5, -2.0, 0.0, 2.5, -0.5, 1.0];
+        let r2 = 9.0;
+        let (mut ball, mut plain) = (Sampler::new(13), Sampler::new(14));
+        let mut q = [0.0; 6];
+        let n = 40_000;
+        let (mut mean, mut mean_ref) = ([0.0; 6], [0.0; 6]);
+        let (mut d2_sum, mut d2_ref) = (0.0, 0.0);
+        let mut inside = 0usize;
+        for _ in 0..n {
+            let d2 = ball.sample_in_ball(&space, &mut q, &centre, r2).unwrap();
+            assert!((d2 - space.distance_squared(&q, &centre)).abs() < 1e-12);
+            assert!(d2 <= r2 && space.contains(&q));
+            d2_sum += d2;
+            for (m, v) in mean.iter_mut().zip(&q) {
+                *m += v;
+            }
+        }
+        // The reference: uniform samples of the whole space that fall in the ball.
+        while inside < n {
+            plain.sample(&space, &mut q);
+            let d2 = space.distance_squared(&q, &centre);
+            if d2 <= r2 {
+                inside += 1;
+                d2_ref += d2;
+                for (m, v) in mean_ref.iter_mut().zip(&q) {
+                    *m += v;
+                }
+            }
+        }
+        for (m, m_ref) in mean.iter().zip(&mean_ref) {
+            let (m, m_ref) = (m / n as f64, m_ref / n as f64);
+            assert!((m - m_ref).abs() < 0.03, "mean {m} vs {m_ref}");
+        }
+        let (d2_mean, d2_ref) = (d2_sum / n as f64, d2_ref / n as f64);
+        assert!((d2_mean - d2_ref).abs() < 0.05, "{d2_mean} vs {d2_ref}");
+        // Wrapping joints are left to rejection sampling.
+        let wrapping = JointSpace::with_continuous(&[-3.0; 2], &[3.0; 2], &[true, false]).unwrap();
+        assert!(ball
+            .sample_in_ball(&wrapping, &mut q, &[0.0; 2], 1.0)
+            .is_none());
     }
 
     #[test]

@@ -248,6 +248,17 @@ impl SphereChecker {
         })
     }
 
+    /// The same robot in another scene (boxes, cylinders, capsules, spheres), reusing the
+    /// robot's precomputed self-collision tables: cheaper than [`Self::new`] when one robot
+    /// plans in many scenes.
+    pub fn with_scene(&self, scene: &Scene) -> Result<Self> {
+        Ok(Self {
+            scene: SphereScene::from_scene(scene)?,
+            lanes: self.lanes.with_scene(&self.chain, scene)?,
+            ..self.clone()
+        })
+    }
+
     /// Whether any of the (up to [`LANES`]) configurations of `input` collides; with `half`,
     /// grown over pieces of those half-widths of the segment set up by
     /// [`LaneSpheres::set_sweep`]. `None` when a joint value of `input` is outside the range
@@ -410,7 +421,7 @@ fn lanes_collide_portable<const FUSED: bool>(
     }
     c.chain.forward::<FUSED>(&c.q_lanes, &mut c.frames);
     Some(match half {
-        None => c.lanes.any_collision::<FUSED>(&c.frames),
+        None => c.lanes.any_collision::<FUSED>(&c.q_lanes, &c.frames),
         Some(h) => c.lanes.any_collision_swept::<FUSED>(&c.frames, h),
     })
 }

@@ -184,3 +184,82 @@ fn along_a_segment_matches_interpolated_batches() {
     }
     assert!(both[0] > 40 && both[1] > 40, "{both:?}");
 }
+
+/// The self-collision tables skip the sphere tests of a body pair only where it cannot touch:
+/// configurations within 0.02 rad of self-contact (found by bisecting edges from free to
+/// self-colliding configurations, in an empty scene) are never called free by the lanes when
+/// the `f64` checker finds them colliding. The lanes still call most of the free ones free
+/// (not all: an edge grazing a contact stays within the padding of it for a while).
+#[test]
+fn self_tables_keep_every_self_collision_near_contact() {
+    let (_, model, arm, _) = mbm();
+    let space = JointSpace::from_model(&model).unwrap();
+    let dim = space.dim();
+    let robot = SphereChecker::new(&model, &arm, &Scene::new()).unwrap();
+    let mut checker = robot.with_scene(&Scene::new()).unwrap();
+    let mut sampler = Sampler::new(31);
+    let (mut a, mut b, mut q) = (vec![0.0; dim], vec![0.0; dim], vec![0.0; dim]);
+    let (mut colliding, mut free, mut lanes_free) = (0, 0, 0);
+    while colliding < 300 {
+        sampler.sample(&space, &mut a);
+        sampler.sample(&space, &mut b);
+        if !checker.is_valid(&a) || checker.is_valid(&b) {
+            continue;
+        }
+        // Bisect to the first contact, then check states just before and after it.
+        let (mut lo, mut hi) = (0.0, 1.0);
+        for _ in 0..30 {
+            let mid = 0.5 * (lo + hi);
+            space.interpolate(&a, &b, mid, &mut q);
+            if checker.is_valid(&q) {
+                lo = mid;
+            } else {
+                hi = mid;
+            }
+        }
+        let d = space.distance(&a, &b);
+        for offset in [-0.02, -0.01, -0.005, -0.002, 0.0, 0.002, 0.005, 0.01, 0.02] {
+            space.interpolate(&a, &b, (lo + offset / d).clamp(0.0, 1.0), &mut q);
+            let exact = checker.is_valid(&q);
+            let lane = checker.all_valid(&q, dim);
+            assert!(exact || !lane, "lanes call the self-colliding {q:?} free");
+            colliding += usize::from(!exact);
+            free += usize::from(exact);
+            lanes_free += usize::from(lane);
+        }
+    }
+    assert!(free > 300, "{free} free states near contact");
+    assert!(lanes_free * 2 >= free, "{lanes_free} of {free} called free");
+}
+
+/// A checker moved to another scene answers like one built for that scene.
+#[test]
+fn with_scene_matches_a_checker_built_for_the_scene() {
+    let (dir, model, arm, problems) = mbm();
+    let space = JointSpace::from_model(&model).unwrap();
+    let dim = space.dim();
+    let robot = SphereChecker::new(&model, &arm, &Scene::new()).unwrap();
+    let mut sampler = Sampler::new(41);
+    // Two configurations a batch: random batches of eight nearly always collide.
+    let mut qs = vec![0.0; dim * 2];
+    let mut answers = [0, 0];
+    for (name, list) in problems["problems"].as_object().unwrap() {
+        let scene = Scene::from_mbm_value(&list[2], &dir).unwrap();
+        let mut moved = robot.with_scene(&scene).unwrap();
+        let mut built = SphereChecker::new(&model, &arm, &scene).unwrap();
+        for _ in 0..200 {
+            for q in qs.chunks_mut(dim) {
+                sampler.sample(&space, q);
+            }
+            let free = built.all_valid(&qs, dim);
+            assert_eq!(moved.all_valid(&qs, dim), free, "{name}");
+            assert_eq!(
+                moved.is_valid(&qs[..dim]),
+                built.is_valid(&qs[..dim]),
+                "{name}"
+            );
+            answers[free as usize] += 1;
+        }
+    }
+    assert!(answers[0] > 50 && answers[1] > 50, "{answers:?}");
+}

@@ -151,6 +151,16 @@ impl LaneChain {
         self.joints.len()
     }
 
+    /// The parent of joint `j` (`None` for a root joint).
+    pub fn parent(&self, j: usize) -> Option<usize> {
+        self.joints[j].parent
+    }
+
+    /// Whether joint `j` is prismatic (else revolute).
+    pub fn is_prismatic(&self, j: usize) -> bool {
+        self.joints[j].prismatic
+    }
+
     /// `Cᵀ · p`: a point `p` of joint `j`'s frame \[m\] in its turned frame.
     pub fn to_turned(&self, j: usize, p: &Vector3<f64>) -> Vector3<f64> {
         self.turns[j].transpose() * p

@@ -12,8 +12,11 @@
 use armkit_collision::{RobotGeometry, Scene, ShapeKind};
 use nalgebra::Vector3;
 
+use std::sync::Arc;
+
 use super::chain::{LaneChain, LaneFrame, LaneFrames};
-use super::f8::{F8, M8};
+use super::f8::{F8, LANES, M8};
+use super::self_table::{cells_of, SelfTable, TableSphere, MAX_JOINTS};
 use super::PADDING;
 use crate::error::{PlanningError, Result};
 
@@ -166,6 +169,11 @@ struct BodyPair {
     /// Whether the pair is one pair of links whose bounding spheres are the bodies' (merged
     /// links, or bodies of one link): the body test is then their link test.
     whole: bool,
+    /// Its table of free cells in [`LaneSpheres::tables`], when the bodies' relative pose
+    /// depends on few enough joints.
+    table: Option<usize>,
+    /// Whether its table found it free in every configuration (then it is dropped).
+    never: bool,
 }
 
 /// Sphere robot and primitive scene for lane-wise checking.
@@ -179,6 +187,13 @@ pub struct LaneSpheres {
     /// Self-collision pairs grouped by body pair; link pairs as indices into `links`.
     body_pairs: Vec<BodyPair>,
     link_pairs: Vec<(usize, usize)>,
+    /// Self-collision tables of body pairs (shared between copies), the joints they read, and
+    /// the scratch of each lane's cell per joint (computed once per batch, when a table is
+    /// first read).
+    tables: Arc<[SelfTable]>,
+    table_joints: Vec<usize>,
+    cells: Vec<[u32; LANES]>,
+    cells_posed: u32,
     /// Whole bodies taken as one link for self-collision: `(link index, body)`, the links
     /// appended after the real ones.
     merged: Vec<(usize, usize)>,
@@ -224,6 +239,12 @@ pub struct LaneSpheres {
 /// Body pairs with at least this many link pairs first cull the first body's spheres against
 /// the second body's bounding sphere, once for all its link pairs.
 const SHARED_CULL: usize = 3;
+
+/// Smallest fraction of free cells for which a body pair keeps its self-collision table.
+const MIN_FREE_FRACTION: f64 = 0.25;
+
+/// Obstacle copies per body, and each body's range `(first, end)` of them.
+type ObstacleLists = (Vec<LaneObstacle>, Vec<(usize, usize)>);
 
 /// Two indices (links, or a link and its body).
 type IndexPair = (usize, usize);
@@ -330,7 +351,22 @@ impl LaneSpheres {
             })
             .collect();
         pairs.sort_by_key(|&(a, b)| (links[a].body, links[b].body, a, b));
-        let (body_pairs, pairs, merged) = group_pairs(&bodies, &mut links, &pairs);
+        let (mut body_pairs, pairs, merged) = group_pairs(&bodies, &mut links, &pairs);
+        let tables = self_tables(
+            chain,
+            &bodies,
+            &links,
+            &mut body_pairs,
+            &pairs,
+            &centres,
+            &radii,
+            &lever,
+        );
+        body_pairs.retain(|p| !p.never);
+        let mut table_joints: Vec<usize> =
+            tables.iter().flat_map(|t| t.joints().to_vec()).collect();
+        table_joints.sort_unstable();
+        table_joints.dedup();
         let mut clusters = Vec::new();
         let mut body_clusters = Vec::with_capacity(bodies.len());
         for body in &bodies {
@@ -361,73 +397,7 @@ impl LaneSpheres {
             }
             body_clusters.push((first_cluster, clusters.len()));
         }
-        let mut obstacles = Vec::with_capacity(scene.objects().len());
-        for o in scene.objects() {
-            let rot = o.pose.rotation.to_rotation_matrix().into_inner();
-            let shape = match o.shape.kind() {
-                ShapeKind::Sphere { radius } => Obstacle::Sphere {
-                    radius: *radius as f32,
-                },
-                ShapeKind::Box { half_extents } => Obstacle::Box {
-                    rows: std::array::from_fn(|k| rot[(k % 3, k / 3)] as f32),
-                    half: to_f32(half_extents),
-                },
-                ShapeKind::Cylinder {
-                    radius,
-                    half_length,
-                } => Obstacle::Cylinder {
-                    axis: to_f32(&rot.column(2).into_owned()),
-                    half_length: *half_length as f32,
-                    radius: *radius as f32,
-                    capsule: false,
-                },
-                ShapeKind::Capsule {
-                    radius,
-                    half_length,
-                } => Obstacle::Cylinder {
-                    axis: to_f32(&rot.column(2).into_owned()),
-                    half_length: *half_length as f32,
-                    radius: *radius as f32,
-                    capsule: true,
-                },
-                _ => return Err(unsupported("meshes or convex hulls in the scene")),
-            };
-            obstacles.push(LaneObstacle {
-                centre: to_f32(&o.pose.translation.vector),
-                bounding_radius: o.shape.bounding_radius() as f32 + PADDING,
-                near_radius: 0.0,
-                near_radius2: 0.0,
-                shape,
-            });
-        }
-        // Which obstacles each body can reach: test the sphere holding all its positions.
-        let mut reachable = Vec::new();
-        let mut body_obstacles = Vec::with_capacity(bodies.len());
-        for body in &bodies {
-            let c = Vector3::new(
-                body.centre[0] as f64,
-                body.centre[1] as f64,
-                body.centre[2] as f64,
-            );
-            let (centre, reach) = match body.joint {
-                Some(j) => chain.reach(j, &c),
-                None => (c, 0.0),
-            };
-            let centre = to_f32(&centre).map(F8::splat);
-            let radius = F8::splat((reach + body.radius as f64) as f32 + PADDING);
-            let first = reachable.len();
-            for obstacle in &obstacles {
-                if !reach.is_finite() || obstacle.touches::<false>(&centre, radius).any() {
-                    let near_radius = obstacle.bounding_radius + body.radius;
-                    reachable.push(LaneObstacle {
-                        near_radius,
-                        near_radius2: near_radius * near_radius,
-                        ..*obstacle
-                    });
-                }
-            }
-            body_obstacles.push((first, reachable.len()));
-        }
+        let (reachable, body_obstacles) = reachable_obstacles(chain, &bodies, scene)?;
         Ok(Self {
             cluster_world: vec![[F8::default(); 3]; clusters.len()],
             clusters_posed: vec![0; bodies.len()],
@@ -452,6 +422,10 @@ impl LaneSpheres {
             links_posed: vec![0; links.len()],
             spheres_posed: vec![0; links.len()],
             epoch: 0,
+            tables: tables.into(),
+            table_joints,
+            cells: vec![[0; LANES]; dof],
+            cells_posed: 0,
             bodies,
             links,
             centres,
@@ -462,11 +436,26 @@ impl LaneSpheres {
         })
     }
 
-    /// Whether any lane's robot, posed by `frames`, touches the scene or itself.
-    /// Allocation-free.
+    /// The same robot (`chain` the one it was built with) in another scene: only the obstacle
+    /// lists are rebuilt; the self-collision tables are shared.
+    pub fn with_scene(&self, chain: &LaneChain, scene: &Scene) -> Result<Self> {
+        let (reachable, body_obstacles) = reachable_obstacles(chain, &self.bodies, scene)?;
+        Ok(Self {
+            reachable,
+            body_obstacles,
+            ..self.clone()
+        })
+    }
+
+    /// Whether any lane's robot, posed by `frames` (the configurations `q[j][l]`, joint `j` of
+    /// lane `l`), touches the scene or itself. Allocation-free.
     #[inline(always)]
-    pub fn any_collision<const FUSED: bool>(&mut self, frames: &LaneFrames) -> bool {
-        self.collide::<false, FUSED>(frames)
+    pub fn any_collision<const FUSED: bool>(
+        &mut self,
+        q: &[[f64; LANES]],
+        frames: &LaneFrames,
+    ) -> bool {
+        self.collide::<false, FUSED>(q, frames)
     }
 
     /// Sets up [`Self::any_collision_swept`] for a straight joint-space segment of displacement
@@ -520,7 +509,7 @@ impl LaneSpheres {
         half: F8,
     ) -> bool {
         self.half = half;
-        self.collide::<true, FUSED>(frames)
+        self.collide::<true, FUSED>(&[], frames)
     }
 
     /// Radius `r` grown, when `SWEPT`, by `speed` times each lane's half-width.
@@ -552,7 +541,11 @@ impl LaneSpheres {
     }
 
     #[inline(always)]
-    fn collide<const SWEPT: bool, const FUSED: bool>(&mut self, frames: &LaneFrames) -> bool {
+    fn collide<const SWEPT: bool, const FUSED: bool>(
+        &mut self,
+        q: &[[f64; LANES]],
+        frames: &LaneFrames,
+    ) -> bool {
         self.epoch = self.epoch.wrapping_add(1);
         if self.epoch == 0 {
             // After 2³² batches: clear the stamps once.
@@ -564,6 +557,7 @@ impl LaneSpheres {
             ] {
                 stamps.iter_mut().for_each(|p| *p = 0);
             }
+            self.cells_posed = 0;
             self.epoch = 1;
         }
         // The obstacle and pair lists are moved out for the walk, so it can borrow them while
@@ -575,7 +569,7 @@ impl LaneSpheres {
             return true;
         }
         let body_pairs = std::mem::take(&mut self.body_pairs);
-        let hit = self.self_hit::<SWEPT, FUSED>(frames, &body_pairs);
+        let hit = self.self_hit::<SWEPT, FUSED>(q, frames, &body_pairs);
         self.body_pairs = body_pairs;
         hit
     }
@@ -640,6 +634,7 @@ impl LaneSpheres {
     #[inline(always)]
     fn self_hit<const SWEPT: bool, const FUSED: bool>(
         &mut self,
+        q: &[[f64; LANES]],
         frames: &LaneFrames,
         body_pairs: &[BodyPair],
     ) -> bool {
@@ -652,9 +647,23 @@ impl LaneSpheres {
                 F8::splat(pair.radius_sum2)
             };
             let (wa, wb) = (&self.body_world[pair.a], &self.body_world[pair.b]);
-            let lanes = F8::norm2::<FUSED>(&[wa[0] - wb[0], wa[1] - wb[1], wa[2] - wb[2]]).lt(rr2);
+            let mut lanes =
+                F8::norm2::<FUSED>(&[wa[0] - wb[0], wa[1] - wb[1], wa[2] - wb[2]]).lt(rr2);
             if !lanes.any() {
                 continue;
+            }
+            // Unswept lanes are single configurations: their cells answer when free.
+            if let (false, Some(t)) = (SWEPT, pair.table) {
+                if self.cells_posed != self.epoch {
+                    for &j in &self.table_joints {
+                        cells_of(&q[j], &mut self.cells[j]);
+                    }
+                    self.cells_posed = self.epoch;
+                }
+                lanes = lanes & self.tables[t].unknown(&self.cells);
+                if !lanes.any() {
+                    continue;
+                }
             }
             let (ba, rb) = (self.bodies[pair.a], self.body_radius::<SWEPT>(pair.b));
             if pair.whole {
@@ -928,10 +937,163 @@ fn group_pairs(
             radius_sum,
             radius_sum2: radius_sum * radius_sum,
             whole: end - k == na * nb,
+            table: None,
+            never: false,
         });
         k = end;
     }
     (body_pairs, grouped, merged)
+}
+
+/// Per body, copies of the scene's obstacles it can reach in some configuration (tested against
+/// the sphere holding all its positions), with the body's near radii folded in: the obstacles
+/// and each body's range of them.
+fn reachable_obstacles(
+    chain: &LaneChain,
+    bodies: &[Body],
+    scene: &Scene,
+) -> Result<ObstacleLists> {
+    let unsupported = |what: &str| PlanningError::Geometry {
+        reason: format!("lane-wise sphere checking does not take {what}"),
+    };
+    let mut obstacles = Vec::with_capacity(scene.objects().len());
+    for o in scene.objects() {
+        let rot = o.pose.rotation.to_rotation_matrix().into_inner();
+        let shape = match o.shape.kind() {
+            ShapeKind::Sphere { radius } => Obstacle::Sphere {
+                radius: *radius as f32,
+            },
+            ShapeKind::Box { half_extents } => Obstacle::Box {
+                rows: std::array::from_fn(|k| rot[(k % 3, k / 3)] as f32),
+                half: to_f32(half_extents),
+            },
+            ShapeKind::Cylinder {
+                radius,
+                half_length,
+            } => Obstacle::Cylinder {
+                axis: to_f32(&rot.column(2).into_owned()),
+                half_length: *half_length as f32,
+                radius: *radius as f32,
+                capsule: false,
+            },
+            ShapeKind::Capsule {
+                radius,
+                half_length,
+            } => Obstacle::Cylinder {
+                axis: to_f32(&rot.column(2).into_owned()),
+                half_length: *half_length as f32,
+                radius: *radius as f32,
+                capsule: true,
+            },
+            _ => return Err(unsupported("meshes or convex hulls in the scene")),
+        };
+        obstacles.push(LaneObstacle {
+            centre: to_f32(&o.pose.translation.vector),
+            bounding_radius: o.shape.bounding_radius() as f32 + PADDING,
+            near_radius: 0.0,
+            near_radius2: 0.0,
+            shape,
+        });
+    }
+    let mut reachable = Vec::new();
+    let mut body_obstacles = Vec::with_capacity(bodies.len());
+    for body in bodies {
+        let c = Vector3::new(
+            body.centre[0] as f64,
+            body.centre[1] as f64,
+            body.centre[2] as f64,
+        );
+        let (centre, reach) = match body.joint {
+            Some(j) => chain.reach(j, &c),
+            None => (c, 0.0),
+        };
+        let centre = to_f32(&centre).map(F8::splat);
+        let radius = F8::splat((reach + body.radius as f64) as f32 + PADDING);
+        let first = reachable.len();
+        for obstacle in &obstacles {
+            if !reach.is_finite() || obstacle.touches::<false>(&centre, radius).any() {
+                let near_radius = obstacle.bounding_radius + body.radius;
+                reachable.push(LaneObstacle {
+                    near_radius,
+                    near_radius2: near_radius * near_radius,
+                    ..*obstacle
+                });
+            }
+        }
+        body_obstacles.push((first, reachable.len()));
+    }
+    Ok((reachable, body_obstacles))
+}
+
+/// Builds the self-collision tables of the body pairs whose relative pose depends on at most
+/// [`MAX_JOINTS`] revolute joints (the second body a descendant of the first), and records each
+/// in its pair's `table`.
+#[allow(clippy::too_many_arguments)] // the robot's tables, read where `new` built them
+fn self_tables(
+    chain: &LaneChain,
+    bodies: &[Body],
+    links: &[LaneLink],
+    body_pairs: &mut [BodyPair],
+    link_pairs: &[IndexPair],
+    centres: &[[f32; 3]],
+    radii: &[f32],
+    lever: &[f64],
+) -> Vec<SelfTable> {
+    let dof = chain.dof();
+    let mut tables = Vec::new();
+    for pair in body_pairs.iter_mut() {
+        let (a_joint, Some(b_joint)) = (bodies[pair.a].joint, bodies[pair.b].joint) else {
+            continue;
+        };
+        // The joints from the second body's up to (not including) the first body's.
+        let mut joints = Vec::new();
+        let mut j = Some(b_joint);
+        while j.is_some() && j != a_joint {
+            let i = j.unwrap_or_default();
+            joints.push(i);
+            j = chain.parent(i);
+        }
+        if j != a_joint
+            || joints.is_empty()
+            || joints.len() > MAX_JOINTS
+            || joints.iter().any(|&i| chain.is_prismatic(i))
+        {
+            continue;
+        }
+        // The spheres of the checked link pairs, and their pairs.
+        let (mut on_a, mut on_b) = (Vec::new(), Vec::new());
+        let mut sphere_pairs = Vec::new();
+        let table_sphere = |s: usize| TableSphere {
+            centre: centres[s],
+            radius: radii[s],
+            arm: joints.iter().map(|&k| lever[s * dof + k]).sum::<f64>() as f32,
+        };
+        for &(la, lb) in &link_pairs[pair.first..pair.end] {
+            let (la, lb) = (links[la], links[lb]);
+            let (ia, ib) = (on_a.len(), on_b.len());
+            on_a.extend((la.first..la.end).map(table_sphere));
+            on_b.extend((lb.first..lb.end).map(table_sphere));
+            for i in ia..on_a.len() {
+                sphere_pairs.extend((ib..on_b.len()).map(|j| (i, j)));
+            }
+        }
+        let table = SelfTable::build(
+            chain,
+            joints,
+            (a_joint, &on_a),
+            (b_joint, &on_b),
+            &sphere_pairs,
+        );
+        // A pair free in every cell never touches: no test at all. A table that rarely
+        // answers costs more lookups than it saves.
+        if table.free_fraction() == 1.0 {
+            pair.never = true;
+        } else if table.free_fraction() >= MIN_FREE_FRACTION {
+            pair.table = Some(tables.len());
+            tables.push(table);
+        }
+    }
+    tables
 }
 
 /// The turned frame a body moves with (the world frame for a fixed body).

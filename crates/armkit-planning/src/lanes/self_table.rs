@@ -1,0 +1,204 @@
+//! Self-collision tables: for two bodies whose relative pose depends on at most three revolute
+//! joints (a wrist against the forearm, the upper arm against the base), one bit per cell of
+//! those joints' angles, set when no checked sphere pair of the two bodies can touch anywhere
+//! in the cell. A lookup replaces the sphere tests of the lanes whose cells are set.
+//!
+//! The relative pose of a body and its descendant is a function of the joints between them
+//! only, and 2π-periodic in each revolute joint, so a table covers one period in `2ᵏ` cells
+//! per joint. A cell is set when, at its centre, every sphere pair is farther apart than its
+//! padded radii plus the distance the spheres can move within the cell (their lever arms
+//! about the table's joints times half a cell, [`super::LaneChain::lever_arms`]) plus
+//! [`MARGIN`] for the single-precision rounding of the table's own forward kinematics. A set
+//! cell is therefore free in exact arithmetic for every configuration in it; an unset cell
+//! says nothing, and its lanes are tested sphere by sphere.
+
+use super::chain::{LaneChain, LaneFrame};
+use super::f8::{F8, LANES, M8};
+
+/// Distance added to every cell's clearance bound \[m\]: far above the rounding of posing the
+/// cell centres in single precision (micrometres).
+pub const MARGIN: f32 = 1e-4;
+
+/// Cells per joint, as a power of two, for tables over one, two and three joints (4 096
+/// cells of 1.5 mrad; 256² of 25 mrad; 32³ of 0.2 rad: 512 B to 8 KiB of bits).
+fn cells_log2(joints: usize) -> u32 {
+    match joints {
+        1 => 12,
+        2 => 8,
+        _ => 5,
+    }
+}
+
+/// Cells per period of the joint angles given to [`SelfTable::unknown`], as a power of two (the
+/// finest table's); a table of `2^shift` cells per joint reads the top `shift` bits.
+pub const FINE_SHIFT: u32 = 12;
+
+/// Largest number of joints a table spans.
+pub const MAX_JOINTS: usize = 3;
+
+/// A sphere of one of the two bodies, in its body's turned frame: centre \[m\], padded radius
+/// \[m\], and the sum of its lever arms about the table's joints \[m/rad\].
+#[derive(Clone, Copy, Debug)]
+pub struct TableSphere {
+    pub centre: [f32; 3],
+    pub radius: f32,
+    pub arm: f32,
+}
+
+/// The free cells of one body pair.
+#[derive(Clone, Debug)]
+pub struct SelfTable {
+    /// The joints the relative pose depends on (one to [`MAX_JOINTS`]).
+    joints: Vec<usize>,
+    /// Cells per joint: `1 << shift`.
+    shift: u32,
+    /// Bit `Σₘ cₘ << (shift·m)` set when cell `(c₀, c₁, …)` is free.
+    bits: Vec<u64>,
+}
+
+impl SelfTable {
+    /// The table of the spheres `a` (moving with joint `a_joint`, or fixed in the world) and `b`
+    /// (moving with `b_joint`) whose relative pose depends on `joints` only (revolute,
+    /// descendants of `a_joint` on the way to `b_joint`), over the sphere pairs `pairs`
+    /// (indices into `a` and `b`).
+    pub fn build(
+        chain: &LaneChain,
+        joints: Vec<usize>,
+        a: (Option<usize>, &[TableSphere]),
+        b: (usize, &[TableSphere]),
+        pairs: &[(usize, usize)],
+    ) -> Self {
+        let shift = cells_log2(joints.len());
+        let per_joint = 1usize << shift;
+        let cell_count = 1usize << (shift * joints.len() as u32);
+        let width = std::f64::consts::TAU / per_joint as f64;
+        let half = (0.5 * width) as f32;
+        let mut q = vec![[0.0; LANES]; chain.dof()];
+        let mut frames = chain.frames();
+        let mut bits = vec![0u64; cell_count.div_ceil(64)];
+        let mut posed_a = vec![[F8::default(); 3]; a.1.len()];
+        let mut posed_b = vec![[F8::default(); 3]; b.1.len()];
+        for first in (0..cell_count).step_by(LANES) {
+            for (m, &j) in joints.iter().enumerate() {
+                for (l, v) in q[j].iter_mut().enumerate() {
+                    let cell = ((first + l) >> (shift * m as u32)) & (per_joint - 1);
+                    *v = (cell as f64 + 0.5) * width;
+                }
+            }
+            chain.forward::<false>(&q, &mut frames);
+            let frame_a = a.0.map_or(&LaneFrame::IDENTITY, |j| frames.joint(j));
+            for (p, s) in posed_a.iter_mut().zip(a.1) {
+                *p = frame_a.point::<false>(&s.centre);
+            }
+            for (p, s) in posed_b.iter_mut().zip(b.1) {
+                *p = frames.joint(b.0).point::<false>(&s.centre);
+            }
+            let mut touch = [false; LANES];
+            for &(i, j) in pairs {
+                let (sa, sb) = (&a.1[i], &b.1[j]);
+                let reach = sa.radius + sb.radius + (sa.arm + sb.arm) * half + MARGIN;
+                let (pa, pb) = (&posed_a[i], &posed_b[j]);
+                let d = [pa[0] - pb[0], pa[1] - pb[1], pa[2] - pb[2]];
+                let near = F8::norm2::<false>(&d).lt(F8::splat(reach * reach));
+                for (t, n) in touch.iter_mut().zip(near.0) {
+                    *t |= n != 0;
+                }
+            }
+            for (l, &t) in touch.iter().enumerate() {
+                let cell = first + l;
+                if !t && cell < cell_count {
+                    bits[cell / 64] |= 1 << (cell % 64);
+                }
+            }
+        }
+        Self {
+            joints,
+            shift,
+            bits,
+        }
+    }
+
+    /// Joints whose cells [`Self::free`] reads.
+    pub fn joints(&self) -> &[usize] {
+        &self.joints
+    }
+
+    /// The lanes whose cells are not free (to be tested sphere by sphere); `cells[j][l]` is lane `l`'s cell of joint `j` at
+    /// [`FINE_SHIFT`] ([`cells_of`]).
+    #[inline(always)]
+    pub fn unknown(&self, cells: &[[u32; LANES]]) -> M8 {
+        let coarse = FINE_SHIFT - self.shift;
+        let mut index = [0u32; LANES];
+        for (m, &j) in self.joints.iter().enumerate() {
+            let s = self.shift * m as u32;
+            for (i, &c) in index.iter_mut().zip(&cells[j]) {
+                *i |= (c >> coarse) << s;
+            }
+        }
+        let mut out = [0i32; LANES];
+        for (o, &i) in out.iter_mut().zip(&index) {
+            let word = self.bits[(i / 64) as usize];
+            *o = (((word >> (i % 64)) & 1) as i32) - 1;
+        }
+        M8(out)
+    }
+
+    /// Fraction of free cells (for tests and reports).
+    pub fn free_fraction(&self) -> f64 {
+        let set: u32 = self.bits.iter().map(|w| w.count_ones()).sum();
+        set as f64 / (1u64 << (self.shift * self.joints.len() as u32)) as f64
+    }
+}
+
+/// Each lane's cell of the angles `q` [rad] at `n = 2^FINE_SHIFT` cells per period:
+/// `⌊q / w⌋ mod n` for the cell width `w = 2π / n` (`|q|` at most [`super::MAX_ANGLE`]). The
+/// cell of a coarser table is its top bits, `⌊q / (2ᵏ·w)⌋ = ⌊⌊q / w⌋ / 2ᵏ⌋`.
+///
+/// In single precision, without a float-to-integer conversion: `q / w − ½` is rounded to an
+/// integer by adding `1.5·2²³` (whose mantissa then holds it plus 2²², a multiple of `n`).
+/// A lane on a cell boundary may land in either cell, and one within 2⁻¹⁰ of a cell (1.5 µrad)
+/// of it in the neighbouring one, which [`MARGIN`] covers.
+#[inline(always)]
+pub fn cells_of(q: &[f64; LANES], out: &mut [u32; LANES]) {
+    const ROUND: f32 = 12_582_912.0;
+    let scale = (1u32 << FINE_SHIFT) as f32 / std::f32::consts::TAU;
+    let mask = (1u32 << FINE_SHIFT) - 1;
+    for (o, &v) in out.iter_mut().zip(q) {
+        *o = (((v as f32) * scale - 0.5) + ROUND).to_bits() & mask;
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn cells_are_floors_of_the_angle_over_the_width_modulo_a_period() {
+        let n = 1i64 << FINE_SHIFT;
+        let w = std::f64::consts::TAU / n as f64;
+        let mut q = [0.0; LANES];
+        let mut out = [0; LANES];
+        let mut worst: f64 = 0.0;
+        for k in 0..40_000 {
+            for (l, v) in q.iter_mut().enumerate() {
+                *v = -16.0 + 32.0 * ((k * LANES + l) as f64 * 0.618_033_988_749).fract();
+            }
+            cells_of(&q, &mut out);
+            for (&v, &c) in q.iter().zip(&out) {
+                let exact = (v / w).floor() as i64;
+                assert!(c < n as u32);
+                // The cell found is the exact one, or a neighbour that `v` is within
+                // 2⁻¹⁰ of a cell of.
+                let off = (c as i64 - exact).rem_euclid(n);
+                let beyond = match off {
+                    0 => 0.0,
+                    1 => (exact + 1) as f64 - v / w,
+                    o if o == n - 1 => v / w - exact as f64,
+                    _ => panic!("{v} in cell {c}, not {exact} mod {n}"),
+                };
+                worst = worst.max(beyond);
+            }
+        }
+        assert!(worst < 1.0 / 1024.0, "{worst}");
+    }
+}
