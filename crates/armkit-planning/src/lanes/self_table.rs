@@ -20,12 +20,12 @@ use super::f8::{F8, LANES, M8};
 pub const MARGIN: f32 = 1e-4;
 
 /// Cells per joint, as a power of two, for tables over one, two and three joints (4 096
-/// cells of 1.5 mrad; 256² of 25 mrad; 32³ of 0.2 rad: 512 B to 8 KiB of bits).
+/// cells of 1.5 mrad; 256² of 25 mrad; 64³ of 98 mrad: 512 B to 32 KiB of bits).
 fn cells_log2(joints: usize) -> u32 {
     match joints {
         1 => 12,
         2 => 8,
-        _ => 5,
+        _ => 6,
     }
 }
 

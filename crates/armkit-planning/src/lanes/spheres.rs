@@ -948,11 +948,7 @@ fn group_pairs(
 /// Per body, copies of the scene's obstacles it can reach in some configuration (tested against
 /// the sphere holding all its positions), with the body's near radii folded in: the obstacles
 /// and each body's range of them.
-fn reachable_obstacles(
-    chain: &LaneChain,
-    bodies: &[Body],
-    scene: &Scene,
-) -> Result<ObstacleLists> {
+fn reachable_obstacles(chain: &LaneChain, bodies: &[Body], scene: &Scene) -> Result<ObstacleLists> {
     let unsupported = |what: &str| PlanningError::Geometry {
         reason: format!("lane-wise sphere checking does not take {what}"),
     };
