@@ -36,6 +36,11 @@ impl Tree {
         }
     }
 
+    /// Joint count of the nodes.
+    pub fn dim(&self) -> usize {
+        self.dim
+    }
+
     /// Removes every node, keeping the storage.
     pub fn clear(&mut self) {
         self.states.clear();

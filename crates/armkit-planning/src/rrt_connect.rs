@@ -11,7 +11,11 @@
 //! * balance: the smaller tree is the one extended, so neither tree grows alone into a dead end.
 //!
 //! Before any sampling the direct start → goal edges are tried. Both trees live in flat arrays
-//! sized once per call, so the extend/connect loop does not allocate until they outgrow it.
+//! kept per thread between calls ([`Storage`]): the extend/connect loop does not allocate
+//! until they outgrow it, and repeated planning neither allocates nor touches fresh memory
+//! (fresh pages of a large allocation cost more than a whole easy problem).
+
+use std::cell::Cell;
 
 use crate::error::Result;
 use crate::goal::{prepare, Goal};
@@ -23,6 +27,48 @@ use crate::termination::{Clock, Termination};
 
 /// Nodes preallocated per tree.
 const TREE_CAPACITY: usize = 4096;
+
+/// The two trees and their dynamic-domain radii, reused by the next call on the same thread.
+struct Storage {
+    a: Tree,
+    b: Tree,
+    ra: Vec<f64>,
+    rb: Vec<f64>,
+}
+
+impl Storage {
+    fn new(dim: usize) -> Self {
+        Self {
+            a: Tree::with_capacity(dim, TREE_CAPACITY),
+            b: Tree::with_capacity(dim, TREE_CAPACITY),
+            ra: Vec::with_capacity(TREE_CAPACITY),
+            rb: Vec::with_capacity(TREE_CAPACITY),
+        }
+    }
+
+    /// This thread's storage for `dim` joints, emptied (new when there is none, or it is for
+    /// another dimension or already in use by an enclosing call).
+    fn take(dim: usize) -> Self {
+        let mut storage = STORAGE
+            .with(Cell::take)
+            .filter(|s| s.a.dim() == dim)
+            .unwrap_or_else(|| Self::new(dim));
+        storage.a.clear();
+        storage.b.clear();
+        storage.ra.clear();
+        storage.rb.clear();
+        storage
+    }
+
+    /// Keeps the storage for the next call.
+    fn put_back(self) {
+        STORAGE.with(|s| s.set(Some(self)));
+    }
+}
+
+thread_local! {
+    static STORAGE: Cell<Option<Storage>> = const { Cell::new(None) };
+}
 
 /// RRT-Connect parameters.
 #[derive(Clone, Debug, PartialEq)]
@@ -94,16 +140,33 @@ impl RrtConnect {
             }
         }
 
+        let mut storage = Storage::take(start.len());
+        let solution = self.grow(mv, start, goal, &goals, &clock, checks0, &mut storage);
+        storage.put_back();
+        Ok(solution)
+    }
+
+    /// The two-tree search from `start` to the valid `goals` (indices into `goal`'s
+    /// configurations) in `storage`'s emptied trees.
+    #[allow(clippy::too_many_arguments)] // the call's problem, clock and storage, passed on
+    fn grow(
+        &self,
+        mv: &mut impl MotionValidator,
+        start: &[f64],
+        goal: &Goal,
+        goals: &[usize],
+        clock: &Clock,
+        checks0: u64,
+        storage: &mut Storage,
+    ) -> Solution {
+        let configs = goal.configurations();
         let space = mv.space().clone();
         let dim = space.dim();
-        let mut a = Tree::with_capacity(dim, TREE_CAPACITY);
-        let mut b = Tree::with_capacity(dim, TREE_CAPACITY);
+        let Storage { a, b, ra, rb } = storage;
         // Dynamic-domain radius per node (squared; infinite until an extension fails).
-        let mut ra: Vec<f64> = Vec::with_capacity(TREE_CAPACITY);
-        let mut rb: Vec<f64> = Vec::with_capacity(TREE_CAPACITY);
         a.push(start, NO_PARENT);
         ra.push(f64::INFINITY);
-        for &g in &goals {
+        for &g in goals {
             b.push(&configs[g], NO_PARENT);
             rb.push(f64::INFINITY);
         }
@@ -116,7 +179,7 @@ impl RrtConnect {
         let mut iteration = 0u64;
         loop {
             if clock.expired(iteration) {
-                return Ok(finish(mv, &clock, checks0, Vec::new(), None, iteration));
+                return finish(mv, clock, checks0, Vec::new(), None, iteration);
             }
             iteration += 1;
             let lone = self.dynamic_domain && a.len() == 1 && ra[0].is_finite();
@@ -136,7 +199,7 @@ impl RrtConnect {
                 match sampler.sample_near(&space, &mut q_rand, a.state(0), ra[0]) {
                     Some(d2) => (0, d2),
                     None => {
-                        self.next_tree(&mut a, &mut b, &mut ra, &mut rb, &mut a_is_start);
+                        self.next_tree(a, b, ra, rb, &mut a_is_start);
                         continue;
                     }
                 }
@@ -151,7 +214,7 @@ impl RrtConnect {
             let domain2 = ra[near as usize];
             if self.dynamic_domain && d2 > domain2 {
                 // Outside the nearest node's domain: drop the sample, check nothing.
-                self.next_tree(&mut a, &mut b, &mut ra, &mut rb, &mut a_is_start);
+                self.next_tree(a, b, ra, rb, &mut a_is_start);
                 continue;
             }
             if d2 > range2 {
@@ -167,13 +230,13 @@ impl RrtConnect {
                     ra[near as usize] = domain2 * (1.0 + DOMAIN_RATE).powi(2);
                 }
                 // Greedy connect of tree `b` to the new node.
-                let joint = connect(mv, &space, &mut b, &q_new, &mut q_rand, range2, self.range);
+                let joint = connect(mv, &space, b, &q_new, &mut q_rand, range2, self.range);
                 rb.resize(b.len(), f64::INFINITY);
                 if let Some(joint) = joint {
                     let (start_tree, start_node, goal_tree, goal_node) = if a_is_start {
-                        (&a, added, &b, joint)
+                        (&*a, added, &*b, joint)
                     } else {
-                        (&b, joint, &a, added)
+                        (&*b, joint, &*a, added)
                     };
                     let mut path = Vec::new();
                     start_tree.path_from_root(start_node, &mut path);
@@ -186,7 +249,7 @@ impl RrtConnect {
                     debug_assert!(root < goal_roots);
                     path.extend(tail.into_iter().rev());
                     let g = goals[root as usize];
-                    return Ok(finish(mv, &clock, checks0, path, Some(g), iteration));
+                    return finish(mv, clock, checks0, path, Some(g), iteration);
                 }
             } else if self.dynamic_domain {
                 let r = &mut ra[near as usize];
@@ -196,7 +259,7 @@ impl RrtConnect {
                     DOMAIN_RADIUS * DOMAIN_RADIUS
                 };
             }
-            self.next_tree(&mut a, &mut b, &mut ra, &mut rb, &mut a_is_start);
+            self.next_tree(a, b, ra, rb, &mut a_is_start);
         }
     }
 
