@@ -2,9 +2,10 @@
 //!
 //! Trees in these problems hold tens to a few thousand nodes of dimension ≤ 7; at that size a
 //! linear scan is cheap and handles continuous (wrapping) joints without special cases. States
-//! are kept twice: node-major for reading one state, and joint-major (one column per joint) so
-//! that the scan computes the distances of 8 nodes at once in independent lanes, which the
-//! compiler turns into SIMD code.
+//! are kept twice: node-major for reading one state, and in blocks of 8 nodes stored joint by
+//! joint (padded with +∞ to whole blocks) so that the scan computes the distances of 8 nodes
+//! at once in independent lanes, which the compiler turns into SIMD code, even for a tree of
+//! one node.
 
 use crate::state_space::JointSpace;
 
@@ -17,8 +18,9 @@ pub const NO_PARENT: u32 = u32::MAX;
 pub struct Tree {
     dim: usize,
     states: Vec<f64>,
-    /// `columns[j][i]`: joint `j` of node `i`.
-    columns: Vec<Vec<f64>>,
+    /// Joint `j` of node `i` at `(i / LANES)·dim·LANES + j·LANES + i % LANES`; +∞ past the last
+    /// node, to the end of its block (so padding is never nearest).
+    blocks: Vec<f64>,
     parents: Vec<u32>,
 }
 
@@ -31,7 +33,7 @@ impl Tree {
         Self {
             dim,
             states: Vec::with_capacity(dim * capacity),
-            columns: (0..dim).map(|_| Vec::with_capacity(capacity)).collect(),
+            blocks: Vec::with_capacity(dim * capacity.next_multiple_of(LANES)),
             parents: Vec::with_capacity(capacity),
         }
     }
@@ -44,7 +46,7 @@ impl Tree {
     /// Removes every node, keeping the storage.
     pub fn clear(&mut self) {
         self.states.clear();
-        self.columns.iter_mut().for_each(Vec::clear);
+        self.blocks.clear();
         self.parents.clear();
     }
 
@@ -63,9 +65,15 @@ impl Tree {
     /// Adds a node; returns its index.
     #[inline]
     pub fn push(&mut self, q: &[f64], parent: u32) -> u32 {
+        let n = self.parents.len();
         self.states.extend_from_slice(&q[..self.dim]);
-        for (c, &v) in self.columns.iter_mut().zip(q) {
-            c.push(v);
+        if n % LANES == 0 {
+            self.blocks
+                .resize(self.blocks.len() + self.dim * LANES, f64::INFINITY);
+        }
+        let block = (n / LANES) * self.dim * LANES;
+        for (j, &v) in q[..self.dim].iter().enumerate() {
+            self.blocks[block + j * LANES + n % LANES] = v;
         }
         self.parents.push(parent);
         (self.parents.len() - 1) as u32
@@ -108,42 +116,8 @@ impl Tree {
                     best = (i as u32, acc);
                 }
             }
-        } else if self.len() < LANES {
-            // Too few nodes for a block (the common case while dynamic-domain sampling rejects
-            // most samples near a small tree).
-            best = scan(&self.states, d, q, w, 0, best);
         } else {
-            // Blocks of LANES nodes, joint by joint: independent lanes, vectorised; each lane
-            // keeps its own best (a select, no branch), reduced after the scan.
-            let n = self.len();
-            let blocks = n / LANES;
-            let mut lane_d = [f64::INFINITY; LANES];
-            let mut lane_i = [0u32; LANES];
-            for b in 0..blocks {
-                let base = b * LANES;
-                let mut acc = [0.0f64; LANES];
-                for (j, col) in self.columns.iter().enumerate() {
-                    let col = &col[base..base + LANES];
-                    let (qj, wj) = (q[j], w[j]);
-                    for k in 0..LANES {
-                        let x = col[k] - qj;
-                        acc[k] += wj * x * x;
-                    }
-                }
-                for k in 0..LANES {
-                    let closer = acc[k] < lane_d[k];
-                    lane_d[k] = if closer { acc[k] } else { lane_d[k] };
-                    lane_i[k] = if closer { (base + k) as u32 } else { lane_i[k] };
-                }
-            }
-            for k in 0..LANES {
-                // Ties go to the lower index, as in a plain scan.
-                if lane_d[k] < best.1 || (lane_d[k] == best.1 && lane_i[k] < best.0) {
-                    best = (lane_i[k], lane_d[k]);
-                }
-            }
-            let tail = blocks * LANES;
-            best = scan(&self.states[tail * d..], d, q, w, tail, best);
+            best = scan_blocks(&self.blocks, q, w);
         }
         (best.1.is_finite()).then_some(best)
     }
@@ -170,24 +144,51 @@ impl Tree {
     }
 }
 
-/// Node-major scan of `states` (`d` values per node, the first being node `first`) for the
-/// node nearest to `q` under weights `w`; returns `best` (index, squared distance) improved.
+/// The node nearest to `q` in `blocks` (laid out as a tree's, `q.len()` joints per node) and
+/// its squared distance (lowest index among equals). Compiled for AVX2 where the CPU has it
+/// (four `f64` per instruction; multiplies and adds unfused, so every CPU finds the same node).
+#[inline]
+fn scan_blocks(blocks: &[f64], q: &[f64], w: &[f64]) -> (u32, f64) {
+    #[cfg(target_arch = "x86_64")]
+    if std::arch::is_x86_feature_detected!("avx2") {
+        // SAFETY: the CPU supports AVX2, the only feature the function enables.
+        return unsafe { scan_blocks_avx2(blocks, q, w) };
+    }
+    scan_blocks_portable(blocks, q, w)
+}
+
+/// [`scan_blocks_portable`] compiled for AVX2.
+#[cfg(target_arch = "x86_64")]
+#[target_feature(enable = "avx2")]
+unsafe fn scan_blocks_avx2(blocks: &[f64], q: &[f64], w: &[f64]) -> (u32, f64) {
+    scan_blocks_portable(blocks, q, w)
+}
+
+/// Block by block, joint by joint: independent lanes, vectorised; each lane keeps its own best
+/// (a select, no branch), reduced at the end.
 #[inline(always)]
-fn scan(
-    states: &[f64],
-    d: usize,
-    q: &[f64],
-    w: &[f64],
-    first: usize,
-    mut best: (u32, f64),
-) -> (u32, f64) {
-    for (i, s) in states.chunks_exact(d).enumerate() {
-        let mut acc = 0.0;
-        for ((a, b), w) in s.iter().zip(q).zip(w) {
-            acc += w * (a - b) * (a - b);
+fn scan_blocks_portable(blocks: &[f64], q: &[f64], w: &[f64]) -> (u32, f64) {
+    let mut lane_d = [f64::INFINITY; LANES];
+    let mut lane_i = [0u32; LANES];
+    for (b, block) in blocks.chunks_exact(q.len() * LANES).enumerate() {
+        let mut acc = [0.0f64; LANES];
+        for (joint, (&qj, &wj)) in block.chunks_exact(LANES).zip(q.iter().zip(w)) {
+            for k in 0..LANES {
+                let x = joint[k] - qj;
+                acc[k] += wj * x * x;
+            }
         }
-        if acc < best.1 {
-            best = ((first + i) as u32, acc);
+        let base = (b * LANES) as u32;
+        for k in 0..LANES {
+            let closer = acc[k] < lane_d[k];
+            lane_d[k] = if closer { acc[k] } else { lane_d[k] };
+            lane_i[k] = if closer { base + k as u32 } else { lane_i[k] };
+        }
+    }
+    let mut best = (0u32, f64::INFINITY);
+    for k in 0..LANES {
+        if lane_d[k] < best.1 || (lane_d[k] == best.1 && lane_i[k] < best.0) {
+            best = (lane_i[k], lane_d[k]);
         }
     }
     best
