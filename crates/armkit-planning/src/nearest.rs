@@ -193,3 +193,64 @@ fn scan_blocks_portable(blocks: &[f64], q: &[f64], w: &[f64]) -> (u32, f64) {
     }
     best
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::state_space::Sampler;
+
+    /// The nearest node by a plain scan of every state (lowest index among equals).
+    fn brute_force(tree: &Tree, space: &JointSpace, q: &[f64]) -> (u32, f64) {
+        let mut best = (0, f64::INFINITY);
+        for i in 0..tree.len() as u32 {
+            let d = space.distance_squared(tree.state(i), q);
+            if d < best.1 {
+                best = (i, d);
+            }
+        }
+        best
+    }
+
+    #[test]
+    fn nearest_matches_a_plain_scan_across_block_boundaries_and_ties() {
+        let space = JointSpace::new(&[-3.0; 6], &[3.0; 6])
+            .unwrap()
+            .with_weights(&[1.0, 2.0, 0.5, 1.0, 1.5, 1.0])
+            .unwrap();
+        let mut sampler = Sampler::new(3);
+        let mut tree = Tree::with_capacity(6, 4);
+        let mut q = [0.0; 6];
+        assert_eq!(tree.nearest(&space, &q), None);
+        for round in 0..3 {
+            tree.clear();
+            for n in 1..=41u32 {
+                sampler.sample(&space, &mut q);
+                // Every fifth node repeats an earlier one: equal distances.
+                let node = if n % 5 == 0 {
+                    tree.state(n / 3).to_vec()
+                } else {
+                    q.to_vec()
+                };
+                assert_eq!(tree.push(&node, n - 1), n - 1);
+                for _ in 0..20 {
+                    sampler.sample(&space, &mut q);
+                    let probe = if round == 1 {
+                        tree.state(n / 2).to_vec()
+                    } else {
+                        q.to_vec()
+                    };
+                    let (i, d) = tree.nearest(&space, &probe).unwrap();
+                    assert_eq!((i, d), brute_force(&tree, &space, &probe), "{n} nodes");
+                }
+            }
+        }
+        // Wrapping joints take the shortest way round.
+        let wrapping = JointSpace::with_continuous(&[-3.0; 2], &[3.0; 2], &[true, false]).unwrap();
+        let mut tree = Tree::with_capacity(2, 8);
+        tree.push(&[2.9, 0.0], NO_PARENT);
+        tree.push(&[0.0, 0.0], 0);
+        let (i, d) = tree.nearest(&wrapping, &[-2.9, 0.0]).unwrap();
+        assert_eq!(i, 0);
+        assert!((d - (2.0 * std::f64::consts::PI - 5.8).powi(2)).abs() < 1e-12);
+    }
+}
