@@ -275,27 +275,16 @@ impl Sampler {
         centre: &[f64],
         radius2: f64,
     ) -> Option<f64> {
-        let dim = space.dim().min(out.len()).min(centre.len());
-        let mut d2 = 0.0;
-        for (k, o) in out[..dim].chunks_mut(2).enumerate() {
-            for ((v, u), i) in o.iter_mut().zip(self.two_units()).zip(2 * k..) {
-                *v = space.at_fraction(i, u);
-                let d = space.joint_difference(i, centre[i], *v);
-                d2 += space.weights[i] * d * d;
-            }
-            if d2 > radius2 {
-                return None;
-            }
-        }
-        Some(d2)
+        self.draw_within(space, out, centre, radius2, |i, u| space.at_fraction(i, u))
     }
 
     /// A uniform sample of the part of the ball of radius `sqrt(radius2)` about `centre`
     /// (weighted distance) inside the joint limits, and its squared distance to `centre`:
-    /// uniform in the box that bounds that part, rejected until inside the ball (about two
-    /// draws in six dimensions, against hundreds for uniform samples of the whole space when
-    /// the ball is small). `None` for spaces with continuous joints (their ball wraps) or
-    /// after 64 rejections. Allocation-free.
+    /// uniform in the box that bounds that part, rejected until inside the ball (in six
+    /// dimensions π³/48 of a box is ball, so about 1.5 draws for a ball inside the limits,
+    /// more when the limits clip it; the whole space can need hundreds when the ball is
+    /// small). `None` for spaces with continuous joints (their ball wraps) or after 64
+    /// rejections. Allocation-free.
     #[inline]
     pub fn sample_in_ball(
         &mut self,
@@ -307,26 +296,41 @@ impl Sampler {
         if space.has_continuous() {
             return None;
         }
-        let dim = space.dim().min(out.len()).min(centre.len());
         let radius = radius2.sqrt();
-        'draw: for _ in 0..64 {
-            let mut d2 = 0.0;
-            for (k, o) in out[..dim].chunks_mut(2).enumerate() {
-                for ((v, u), i) in o.iter_mut().zip(self.two_units()).zip(2 * k..) {
-                    let half = radius / space.weights[i].sqrt();
-                    let lo = space.lower[i].max(centre[i] - half);
-                    let hi = space.upper[i].min(centre[i] + half);
-                    *v = lo + u * (hi - lo);
-                    let d = *v - centre[i];
-                    d2 += space.weights[i] * d * d;
-                }
-                if d2 > radius2 {
-                    continue 'draw;
-                }
+        let in_box = |i: usize, u: f64| {
+            let half = radius / space.weights[i].sqrt();
+            let lo = space.lower[i].max(centre[i] - half);
+            let hi = space.upper[i].min(centre[i] + half);
+            lo + u * (hi - lo)
+        };
+        (0..64).find_map(|_| self.draw_within(space, out, centre, radius2, in_box))
+    }
+
+    /// Draws `out` two joints per 64 random bits, joint `i` as `value(i, u)` for a uniform
+    /// `u`, and gives up (`None`) as soon as the joints so far are farther than
+    /// `sqrt(radius2)` from `centre`; else the squared distance.
+    #[inline(always)]
+    fn draw_within(
+        &mut self,
+        space: &JointSpace,
+        out: &mut [f64],
+        centre: &[f64],
+        radius2: f64,
+        value: impl Fn(usize, f64) -> f64,
+    ) -> Option<f64> {
+        let dim = space.dim().min(out.len()).min(centre.len());
+        let mut d2 = 0.0;
+        for (k, o) in out[..dim].chunks_mut(2).enumerate() {
+            for ((v, u), i) in o.iter_mut().zip(self.two_units()).zip(2 * k..) {
+                *v = value(i, u);
+                let d = space.joint_difference(i, centre[i], *v);
+                d2 += space.weights[i] * d * d;
             }
-            return Some(d2);
+            if d2 > radius2 {
+                return None;
+            }
         }
-        None
+        Some(d2)
     }
 
     /// Two uniform numbers in [0, 1) from one 64-bit draw, 32 bits each.

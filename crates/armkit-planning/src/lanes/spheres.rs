@@ -966,20 +966,15 @@ fn reachable_obstacles(chain: &LaneChain, bodies: &[Body], scene: &Scene) -> Res
             ShapeKind::Cylinder {
                 radius,
                 half_length,
-            } => Obstacle::Cylinder {
-                axis: to_f32(&rot.column(2).into_owned()),
-                half_length: *half_length as f32,
-                radius: *radius as f32,
-                capsule: false,
-            },
-            ShapeKind::Capsule {
+            }
+            | ShapeKind::Capsule {
                 radius,
                 half_length,
             } => Obstacle::Cylinder {
                 axis: to_f32(&rot.column(2).into_owned()),
                 half_length: *half_length as f32,
                 radius: *radius as f32,
-                capsule: true,
+                capsule: matches!(o.shape.kind(), ShapeKind::Capsule { .. }),
             },
             _ => return Err(unsupported("meshes or convex hulls in the scene")),
         };
