@@ -216,6 +216,8 @@ impl JointSpace {
 #[derive(Clone, Debug)]
 pub struct Sampler {
     s: [u64; 4],
+    /// Scratch of [`Self::sample_in_ball`]: per joint, the low end and width of the box.
+    boxes: Vec<(f64, f64)>,
 }
 
 impl Sampler {
@@ -232,6 +234,7 @@ impl Sampler {
         };
         Self {
             s: [next(), next(), next(), next()],
+            boxes: Vec::new(),
         }
     }
 
@@ -284,7 +287,7 @@ impl Sampler {
     /// dimensions π³/48 of a box is ball, so about 1.5 draws for a ball inside the limits,
     /// more when the limits clip it; the whole space can need hundreds when the ball is
     /// small). `None` for spaces with continuous joints (their ball wraps) or after 64
-    /// rejections. Allocation-free.
+    /// rejections. Allocation-free after the first call.
     #[inline]
     pub fn sample_in_ball(
         &mut self,
@@ -297,13 +300,18 @@ impl Sampler {
             return None;
         }
         let radius = radius2.sqrt();
-        let in_box = |i: usize, u: f64| {
+        let dim = space.dim().min(centre.len());
+        let mut boxes = std::mem::take(&mut self.boxes);
+        boxes.clear();
+        boxes.extend((0..dim).map(|i| {
             let half = radius / space.weights[i].sqrt();
             let lo = space.lower[i].max(centre[i] - half);
-            let hi = space.upper[i].min(centre[i] + half);
-            lo + u * (hi - lo)
-        };
-        (0..64).find_map(|_| self.draw_within(space, out, centre, radius2, in_box))
+            (lo, space.upper[i].min(centre[i] + half) - lo)
+        }));
+        let in_box = |i: usize, u: f64| boxes[i].0 + u * boxes[i].1;
+        let found = (0..64).find_map(|_| self.draw_within(space, out, centre, radius2, in_box));
+        self.boxes = boxes;
+        found
     }
 
     /// Draws `out` two joints per 64 random bits, joint `i` as `value(i, u)` for a uniform
