@@ -7,7 +7,8 @@
 //! * [`F8`]: the lane vector, plain arrays the compiler turns into SIMD code.
 //! * [`LaneChain`]: forward kinematics of a joint tree in lanes.
 //! * [`LaneSpheres`]: robot spheres and scene primitives; "does any lane collide".
-//! * [`SelfTable`]: free cells of the joints between two bodies, for self-collision.
+//! * self-collision tables (inside [`LaneSpheres`]): the cells of the joints between two
+//!   bodies where they cannot touch.
 //!
 //! Single precision is made conservative by inflating every sphere by [`PADDING`], well above
 //! the worst rounding error of the chain, so a batch reported free is free in `f64` too.
@@ -19,7 +20,6 @@ mod spheres;
 
 pub use chain::{LaneChain, LaneFrames};
 pub use f8::{F8, LANES, M8};
-pub use self_table::SelfTable;
 pub use spheres::LaneSpheres;
 
 /// Largest joint value the lanes take [rad or m]; beyond it (rare: continuous joints wrap
