@@ -140,7 +140,7 @@ impl RrtConnect {
             }
         }
 
-        let mut storage = Storage::take(start.len());
+        let mut storage = Storage::take(mv.space().dim());
         let solution = self.grow(mv, start, goal, &goals, &clock, checks0, &mut storage);
         storage.put_back();
         Ok(solution)

@@ -143,7 +143,7 @@ impl SelfTable {
         M8(out)
     }
 
-    /// Fraction of free cells (for tests and reports).
+    /// Fraction of free cells (decides whether the table is worth its lookups).
     pub fn free_fraction(&self) -> f64 {
         let set: u32 = self.bits.iter().map(|w| w.count_ones()).sum();
         set as f64 / (1u64 << (self.shift * self.joints.len() as u32)) as f64

@@ -1039,8 +1039,7 @@ fn self_tables(
         // The joints from the second body's up to (not including) the first body's.
         let mut joints = Vec::new();
         let mut j = Some(b_joint);
-        while j.is_some() && j != a_joint {
-            let i = j.unwrap_or_default();
+        while let Some(i) = j.filter(|&i| Some(i) != a_joint) {
             joints.push(i);
             j = chain.parent(i);
         }
