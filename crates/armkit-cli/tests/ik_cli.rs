@@ -18,10 +18,12 @@ fn run_case(model: &armkit::Model, case: &serde_json::Value) -> anyhow::Result<s
     let path = std::env::temp_dir().join(format!("armkit_ik_case_{}_{n}.json", std::process::id()));
     std::fs::write(&path, serde_json::to_string(&json!([case])).unwrap()).unwrap();
     let args = ik::IkArgs {
-        cases: Some(path),
+        cases: Some(path.clone()),
         ..Default::default()
     };
-    Ok(ik::run(model, &args)?[0].clone())
+    let out = ik::run(model, &args);
+    std::fs::remove_file(&path).unwrap();
+    Ok(out?[0].clone())
 }
 
 fn pose_string(model: &armkit::Model, q: &[f64]) -> String {
@@ -76,13 +78,16 @@ fn matrix_cases_numeric_and_errors() {
     assert_eq!(v["status"], "ok");
     assert!(run_case(&panda, &json!({"pose": [1, 2]})).is_err());
     assert!(run_case(&panda, &json!({"matrix": [[1, 0], [0, 1]]})).is_err());
-    let dir = std::env::temp_dir().join("armkit_ik_cli_cases.json");
-    std::fs::write(&dir, serde_json::to_string(&json!([case, far])).unwrap()).unwrap();
+    let path =
+        std::env::temp_dir().join(format!("armkit_ik_cli_cases_{}.json", std::process::id()));
+    std::fs::write(&path, serde_json::to_string(&json!([case, far])).unwrap()).unwrap();
     let args = ik::IkArgs {
-        cases: Some(dir),
+        cases: Some(path.clone()),
         ..Default::default()
     };
-    let v = ik::run(&rm65, &args).unwrap();
+    let v = ik::run(&rm65, &args);
+    std::fs::remove_file(&path).unwrap();
+    let v = v.unwrap();
     assert_eq!(v.as_array().unwrap().len(), 2);
 }
 

@@ -41,8 +41,12 @@ fn corrupt_and_empty_mesh_files() {
         ),
         "{e}"
     );
-    let e = TriangleMesh::load(&tmp("x.ply", b"ply"), Vector3::repeat(1.0)).unwrap_err();
+    let ply = tmp("x.ply", b"ply");
+    let e = TriangleMesh::load(&ply, Vector3::repeat(1.0)).unwrap_err();
     assert!(matches!(e, CollisionError::UnsupportedMeshFormat { .. }));
+    for p in [corrupt, garbage_obj, empty, ply] {
+        std::fs::remove_file(p).unwrap();
+    }
     let e = TriangleMesh::new(vec![Point3::origin(); 3], vec![[0, 1, 5]], "t").unwrap_err();
     assert!(matches!(
         e,
