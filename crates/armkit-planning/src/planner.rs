@@ -187,9 +187,13 @@ pub fn plan_path(
 /// Default verification resolution \[rad\].
 pub const VERIFY_RESOLUTION: f64 = 1.0 / 128.0;
 
-/// Checks every segment of `path` with `mv` (at its current resolution); each failing segment
-/// is re-planned with RRT-Connect under `mv` and spliced in. Returns the verified path and the
-/// number of repaired segments, or `None` when a repair did not succeed within `termination`.
+/// Checks every segment of `path` with `mv` (at its current resolution); where a segment
+/// fails, RRT-Connect under `mv` re-plans from its first waypoint to any later waypoint and
+/// the piece is spliced in. Any later one, not only the next: a waypoint can graze an obstacle
+/// (discrete checking placed it between two samples of an edge that clipped one) so closely
+/// that no edge ending there passes a swept check; the repair then passes it by. Returns the
+/// verified path and the number of repaired pieces, or `None` when a repair did not succeed
+/// within `termination`.
 pub fn verify_path(
     mv: &mut impl MotionValidator,
     path: &[Vec<f64>],
@@ -201,21 +205,20 @@ pub fn verify_path(
     };
     let mut out = vec![first.clone()];
     let mut repaired = 0;
-    for w in path.windows(2) {
-        if mv.check_motion(&w[0], &w[1]) {
-            out.push(w[1].clone());
+    let mut i = 0;
+    while i + 1 < path.len() {
+        if mv.check_motion(&path[i], &path[i + 1]) {
+            out.push(path[i + 1].clone());
+            i += 1;
             continue;
         }
-        let s = RrtConnect::new(seed).solve(
-            mv,
-            &w[0],
-            &Goal::configuration(w[1].clone()),
-            termination,
-        )?;
-        if !s.is_exact() {
+        let later = Goal::any_of(path[i + 1..].to_vec())?;
+        let s = RrtConnect::new(seed).solve(mv, &path[i], &later, termination)?;
+        let (true, Some(reached)) = (s.is_exact(), s.goal_index) else {
             return Ok(None);
-        }
+        };
         out.extend(s.path.into_iter().skip(1));
+        i += 1 + reached;
         repaired += 1;
     }
     Ok(Some((out, repaired)))

@@ -169,7 +169,8 @@ impl JointSpace {
     }
 
     /// `out = a + t·(b − a)` for `t` in [0, 1]; continuous joints move the shorter way and are
-    /// wrapped back into [-π, π).
+    /// wrapped back into [-π, π). Bounded joints stay between their two end values: rounding
+    /// would otherwise carry `t = 1` an ulp past `b`, out of the limits when `b` is on one.
     #[inline]
     pub fn interpolate(&self, a: &[f64], b: &[f64], t: f64, out: &mut [f64]) {
         for i in 0..out.len().min(a.len()).min(b.len()) {
@@ -177,7 +178,7 @@ impl JointSpace {
             out[i] = if self.any_continuous && self.continuous[i] {
                 wrap(v)
             } else {
-                v
+                v.max(a[i].min(b[i])).min(a[i].max(b[i]))
             };
         }
     }
@@ -366,6 +367,25 @@ impl Sampler {
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    #[test]
+    fn interpolation_ends_on_the_end_values_inside_the_limits() {
+        // The UR5 limit of the MotionBenchMaker URDF (π rounded to 8 decimals).
+        #[allow(clippy::approx_constant)]
+        let limit = 3.14159265;
+        let space = JointSpace::new(&[-limit], &[limit]).unwrap();
+        let (a, b) = ([1.119192743634639], [limit]);
+        // Plain a + t·(b − a) overshoots here: 3.1415926500000007 at t = 1.
+        assert!(a[0] + (b[0] - a[0]) > limit);
+        let mut q = [0.0];
+        space.interpolate(&a, &b, 1.0, &mut q);
+        assert_eq!(q, b);
+        assert!(space.contains(&q));
+        space.interpolate(&b, &a, 0.0, &mut q);
+        assert_eq!(q, b);
+        space.interpolate(&a, &b, 0.5, &mut q);
+        assert!(q[0] > a[0] && q[0] < b[0]);
+    }
 
     #[test]
     fn sampler_is_seeded_uniform_and_in_range() {

@@ -568,6 +568,67 @@ fn mbm_all_problems_rrt_connect() {
     );
 }
 
+/// A waypoint a hair's breadth from contact (bisected to 1e-12 rad of a colliding
+/// configuration) cannot end any edge that passes the swept check; verification re-plans past
+/// it to the next waypoint and the result passes the parry re-check.
+#[test]
+fn verification_passes_a_grazing_waypoint() {
+    let m = mbm();
+    let space = JointSpace::from_model(&m.model).unwrap();
+    let p = &m.problems["problems"]["bookshelf_small"][0];
+    let scene = Scene::from_mbm_value(p, &mbm_dir()).unwrap();
+    let mut checker = SphereChecker::new(&m.model, &m.arm, &scene).unwrap();
+    let start = q(&p["start"]);
+    assert!(checker.is_valid(&start));
+    let mut sampler = Sampler::new(5);
+    let mut hit = vec![0.0; space.dim()];
+    while checker.is_valid(&hit) {
+        sampler.sample(&space, &mut hit);
+    }
+    // Free at `lo`, colliding at `hi` along start → hit.
+    let (mut lo, mut hi) = (0.0, 1.0);
+    let mut q_at = vec![0.0; space.dim()];
+    while (hi - lo) * space.distance(&start, &hit) > 1e-12 {
+        let mid = 0.5 * (lo + hi);
+        space.interpolate(&start, &hit, mid, &mut q_at);
+        if checker.is_valid(&q_at) {
+            lo = mid;
+        } else {
+            hi = mid;
+        }
+    }
+    let mut graze = vec![0.0; space.dim()];
+    space.interpolate(&start, &hit, lo, &mut graze);
+    // The way back, a little short of the start: free, and reached from the start directly.
+    let mut back = vec![0.0; space.dim()];
+    space.interpolate(&start, &graze, 0.01, &mut back);
+    let path = vec![start.clone(), graze.clone(), back];
+    let mut mv = DiscreteMotionValidator::new(space.clone(), checker)
+        .with_resolution(RECHECK)
+        .unwrap();
+    mv.set_swept(true);
+    assert!(
+        !mv.check_motion(&start, &graze),
+        "the grazing end is certified"
+    );
+    let (verified, repaired) = verify_path(
+        &mut mv,
+        &path,
+        1,
+        &Termination::time(Duration::from_secs(5)),
+    )
+    .unwrap()
+    .expect("verification re-plans past the grazing waypoint");
+    assert_eq!(repaired, 1);
+    assert_eq!(verified.last(), path.last());
+    assert!(!verified.contains(&graze));
+    let mut independent = GeometryChecker::new(&m.model, &m.arm, &scene);
+    assert_eq!(
+        first_violation(&space, &mut independent, &verified, RECHECK),
+        None
+    );
+}
+
 #[test]
 fn mbm_same_seed_same_path() {
     let m = mbm();
