@@ -1,6 +1,6 @@
 //! Quick MotionBenchMaker probe: cost of one sphere-checker configuration, of FK and of the
 //! self-collision part, then RRT-Connect on every valid problem (range from the first argument,
-//! default 2 rad). `cargo run --release -p armkit-planning --example mbm_quick -- 2.0`.
+//! default [`RrtConnect::DEFAULT_RANGE`]). `cargo run --release -p armkit-planning --example mbm_quick -- 1.5`.
 
 use std::path::PathBuf;
 use std::time::{Duration, Instant};
@@ -79,7 +79,7 @@ fn main() {
     let range: f64 = std::env::args()
         .nth(1)
         .map(|s| s.parse().unwrap())
-        .unwrap_or(2.0);
+        .unwrap_or(RrtConnect::DEFAULT_RANGE);
     let q = |v: &serde_json::Value| {
         v.as_array()
             .unwrap()

@@ -87,8 +87,11 @@ const DOMAIN_MIN_RADIUS: f64 = 1.0;
 const DOMAIN_RATE: f64 = 1e-4;
 
 impl RrtConnect {
-    /// Default extension range \[rad\].
-    pub const DEFAULT_RANGE: f64 = 2.0;
+    /// Default extension range \[rad\]. On the MotionBenchMaker UR5 problems (12 seeds, exact
+    /// instruction counts) 1.5 rad needs 25 % less work than 2 rad in `cage` and 3–14 % less in
+    /// the bookshelves, 8 % more in `box` and `table_under_pick`; 1.25 and 1.75 rad lie between,
+    /// 3 rad is worse everywhere.
+    pub const DEFAULT_RANGE: f64 = 1.5;
 
     /// RRT-Connect with the default range, dynamic domain and balancing, and the given seed.
     pub fn new(seed: u64) -> Self {
