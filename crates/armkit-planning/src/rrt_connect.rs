@@ -87,10 +87,12 @@ const DOMAIN_MIN_RADIUS: f64 = 1.0;
 const DOMAIN_RATE: f64 = 1e-4;
 
 impl RrtConnect {
-    /// Default extension range \[rad\]. On the MotionBenchMaker UR5 problems (12 seeds, exact
-    /// instruction counts) 1.5 rad needs 25 % less work than 2 rad in `cage` and 3–14 % less in
-    /// the bookshelves, 8 % more in `box` and `table_under_pick`; 1.25 and 1.75 rad lie between,
-    /// 3 rad is worse everywhere.
+    /// Default extension range \[rad\]. On the MotionBenchMaker UR5 problems (12 seeds × 50
+    /// problems per scene, exact instruction counts, median problem) 1.5 rad needs 17 % less
+    /// work than 2 rad in `cage` and 5–13 % less in the bookshelves, 8–11 % more in `box` and
+    /// `table_under_pick`; 1.25 rad counts a little less in `cage` but measured slower there
+    /// (16 seeds: 653 against 599 µs) and 20 % more in `box`; 1.75 rad lies between 1.5 and
+    /// 2 rad; 3 rad is worse everywhere.
     pub const DEFAULT_RANGE: f64 = 1.5;
 
     /// RRT-Connect with the default range, dynamic domain and balancing, and the given seed.
