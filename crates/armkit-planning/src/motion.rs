@@ -254,12 +254,15 @@ impl<C: StateValidityChecker> DiscreteMotionValidator<C> {
         for (j, d) in self.dq.iter_mut().enumerate() {
             *d = self.space.joint_difference(j, a[j], b[j]);
         }
+        // States past the end repeat it; `k·(1/n)`, not `k/n`: eight divisions cost more than
+        // the rest of the round's bookkeeping, and the end stays exactly 1.
+        let inv_n = 1.0 / n as f64;
         let round = |offset: usize, this: &mut Self| {
             let mut distinct = 0;
             for (lane, t) in this.halves.iter_mut().enumerate() {
-                let k = (lane * m + offset).min(n);
-                distinct += usize::from(lane * m + offset <= n);
-                *t = k as f64 / n as f64;
+                let k = lane * m + offset;
+                distinct += usize::from(k <= n);
+                *t = if k >= n { 1.0 } else { k as f64 * inv_n };
             }
             this.checks += distinct.max(1) as u64;
             if let Some(free) = this.checker.all_valid_along(a, &this.dq, &this.halves) {
