@@ -117,7 +117,7 @@ impl Tree {
                 }
             }
         } else {
-            best = scan_blocks(&self.blocks, q, w);
+            best = scan_blocks(&self.blocks, q, w, space.has_unit_weights());
         }
         (best.1.is_finite()).then_some(best)
     }
@@ -144,30 +144,45 @@ impl Tree {
     }
 }
 
-/// The node nearest to `q` in `blocks` (laid out as a tree's, `q.len()` joints per node) and
-/// its squared distance (lowest index among equals). Compiled for AVX2 where the CPU has it
+/// The node nearest to `q` in `blocks` (laid out as a tree's, `q.len()` joints per node) and its squared distance (lowest index among equals); `unit`:
+/// every weight of `w` is 1, so none is multiplied in. Compiled for AVX2 where the CPU has it
 /// (four `f64` per instruction; multiplies and adds unfused, so every CPU finds the same node).
 #[inline]
-fn scan_blocks(blocks: &[f64], q: &[f64], w: &[f64]) -> (u32, f64) {
+fn scan_blocks(blocks: &[f64], q: &[f64], w: &[f64], unit: bool) -> (u32, f64) {
     #[cfg(target_arch = "x86_64")]
     if std::arch::is_x86_feature_detected!("avx2") {
-        // SAFETY: the CPU supports AVX2, the only feature the function enables.
-        return unsafe { scan_blocks_avx2(blocks, q, w) };
+        // SAFETY: the CPU supports AVX2, the only feature the functions enable.
+        return unsafe {
+            if unit {
+                scan_blocks_avx2::<false>(blocks, q, w)
+            } else {
+                scan_blocks_avx2::<true>(blocks, q, w)
+            }
+        };
     }
-    scan_blocks_portable(blocks, q, w)
+    if unit {
+        scan_blocks_portable::<false>(blocks, q, w)
+    } else {
+        scan_blocks_portable::<true>(blocks, q, w)
+    }
 }
 
 /// [`scan_blocks_portable`] compiled for AVX2.
 #[cfg(target_arch = "x86_64")]
 #[target_feature(enable = "avx2")]
-unsafe fn scan_blocks_avx2(blocks: &[f64], q: &[f64], w: &[f64]) -> (u32, f64) {
-    scan_blocks_portable(blocks, q, w)
+unsafe fn scan_blocks_avx2<const WEIGHTED: bool>(
+    blocks: &[f64],
+    q: &[f64],
+    w: &[f64],
+) -> (u32, f64) {
+    scan_blocks_portable::<WEIGHTED>(blocks, q, w)
 }
 
 /// Block by block, joint by joint: independent lanes, vectorised; each lane keeps its own best
-/// (a select, no branch), reduced at the end.
+/// (a select, no branch), reduced at the end. `w · x · x` with a weight of 1 is `x · x`, so `WEIGHTED` changes no
+/// result.
 #[inline(always)]
-fn scan_blocks_portable(blocks: &[f64], q: &[f64], w: &[f64]) -> (u32, f64) {
+fn scan_blocks_portable<const WEIGHTED: bool>(blocks: &[f64], q: &[f64], w: &[f64]) -> (u32, f64) {
     let mut lane_d = [f64::INFINITY; LANES];
     let mut lane_i = [0u32; LANES];
     for (b, block) in blocks.chunks_exact(q.len() * LANES).enumerate() {
@@ -175,7 +190,7 @@ fn scan_blocks_portable(blocks: &[f64], q: &[f64], w: &[f64]) -> (u32, f64) {
         for (joint, (&qj, &wj)) in block.chunks_exact(LANES).zip(q.iter().zip(w)) {
             for k in 0..LANES {
                 let x = joint[k] - qj;
-                acc[k] += wj * x * x;
+                acc[k] += if WEIGHTED { wj * x * x } else { x * x };
             }
         }
         let base = (b * LANES) as u32;
@@ -213,18 +228,21 @@ mod tests {
 
     #[test]
     fn nearest_matches_a_plain_scan_across_block_boundaries_and_ties() {
-        let space = JointSpace::new(&[-3.0; 6], &[3.0; 6])
-            .unwrap()
+        let unit = JointSpace::new(&[-3.0; 6], &[3.0; 6]).unwrap();
+        let weighted = unit
+            .clone()
             .with_weights(&[1.0, 2.0, 0.5, 1.0, 1.5, 1.0])
             .unwrap();
+        assert!(unit.has_unit_weights() && !weighted.has_unit_weights());
         let mut sampler = Sampler::new(3);
         let mut tree = Tree::with_capacity(6, 4);
         let mut q = [0.0; 6];
-        assert_eq!(tree.nearest(&space, &q), None);
-        for round in 0..3 {
+        assert_eq!(tree.nearest(&unit, &q), None);
+        for round in 0..6 {
+            let space = if round < 3 { &weighted } else { &unit };
             tree.clear();
             for n in 1..=41u32 {
-                sampler.sample(&space, &mut q);
+                sampler.sample(space, &mut q);
                 // Every fifth node repeats an earlier one: equal distances.
                 let node = if n % 5 == 0 {
                     tree.state(n / 3).to_vec()
@@ -233,14 +251,14 @@ mod tests {
                 };
                 assert_eq!(tree.push(&node, n - 1), n - 1);
                 for _ in 0..20 {
-                    sampler.sample(&space, &mut q);
-                    let probe = if round == 1 {
+                    sampler.sample(space, &mut q);
+                    let probe = if round % 3 == 1 {
                         tree.state(n / 2).to_vec()
                     } else {
                         q.to_vec()
                     };
-                    let (i, d) = tree.nearest(&space, &probe).unwrap();
-                    assert_eq!((i, d), brute_force(&tree, &space, &probe), "{n} nodes");
+                    let (i, d) = tree.nearest(space, &probe).unwrap();
+                    assert_eq!((i, d), brute_force(&tree, space, &probe), "{n} nodes");
                 }
             }
         }

@@ -26,6 +26,8 @@ pub struct JointSpace {
     lower: Vec<f64>,
     upper: Vec<f64>,
     weights: Vec<f64>,
+    /// Whether every weight is 1.
+    unit_weights: bool,
     continuous: Vec<bool>,
     any_continuous: bool,
 }
@@ -76,6 +78,7 @@ impl JointSpace {
             lower: l,
             upper: u,
             weights: vec![1.0; n],
+            unit_weights: true,
             continuous: continuous.to_vec(),
             any_continuous: continuous.iter().any(|&c| c),
         })
@@ -105,6 +108,7 @@ impl JointSpace {
             });
         }
         self.weights = weights.to_vec();
+        self.unit_weights = weights.iter().all(|&w| w == 1.0);
         Ok(self)
     }
 
@@ -127,6 +131,12 @@ impl JointSpace {
     /// Distance weights.
     pub fn weights(&self) -> &[f64] {
         &self.weights
+    }
+
+    /// Whether every distance weight is 1 (the default).
+    #[inline]
+    pub fn has_unit_weights(&self) -> bool {
+        self.unit_weights
     }
 
     /// Whether any joint is continuous.
