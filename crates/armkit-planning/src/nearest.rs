@@ -18,9 +18,9 @@ pub const NO_PARENT: u32 = u32::MAX;
 pub struct Tree {
     dim: usize,
     states: Vec<f64>,
-    /// Joint `j` of node `i` at `(i / LANES)·dim·LANES + j·LANES + i % LANES`; +∞ past the last
-    /// node, to the end of its block (so padding is never nearest).
-    blocks: Vec<f64>,
+    /// Joint `j` of node `i` at `[(i / LANES)·dim + j][i % LANES]`; +∞ past the last node, to
+    /// the end of its block (so padding is never nearest).
+    blocks: Vec<[f64; LANES]>,
     parents: Vec<u32>,
 }
 
@@ -33,7 +33,7 @@ impl Tree {
         Self {
             dim,
             states: Vec::with_capacity(dim * capacity),
-            blocks: Vec::with_capacity(dim * capacity.next_multiple_of(LANES)),
+            blocks: Vec::with_capacity(dim * capacity.div_ceil(LANES)),
             parents: Vec::with_capacity(capacity),
         }
     }
@@ -69,11 +69,11 @@ impl Tree {
         self.states.extend_from_slice(&q[..self.dim]);
         if n % LANES == 0 {
             self.blocks
-                .resize(self.blocks.len() + self.dim * LANES, f64::INFINITY);
+                .resize(self.blocks.len() + self.dim, [f64::INFINITY; LANES]);
         }
-        let block = (n / LANES) * self.dim * LANES;
+        let block = (n / LANES) * self.dim;
         for (j, &v) in q[..self.dim].iter().enumerate() {
-            self.blocks[block + j * LANES + n % LANES] = v;
+            self.blocks[block + j][n % LANES] = v;
         }
         self.parents.push(parent);
         (self.parents.len() - 1) as u32
@@ -144,11 +144,12 @@ impl Tree {
     }
 }
 
-/// The node nearest to `q` in `blocks` (laid out as a tree's, `q.len()` joints per node) and its squared distance (lowest index among equals); `unit`:
+/// The node nearest to `q` in `blocks` (laid out as a tree's, `q.len()` joints per node) and
+/// its squared distance (lowest index among equals); `unit`:
 /// every weight of `w` is 1, so none is multiplied in. Compiled for AVX2 where the CPU has it
 /// (four `f64` per instruction; multiplies and adds unfused, so every CPU finds the same node).
 #[inline]
-fn scan_blocks(blocks: &[f64], q: &[f64], w: &[f64], unit: bool) -> (u32, f64) {
+fn scan_blocks(blocks: &[[f64; LANES]], q: &[f64], w: &[f64], unit: bool) -> (u32, f64) {
     #[cfg(target_arch = "x86_64")]
     if std::arch::is_x86_feature_detected!("avx2") {
         // SAFETY: the CPU supports AVX2, the only feature the functions enable.
@@ -171,7 +172,7 @@ fn scan_blocks(blocks: &[f64], q: &[f64], w: &[f64], unit: bool) -> (u32, f64) {
 #[cfg(target_arch = "x86_64")]
 #[target_feature(enable = "avx2")]
 unsafe fn scan_blocks_avx2<const WEIGHTED: bool>(
-    blocks: &[f64],
+    blocks: &[[f64; LANES]],
     q: &[f64],
     w: &[f64],
 ) -> (u32, f64) {
@@ -182,28 +183,35 @@ unsafe fn scan_blocks_avx2<const WEIGHTED: bool>(
 /// (a select, no branch), reduced at the end. `w · x · x` with a weight of 1 is `x · x`, so `WEIGHTED` changes no
 /// result.
 #[inline(always)]
-fn scan_blocks_portable<const WEIGHTED: bool>(blocks: &[f64], q: &[f64], w: &[f64]) -> (u32, f64) {
+fn scan_blocks_portable<const WEIGHTED: bool>(
+    blocks: &[[f64; LANES]],
+    q: &[f64],
+    w: &[f64],
+) -> (u32, f64) {
     let mut lane_d = [f64::INFINITY; LANES];
-    let mut lane_i = [0u32; LANES];
-    for (b, block) in blocks.chunks_exact(q.len() * LANES).enumerate() {
+    // Per lane, the block of its best node, as a float: selected with the distances'
+    // comparison masks, one blend per four lanes.
+    let mut lane_b = [0.0f64; LANES];
+    for (b, block) in blocks.chunks_exact(q.len()).enumerate() {
         let mut acc = [0.0f64; LANES];
-        for (joint, (&qj, &wj)) in block.chunks_exact(LANES).zip(q.iter().zip(w)) {
+        for (joint, (&qj, &wj)) in block.iter().zip(q.iter().zip(w)) {
             for k in 0..LANES {
                 let x = joint[k] - qj;
                 acc[k] += if WEIGHTED { wj * x * x } else { x * x };
             }
         }
-        let base = (b * LANES) as u32;
+        let block_index = b as f64;
         for k in 0..LANES {
             let closer = acc[k] < lane_d[k];
             lane_d[k] = if closer { acc[k] } else { lane_d[k] };
-            lane_i[k] = if closer { base + k as u32 } else { lane_i[k] };
+            lane_b[k] = if closer { block_index } else { lane_b[k] };
         }
     }
     let mut best = (0u32, f64::INFINITY);
     for k in 0..LANES {
-        if lane_d[k] < best.1 || (lane_d[k] == best.1 && lane_i[k] < best.0) {
-            best = (lane_i[k], lane_d[k]);
+        let i = lane_b[k] as u32 * LANES as u32 + k as u32;
+        if lane_d[k] < best.1 || (lane_d[k] == best.1 && i < best.0) {
+            best = (i, lane_d[k]);
         }
     }
     best
