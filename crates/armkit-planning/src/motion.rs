@@ -254,15 +254,18 @@ impl<C: StateValidityChecker> DiscreteMotionValidator<C> {
         for (j, d) in self.dq.iter_mut().enumerate() {
             *d = self.space.joint_difference(j, a[j], b[j]);
         }
-        // States past the end repeat it; `k·(1/n)`, not `k/n`: eight divisions cost more than
-        // the rest of the round's bookkeeping, and the end stays exactly 1.
-        let inv_n = 1.0 / n as f64;
+        // States past the end repeat it. The state indices are counted in floating point
+        // (exact: they are small integers) and scaled by `1/n`, not divided by `n`: integer
+        // conversions and eight divisions cost more than the rest of the round's bookkeeping.
+        // The end stays exactly 1.
+        let (m_f, n_f, inv_n) = (m as f64, n as f64, 1.0 / n as f64);
         let round = |offset: usize, this: &mut Self| {
             let mut distinct = 0;
-            for (lane, t) in this.halves.iter_mut().enumerate() {
-                let k = lane * m + offset;
-                distinct += usize::from(k <= n);
-                *t = if k >= n { 1.0 } else { k as f64 * inv_n };
+            let mut k = offset as f64;
+            for t in this.halves.iter_mut() {
+                distinct += usize::from(k <= n_f);
+                *t = if k >= n_f { 1.0 } else { k * inv_n };
+                k += m_f;
             }
             this.checks += distinct.max(1) as u64;
             if let Some(free) = this.checker.all_valid_along(a, &this.dq, &this.halves) {
