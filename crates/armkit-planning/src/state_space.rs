@@ -269,11 +269,19 @@ impl Sampler {
     #[inline]
     pub fn sample(&mut self, space: &JointSpace, out: &mut [f64]) {
         let dim = space.dim().min(out.len());
-        let (lower, upper) = (&space.lower[..dim], &space.upper[..dim]);
-        for (k, o) in out[..dim].chunks_mut(2).enumerate() {
-            for ((v, u), i) in o.iter_mut().zip(self.two_units()).zip(2 * k..) {
-                *v = lower[i] + u * (upper[i] - lower[i]);
-            }
+        let (lower, upper, out) = (&space.lower[..dim], &space.upper[..dim], &mut out[..dim]);
+        // Index pairs the compiler sees in bounds (an iterator chain here costs more than the
+        // arithmetic); an odd last joint takes the first of its two numbers.
+        let mut j = 0;
+        while j + 1 < dim {
+            let [u, v] = self.two_units();
+            out[j] = lower[j] + u * (upper[j] - lower[j]);
+            out[j + 1] = lower[j + 1] + v * (upper[j + 1] - lower[j + 1]);
+            j += 2;
+        }
+        if j < dim {
+            let [u, _] = self.two_units();
+            out[j] = lower[j] + u * (upper[j] - lower[j]);
         }
     }
 
