@@ -4,9 +4,7 @@
 //! that every joint rotates about (or slides along) its own z: with `G = world_t_joint · C`,
 //! `G_i = G_parent · P_i · Rz(q_i)` for the constant `P_i = C_parentᵀ · placement_i · C_i`
 //! (Craig's convention of putting the joint on z). Crossing a joint then costs one matrix
-//! product with a constant and one planar rotation per lane; when `P_i`'s rotation is a signed
-//! permutation (an axis parallel or perpendicular to its parent's, five of a UR5's six joints)
-//! the product only picks and signs columns, in code specialised per permutation.
+//! product with a constant and one planar rotation per lane.
 
 use armkit::model::{JointKind, Model};
 use nalgebra::{Matrix3, Vector3};
@@ -56,59 +54,12 @@ impl LaneFrame {
     }
 }
 
-/// The rotation of `P = C_parentᵀ · placement · C`.
-#[derive(Clone, Copy, Debug)]
-enum Turn {
-    /// Row-major.
-    General([f32; 9]),
-    /// A signed permutation (the joint axis parallel or perpendicular to its parent's, the
-    /// usual case): column `k` is `signs[k]` times unit vector `PERMUTATIONS[permutation][k]`,
-    /// so `G · P` picks and signs `G`'s columns, with no products.
-    Signed { permutation: usize, signs: [f32; 3] },
-}
-
-/// The permutations of three columns, in the order [`LaneChain::forward`] dispatches on.
-const PERMUTATIONS: [[usize; 3]; 6] = [
-    [0, 1, 2],
-    [0, 2, 1],
-    [1, 0, 2],
-    [1, 2, 0],
-    [2, 0, 1],
-    [2, 1, 0],
-];
-
-/// Rotation entries this close to 0 or ±1 make a [`Turn::Signed`]; the residue dropped (URDFs
-/// write π/2 as 1.570796325) turns a point two metres out by 2e-8 m per joint, far inside
-/// [`super::PADDING`].
-const EXACT_TURN: f64 = 1e-8;
-
-impl Turn {
-    fn new(r: &Matrix3<f64>) -> Self {
-        let mut rows = [0; 3];
-        let mut signs = [0.0; 3];
-        for (k, (row, sign)) in rows.iter_mut().zip(&mut signs).enumerate() {
-            let column = r.column(k);
-            *row = column.iamax();
-            *sign = column[*row].signum() as f32;
-            let unit = (column[*row].abs() - 1.0).abs() < EXACT_TURN
-                && (0..3).all(|i| i == *row || column[i].abs() < EXACT_TURN);
-            if !unit {
-                return Self::General(std::array::from_fn(|k| r[(k / 3, k % 3)] as f32));
-            }
-        }
-        match PERMUTATIONS.iter().position(|p| *p == rows) {
-            Some(permutation) => Self::Signed { permutation, signs },
-            None => Self::General(std::array::from_fn(|k| r[(k / 3, k % 3)] as f32)),
-        }
-    }
-}
-
 /// One joint's constants, in single precision.
 #[derive(Clone, Copy, Debug)]
 struct LaneJoint {
     parent: Option<usize>,
-    /// `P = C_parentᵀ · placement · C`: rotation and translation.
-    turn: Turn,
+    /// `P = C_parentᵀ · placement · C`, row-major rotation and translation.
+    pr: [f32; 9],
     pt: [f32; 3],
     prismatic: bool,
     /// Largest distance \[m\] the joint frame's origin can be from its parent's: the offset, plus
@@ -184,7 +135,7 @@ impl LaneChain {
                 };
                 LaneJoint {
                     parent: j.parent,
-                    turn: Turn::new(&r),
+                    pr: std::array::from_fn(|k| r[(k / 3, k % 3)] as f32),
                     pt: std::array::from_fn(|k| t[k] as f32),
                     prismatic: j.kind == JointKind::Prismatic,
                     reach: t.norm() + travel,
@@ -264,80 +215,45 @@ impl LaneChain {
             let (done, rest) = out.frames.split_at_mut(i);
             let parent = joint.parent.map_or(&LaneFrame::IDENTITY, |p| &done[p]);
             let frame = &mut rest[0];
+            let (pr, pt) = (&joint.pr, &joint.pt);
             let g = &parent.r;
-            // t = G_parent · P_t + t_parent; every entry by multiply-adds, zero offsets
-            // included: fewer instructions than skipping them, which takes a branch each.
+            // M = G_parent · P_rot; t = G_parent · P_t + t_parent. Every entry by multiply-adds,
+            // quarter turns and zero offsets included: fewer instructions than copying the
+            // columns they select or skipping the zeros, which takes a branch each.
+            let mut m = [F8::splat(0.0); 9];
+            for row in 0..3 {
+                for col in 0..3 {
+                    m[3 * row + col] = g[3 * row].mul_add::<FUSED>(
+                        F8::splat(pr[col]),
+                        g[3 * row + 1]
+                            .mul_add::<FUSED>(F8::splat(pr[3 + col]), g[3 * row + 2] * pr[6 + col]),
+                    );
+                }
+            }
             let mut t = parent.t;
-            for (k, &offset) in joint.pt.iter().enumerate() {
+            for (k, &offset) in pt.iter().enumerate() {
                 for row in 0..3 {
                     t[row] = g[3 * row + k].mul_add::<FUSED>(F8::splat(offset), t[row]);
                 }
             }
-            frame.t = t;
-            let (prismatic, q) = (joint.prismatic, &q[i]);
-            match joint.turn {
-                Turn::General(pr) => {
-                    // M = G_parent · P_rot, every entry by multiply-adds.
-                    let mut m = [F8::splat(0.0); 9];
-                    for row in 0..3 {
-                        for col in 0..3 {
-                            m[3 * row + col] = g[3 * row].mul_add::<FUSED>(
-                                F8::splat(pr[col]),
-                                g[3 * row + 1].mul_add::<FUSED>(
-                                    F8::splat(pr[3 + col]),
-                                    g[3 * row + 2] * pr[6 + col],
-                                ),
-                            );
-                        }
-                    }
-                    turn::<FUSED, 0, 1, 2>(prismatic, q, &m, [1.0; 3], frame);
+            if joint.prismatic {
+                for row in 0..3 {
+                    t[row] = m[3 * row + 2].mul_add::<FUSED>(F8(q[i].map(|v| v as f32)), t[row]);
                 }
-                // One monomorphised copy per permutation: the columns picked are constants.
-                Turn::Signed { permutation, signs } => match permutation {
-                    0 => turn::<FUSED, 0, 1, 2>(prismatic, q, g, signs, frame),
-                    1 => turn::<FUSED, 0, 2, 1>(prismatic, q, g, signs, frame),
-                    2 => turn::<FUSED, 1, 0, 2>(prismatic, q, g, signs, frame),
-                    3 => turn::<FUSED, 1, 2, 0>(prismatic, q, g, signs, frame),
-                    4 => turn::<FUSED, 2, 0, 1>(prismatic, q, g, signs, frame),
-                    _ => turn::<FUSED, 2, 1, 0>(prismatic, q, g, signs, frame),
-                },
+                frame.r = m;
+            } else {
+                // M · Rz(q): columns (c·m0 + s·m1, c·m1 − s·m0, m2).
+                let (s, c) = F8::sin_cos::<FUSED>(&q[i]);
+                let minus_s = -s;
+                for row in 0..3 {
+                    let (m0, m1) = (m[3 * row], m[3 * row + 1]);
+                    frame.r[3 * row] = c.mul_add::<FUSED>(m0, s * m1);
+                    frame.r[3 * row + 1] = c.mul_add::<FUSED>(m1, minus_s * m0);
+                    frame.r[3 * row + 2] = m[3 * row + 2];
+                }
             }
+            frame.t = t;
         }
-    }
-}
-
-/// Joint values `q` (one per lane) applied to `M = G_parent · P_rot`, whose column `k` is
-/// `signs[k]` times column `Ck` of `m`: a prismatic joint slides the frame along M's z column,
-/// a revolute one turns it, `M · Rz(q)` with columns `(c·M₀ + s·M₁, c·M₁ − s·M₀, M₂)`.
-#[inline(always)]
-fn turn<const FUSED: bool, const C0: usize, const C1: usize, const C2: usize>(
-    prismatic: bool,
-    q: &[f64; LANES],
-    m: &[F8; 9],
-    signs: [f32; 3],
-    frame: &mut LaneFrame,
-) {
-    if prismatic {
-        let d = F8(q.map(|v| v as f32));
-        for row in 0..3 {
-            let z = m[3 * row + C2] * signs[2];
-            frame.t[row] = z.mul_add::<FUSED>(d, frame.t[row]);
-            frame.r[3 * row] = m[3 * row + C0] * signs[0];
-            frame.r[3 * row + 1] = m[3 * row + C1] * signs[1];
-            frame.r[3 * row + 2] = z;
-        }
-        return;
-    }
-    let (s, c) = F8::sin_cos::<FUSED>(q);
-    // The signs folded into the sines and cosines.
-    let (c0, s0) = (c * signs[0], s * signs[0]);
-    let (c1, s1) = (c * signs[1], s * signs[1]);
-    let minus_s0 = -s0;
-    for row in 0..3 {
-        let (m0, m1) = (m[3 * row + C0], m[3 * row + C1]);
-        frame.r[3 * row] = c0.mul_add::<FUSED>(m0, s1 * m1);
-        frame.r[3 * row + 1] = c1.mul_add::<FUSED>(m1, minus_s0 * m0);
-        frame.r[3 * row + 2] = m[3 * row + C2] * signs[2];
     }
 }
 
