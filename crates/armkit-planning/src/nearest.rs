@@ -207,14 +207,30 @@ fn scan_blocks_portable<const WEIGHTED: bool>(
             lane_b[k] = if closer { block_index } else { lane_b[k] };
         }
     }
-    let mut best = (0u32, f64::INFINITY);
-    for k in 0..LANES {
-        let i = lane_b[k] as u32 * LANES as u32 + k as u32;
-        if lane_d[k] < best.1 || (lane_d[k] == best.1 && i < best.0) {
-            best = (i, lane_d[k]);
-        }
+    // The least distance, then the lanes holding it: one lane nearly always, so the only
+    // branch is predictable (comparing the lanes in turn mispredicts on data).
+    let mut least = lane_d[0];
+    for &d in &lane_d[1..] {
+        least = if d < least { d } else { least };
     }
-    best
+    let mut lanes = 0u32;
+    for (k, &d) in lane_d.iter().enumerate() {
+        lanes |= u32::from(d == least) << k;
+    }
+    let node = |k: u32| lane_b[k as usize] as u32 * LANES as u32 + k;
+    if lanes == 0 {
+        // NaN distances: no node.
+        return (0, f64::INFINITY);
+    }
+    if lanes & (lanes - 1) == 0 {
+        return (node(lanes.trailing_zeros()), least);
+    }
+    let mut best = u32::MAX;
+    while lanes != 0 {
+        best = best.min(node(lanes.trailing_zeros()));
+        lanes &= lanes - 1;
+    }
+    (best, least)
 }
 
 #[cfg(test)]
