@@ -257,14 +257,15 @@ impl<C: StateValidityChecker> DiscreteMotionValidator<C> {
         // States past the end repeat it. The state indices are counted in floating point
         // (exact: they are small integers) and scaled by `1/n`, not divided by `n`: integer
         // conversions and eight divisions cost more than the rest of the round's bookkeeping.
-        // The end stays exactly 1.
+        // `1 − (n − k)/n` keeps the end exactly 1 without a branch per lane (which the CPU
+        // mispredicts once a round).
         let (m_f, n_f, inv_n) = (m as f64, n as f64, 1.0 / n as f64);
         let round = |offset: usize, this: &mut Self| {
             let mut distinct = 0;
             let mut k = offset as f64;
             for t in this.halves.iter_mut() {
                 distinct += usize::from(k <= n_f);
-                *t = if k >= n_f { 1.0 } else { k * inv_n };
+                *t = 1.0 - (n_f - k.min(n_f)) * inv_n;
                 k += m_f;
             }
             this.checks += distinct.max(1) as u64;
