@@ -145,9 +145,9 @@ impl Tree {
 }
 
 /// The node nearest to `q` in `blocks` (laid out as a tree's, `q.len()` joints per node) and
-/// its squared distance (lowest index among equals); `unit`:
-/// every weight of `w` is 1, so none is multiplied in. Compiled for AVX2 where the CPU has it
-/// (four `f64` per instruction; multiplies and adds unfused, so every CPU finds the same node).
+/// its squared distance (lowest index among equals); `unit`: every weight of `w` is 1, so none
+/// is multiplied in. Compiled for AVX2 where the CPU has it (four `f64` per instruction;
+/// multiplies and adds unfused, so every CPU finds the same node).
 #[inline]
 fn scan_blocks(blocks: &[[f64; LANES]], q: &[f64], w: &[f64], unit: bool) -> (u32, f64) {
     #[cfg(target_arch = "x86_64")]
@@ -180,8 +180,8 @@ unsafe fn scan_blocks_avx2<const WEIGHTED: bool>(
 }
 
 /// Block by block, joint by joint: independent lanes, vectorised; each lane keeps its own best
-/// (a select, no branch), reduced at the end. `w · x · x` with a weight of 1 is `x · x`, so `WEIGHTED` changes no
-/// result.
+/// (a select, no branch), reduced at the end. `w · x · x` with a weight of 1 is `x · x`, so
+/// `WEIGHTED` changes no result.
 #[inline(always)]
 fn scan_blocks_portable<const WEIGHTED: bool>(
     blocks: &[[f64; LANES]],
@@ -207,8 +207,9 @@ fn scan_blocks_portable<const WEIGHTED: bool>(
             lane_b[k] = if closer { block_index } else { lane_b[k] };
         }
     }
-    // The least distance, then the lanes holding it: one lane nearly always, so the only
-    // branch is predictable (comparing the lanes in turn mispredicts on data).
+    // The least distance, then the lowest node among the lanes holding it: one lane nearly
+    // always, so the loop's branch is predictable (comparing the lanes in turn mispredicts on
+    // the data).
     let mut least = lane_d[0];
     for &d in &lane_d[1..] {
         least = if d < least { d } else { least };
@@ -217,17 +218,14 @@ fn scan_blocks_portable<const WEIGHTED: bool>(
     for (k, &d) in lane_d.iter().enumerate() {
         lanes |= u32::from(d == least) << k;
     }
-    let node = |k: u32| lane_b[k as usize] as u32 * LANES as u32 + k;
     if lanes == 0 {
         // NaN distances: no node.
         return (0, f64::INFINITY);
     }
-    if lanes & (lanes - 1) == 0 {
-        return (node(lanes.trailing_zeros()), least);
-    }
     let mut best = u32::MAX;
     while lanes != 0 {
-        best = best.min(node(lanes.trailing_zeros()));
+        let k = lanes.trailing_zeros();
+        best = best.min(lane_b[k as usize] as u32 * LANES as u32 + k);
         lanes &= lanes - 1;
     }
     (best, least)
