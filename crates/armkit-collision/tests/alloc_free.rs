@@ -4,8 +4,8 @@
 mod common;
 
 use std::alloc::{GlobalAlloc, Layout, System};
+use std::cell::Cell;
 use std::path::PathBuf;
-use std::sync::atomic::{AtomicUsize, Ordering};
 
 use armkit_collision::robot::RobotState;
 use armkit_collision::{Scene, SphereRobot, SphereScene};
@@ -14,15 +14,32 @@ use serde_json::Value;
 
 struct Counting;
 
-static ALLOCS: AtomicUsize = AtomicUsize::new(0);
+thread_local! {
+    /// Allocations made by this thread (the test harness's own threads are not counted).
+    static ALLOCS: Cell<usize> = const { Cell::new(0) };
+}
+
+/// Counts one allocation of the calling thread.
+fn count_one() {
+    let _ = ALLOCS.try_with(|c| c.set(c.get() + 1));
+}
+
+/// This thread's allocations so far.
+fn allocations() -> usize {
+    ALLOCS.with(Cell::get)
+}
 
 unsafe impl GlobalAlloc for Counting {
     unsafe fn alloc(&self, layout: Layout) -> *mut u8 {
-        ALLOCS.fetch_add(1, Ordering::Relaxed);
+        count_one();
         unsafe { System.alloc(layout) }
     }
     unsafe fn dealloc(&self, ptr: *mut u8, layout: Layout) {
         unsafe { System.dealloc(ptr, layout) }
+    }
+    unsafe fn realloc(&self, ptr: *mut u8, layout: Layout, new_size: usize) -> *mut u8 {
+        count_one();
+        unsafe { System.realloc(ptr, layout, new_size) }
     }
 }
 
@@ -45,7 +62,7 @@ fn robot_checks_do_not_allocate() {
     let mut spheres = SphereRobot::from_robot(&robot).unwrap();
     let mut state = RobotState::new(&robot);
     let configs = urdf.sweep_poses(64);
-    let before = ALLOCS.load(Ordering::Relaxed);
+    let before = allocations();
     let mut hits = 0;
     for poses in &configs {
         spheres.set_link_poses(poses).unwrap();
@@ -54,7 +71,7 @@ fn robot_checks_do_not_allocate() {
         hits += state.in_collision(&robot, &scene).unwrap() as usize;
         let _ = state.min_distance(&robot, &scene).unwrap();
     }
-    let after = ALLOCS.load(Ordering::Relaxed);
+    let after = allocations();
     assert_eq!(after - before, 0, "robot checks allocated ({hits} hits)");
     // Mesh–mesh queries (two-tree traversal with fixed stacks).
     let meshes = dir.join("../meshes");
@@ -74,7 +91,7 @@ fn robot_checks_do_not_allocate() {
         nalgebra::Translation3::new(0.3, 0.0, 0.0),
         nalgebra::UnitQuaternion::from_euler_angles(std::f64::consts::FRAC_PI_2, 0.0, 0.0),
     );
-    let before_mesh = ALLOCS.load(Ordering::Relaxed);
+    let before_mesh = allocations();
     hits += armkit_collision::intersects(&shape, &pa, &shape, &pb).unwrap() as usize;
     let _ = armkit_collision::distance(&shape, &pa, &shape, &pb).unwrap();
     let _ = armkit_collision::within_distance(&shape, &pa, &shape, &pb, 0.2).unwrap();
@@ -82,7 +99,7 @@ fn robot_checks_do_not_allocate() {
     hits += armkit_collision::intersects(&hulled, &pa, &block, &pb).unwrap() as usize;
     let _ = armkit_collision::within_distance(&hulled, &pa, &hulled, &pb, 0.01).unwrap();
     assert_eq!(
-        ALLOCS.load(Ordering::Relaxed) - before_mesh,
+        allocations() - before_mesh,
         0,
         "mesh queries allocated ({hits} hits)"
     );
@@ -109,7 +126,7 @@ fn mesh_robot_checks_with_covers_do_not_allocate() {
         .iter()
         .filter(|e| e.shape.cover().is_some())
         .collect();
-    let before = ALLOCS.load(Ordering::Relaxed);
+    let before = allocations();
     let mut hits = 0;
     for poses in &configs {
         state.update(&robot, poses).unwrap();
@@ -123,7 +140,7 @@ fn mesh_robot_checks_with_covers_do_not_allocate() {
         }
     }
     assert_eq!(
-        ALLOCS.load(Ordering::Relaxed) - before,
+        allocations() - before,
         0,
         "mesh robot checks allocated ({hits} hits)"
     );

@@ -1,9 +1,9 @@
 //! The admittance and hybrid controller cycles (wrench processing, safety check, controller,
-//! Cartesian limit, DLS step, joint clamping) allocate nothing. One test function only, so no
-//! other test thread allocates while counting.
+//! Cartesian limit, DLS step, joint clamping) allocate nothing. Each thread counts its own
+//! allocations, so the harness's threads do not disturb the count.
 
 use std::alloc::{GlobalAlloc, Layout, System};
-use std::sync::atomic::{AtomicUsize, Ordering};
+use std::cell::Cell;
 
 use armkit::control::{
     AdmittanceParams, ControlFrame, Driver, HybridParams, HybridTarget, RobotState, Selection,
@@ -16,15 +16,32 @@ use armkit_sim::{AdmittanceStack, HybridStack, SimConfig, Simulator, StackConfig
 use nalgebra::Vector6;
 
 struct Counting;
-static ALLOCATIONS: AtomicUsize = AtomicUsize::new(0);
+thread_local! {
+    /// Allocations made by this thread (the test harness's own threads are not counted).
+    static ALLOCATIONS: Cell<usize> = const { Cell::new(0) };
+}
+
+/// Counts one allocation of the calling thread.
+fn count_one() {
+    let _ = ALLOCATIONS.try_with(|c| c.set(c.get() + 1));
+}
+
+/// This thread's allocations so far.
+fn allocations() -> usize {
+    ALLOCATIONS.with(Cell::get)
+}
 
 unsafe impl GlobalAlloc for Counting {
     unsafe fn alloc(&self, layout: Layout) -> *mut u8 {
-        ALLOCATIONS.fetch_add(1, Ordering::SeqCst);
+        count_one();
         unsafe { System.alloc(layout) }
     }
     unsafe fn dealloc(&self, ptr: *mut u8, layout: Layout) {
         unsafe { System.dealloc(ptr, layout) }
+    }
+    unsafe fn realloc(&self, ptr: *mut u8, layout: Layout, new_size: usize) -> *mut u8 {
+        count_one();
+        unsafe { System.realloc(ptr, layout, new_size) }
     }
 }
 
@@ -32,9 +49,14 @@ unsafe impl GlobalAlloc for Counting {
 static GLOBAL: Counting = Counting;
 
 fn count(f: impl FnOnce()) -> usize {
-    let before = ALLOCATIONS.load(Ordering::SeqCst);
+    let before = allocations();
     f();
-    ALLOCATIONS.load(Ordering::SeqCst) - before
+    allocations() - before
+}
+
+#[test]
+fn the_counter_sees_this_threads_allocations() {
+    assert_eq!(count(|| drop(std::hint::black_box(vec![0u8; 64]))), 1);
 }
 
 #[test]

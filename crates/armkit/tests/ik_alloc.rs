@@ -1,8 +1,8 @@
 //! The analytic IK solvers and the numeric solver allocate nothing after setup (a counting
-//! global allocator; one test function so that no other test allocates concurrently).
+//! global allocator counting the allocations of the calling thread only).
 
 use std::alloc::{GlobalAlloc, Layout, System};
-use std::sync::atomic::{AtomicUsize, Ordering};
+use std::cell::Cell;
 
 use armkit::ik::{NumericIk, NumericOptions, Solutions, SphericalWristSolver, UrSolver};
 use armkit::kinematics::{forward_kinematics, frame_placement};
@@ -12,18 +12,31 @@ use armkit::{Data, Model};
 
 struct Counting;
 
-static ALLOCATIONS: AtomicUsize = AtomicUsize::new(0);
+thread_local! {
+    /// Allocations made by this thread (the test harness's own threads are not counted).
+    static ALLOCATIONS: Cell<usize> = const { Cell::new(0) };
+}
+
+/// Counts one allocation of the calling thread.
+fn count_one() {
+    let _ = ALLOCATIONS.try_with(|c| c.set(c.get() + 1));
+}
+
+/// This thread's allocations so far.
+fn allocations() -> usize {
+    ALLOCATIONS.with(Cell::get)
+}
 
 unsafe impl GlobalAlloc for Counting {
     unsafe fn alloc(&self, layout: Layout) -> *mut u8 {
-        ALLOCATIONS.fetch_add(1, Ordering::SeqCst);
+        count_one();
         unsafe { System.alloc(layout) }
     }
     unsafe fn dealloc(&self, ptr: *mut u8, layout: Layout) {
         unsafe { System.dealloc(ptr, layout) }
     }
     unsafe fn realloc(&self, ptr: *mut u8, layout: Layout, new_size: usize) -> *mut u8 {
-        ALLOCATIONS.fetch_add(1, Ordering::SeqCst);
+        count_one();
         unsafe { System.realloc(ptr, layout, new_size) }
     }
 }
@@ -71,7 +84,7 @@ fn ik_hot_paths_do_not_allocate() {
     let mut q_out = [0.0; 7];
     let mut out = Solutions::new();
 
-    let before = ALLOCATIONS.load(Ordering::SeqCst);
+    let before = allocations();
     let mut found = 0;
     for t in &ur_targets {
         ur.solve(&ur5, t, None, &mut out).unwrap();
@@ -85,7 +98,7 @@ fn ik_hot_paths_do_not_allocate() {
     let report = numeric
         .solve(&panda, &panda_target, None, &mut q_out)
         .unwrap();
-    let after = ALLOCATIONS.load(Ordering::SeqCst);
+    let after = allocations();
 
     assert!(found > 0 && unreachable);
     assert_eq!(report.status, armkit::ik::NumericStatus::Converged);
