@@ -303,9 +303,9 @@ impl Sampler {
     /// A uniform sample of the part of the ball of radius `sqrt(radius2)` about `centre`
     /// (weighted distance) inside the joint limits, and its squared distance to `centre`:
     /// uniform in the box that bounds that part, rejected until inside the ball (in six
-    /// dimensions π³/48 of a box is ball, so about 1.5 draws for a ball inside the limits,
-    /// more when the limits clip it; the whole space can need hundreds when the ball is
-    /// small). `None` for spaces with continuous joints (their ball wraps) or after 64
+    /// dimensions π³/384 ≈ 8 % of a ball's bounding box is ball: about 12 draws for a ball
+    /// inside the limits, most given up after two or four joints; the whole space can need
+    /// thousands when the ball is small). `None` for spaces with continuous joints (their ball wraps) or after 64
     /// rejections. Allocation-free after the first call.
     #[inline]
     pub fn sample_in_ball(
