@@ -168,7 +168,10 @@ fn scan_blocks(blocks: &[[f64; LANES]], q: &[f64], w: &[f64], unit: bool) -> (u3
     }
 }
 
-/// [`scan_blocks_portable`] compiled for AVX2.
+/// [`scan_blocks_portable`] in AVX2 instructions: each block as two vectors of four lanes.
+/// The compiler's own vectorisation of the portable loop splits the eight lanes unevenly
+/// (one, four, one and two) and needs twice the instructions. The same operations in the same
+/// order as the portable scan, so the same node and distance.
 #[cfg(target_arch = "x86_64")]
 #[target_feature(enable = "avx2")]
 unsafe fn scan_blocks_avx2<const WEIGHTED: bool>(
@@ -176,7 +179,54 @@ unsafe fn scan_blocks_avx2<const WEIGHTED: bool>(
     q: &[f64],
     w: &[f64],
 ) -> (u32, f64) {
-    scan_blocks_portable::<WEIGHTED>(blocks, q, w)
+    use std::arch::x86_64::{
+        _mm256_add_pd, _mm256_blendv_pd, _mm256_cmp_pd, _mm256_loadu_pd, _mm256_mul_pd,
+        _mm256_set1_pd, _mm256_setzero_pd, _mm256_storeu_pd, _mm256_sub_pd, _CMP_LT_OQ,
+    };
+    let (mut best_lo, mut best_hi) = (_mm256_set1_pd(f64::INFINITY), _mm256_set1_pd(f64::INFINITY));
+    let (mut block_lo, mut block_hi) = (_mm256_setzero_pd(), _mm256_setzero_pd());
+    let (mut index, one) = (_mm256_setzero_pd(), _mm256_set1_pd(1.0));
+    for block in blocks.chunks_exact(q.len()) {
+        let (mut acc_lo, mut acc_hi) = (_mm256_setzero_pd(), _mm256_setzero_pd());
+        for (joint, (&qj, &wj)) in block.iter().zip(q.iter().zip(w)) {
+            let qv = _mm256_set1_pd(qj);
+            // SAFETY: `joint` holds eight `f64`: lanes 0–3 and 4–7.
+            let (lo, hi) = unsafe {
+                (
+                    _mm256_loadu_pd(joint.as_ptr()),
+                    _mm256_loadu_pd(joint.as_ptr().add(4)),
+                )
+            };
+            let (x_lo, x_hi) = (_mm256_sub_pd(lo, qv), _mm256_sub_pd(hi, qv));
+            let (t_lo, t_hi) = if WEIGHTED {
+                let wv = _mm256_set1_pd(wj);
+                (
+                    _mm256_mul_pd(_mm256_mul_pd(wv, x_lo), x_lo),
+                    _mm256_mul_pd(_mm256_mul_pd(wv, x_hi), x_hi),
+                )
+            } else {
+                (_mm256_mul_pd(x_lo, x_lo), _mm256_mul_pd(x_hi, x_hi))
+            };
+            acc_lo = _mm256_add_pd(acc_lo, t_lo);
+            acc_hi = _mm256_add_pd(acc_hi, t_hi);
+        }
+        let closer_lo = _mm256_cmp_pd::<_CMP_LT_OQ>(acc_lo, best_lo);
+        let closer_hi = _mm256_cmp_pd::<_CMP_LT_OQ>(acc_hi, best_hi);
+        best_lo = _mm256_blendv_pd(best_lo, acc_lo, closer_lo);
+        best_hi = _mm256_blendv_pd(best_hi, acc_hi, closer_hi);
+        block_lo = _mm256_blendv_pd(block_lo, index, closer_lo);
+        block_hi = _mm256_blendv_pd(block_hi, index, closer_hi);
+        index = _mm256_add_pd(index, one);
+    }
+    let (mut lane_d, mut lane_b) = ([0.0; LANES], [0.0; LANES]);
+    // SAFETY: each array holds eight `f64`: lanes 0–3 and 4–7.
+    unsafe {
+        _mm256_storeu_pd(lane_d.as_mut_ptr(), best_lo);
+        _mm256_storeu_pd(lane_d.as_mut_ptr().add(4), best_hi);
+        _mm256_storeu_pd(lane_b.as_mut_ptr(), block_lo);
+        _mm256_storeu_pd(lane_b.as_mut_ptr().add(4), block_hi);
+    }
+    reduce_lanes(&lane_d, &lane_b)
 }
 
 /// Block by block, joint by joint: independent lanes, vectorised; each lane keeps its own best
@@ -207,9 +257,15 @@ fn scan_blocks_portable<const WEIGHTED: bool>(
             lane_b[k] = if closer { block_index } else { lane_b[k] };
         }
     }
-    // The least distance, then the lowest node among the lanes holding it: one lane nearly
-    // always, so the loop's branch is predictable (comparing the lanes in turn mispredicts on
-    // the data).
+    reduce_lanes(&lane_d, &lane_b)
+}
+
+/// The scan's answer from each lane's least distance and the block holding it (as a float):
+/// the least distance, then the lowest node among the lanes holding it. One lane nearly always
+/// holds it, so the loop's branch is predictable (comparing the lanes in turn mispredicts on
+/// the data).
+#[inline(always)]
+fn reduce_lanes(lane_d: &[f64; LANES], lane_b: &[f64; LANES]) -> (u32, f64) {
     let mut least = lane_d[0];
     for &d in &lane_d[1..] {
         least = if d < least { d } else { least };
@@ -282,6 +338,21 @@ mod tests {
                     let (i, d) = tree.nearest(space, &probe).unwrap();
                     assert_eq!((i, d), brute_force(&tree, space, &probe), "{n} nodes");
                 }
+            }
+        }
+        // The portable scan (for CPUs without AVX2) gives the same node and distance.
+        for space in [&unit, &weighted] {
+            let w = space.weights();
+            for _ in 0..200 {
+                sampler.sample(space, &mut q);
+                let unit = space.has_unit_weights();
+                let fast = scan_blocks(&tree.blocks, &q, w, unit);
+                let portable = if unit {
+                    scan_blocks_portable::<false>(&tree.blocks, &q, w)
+                } else {
+                    scan_blocks_portable::<true>(&tree.blocks, &q, w)
+                };
+                assert_eq!(fast, portable);
             }
         }
         // Wrapping joints take the shortest way round.
