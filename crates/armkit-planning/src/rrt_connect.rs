@@ -83,8 +83,13 @@ pub struct RrtConnect {
 const DOMAIN_RADIUS: f64 = 4.0;
 /// Smallest dynamic-domain radius \[rad\].
 const DOMAIN_MIN_RADIUS: f64 = 1.0;
-/// Relative change of a node's radius per failure (shrink) or success (grow).
-const DOMAIN_RATE: f64 = 1e-4;
+/// Relative change of a node's radius per failure (shrink) or success (grow). With the
+/// strictly-smaller-tree balancing, on the MotionBenchMaker UR5 problems (alternated seed by
+/// seed, 32–64 seeds), 2·10⁻³ takes cage's median 10–20 % below that of 10⁻⁴ (the rate
+/// used before) and leaves the other scenes where they were; 5·10⁻³ is slower again (too
+/// many samples dropped), and 10⁻² takes 1.7 times as long with a third fewer collision
+/// checks.
+const DOMAIN_RATE: f64 = 2e-3;
 
 impl RrtConnect {
     /// Default extension range \[rad\]. On the MotionBenchMaker UR5 problems (12 seeds × 50
