@@ -10,7 +10,7 @@ use armkit_collision::Scene;
 use armkit_planning::{
     first_violation, path_length, plan_path, verify_and_shorten, verify_path, ArmGeometry,
     DiscreteMotionValidator, GeometryChecker, Goal, InverseKinematics, JointSpace, PlanOptions,
-    PlannerKind, Simplifier, SphereChecker, Termination, VERIFY_RESOLUTION,
+    PlannerKind, Simplifier, Solution, SphereChecker, Termination, VERIFY_RESOLUTION,
 };
 use nalgebra::{Isometry3, Quaternion, Translation3, UnitQuaternion};
 use serde_json::{json, Map, Value};
@@ -259,6 +259,17 @@ impl SceneStats {
     }
 }
 
+/// One problem's timed planning and simplification, verified after the scene's timed calls.
+struct Planned {
+    index: u64,
+    scene: Scene,
+    solution: Solution,
+    short: Vec<Vec<f64>>,
+    plan_us: f64,
+    simplify_us: f64,
+    mv: DiscreteMotionValidator<SphereChecker>,
+}
+
 /// `armkit bench plan`: plans every valid problem of the file (single thread, sphere checker,
 /// 1/32 rad edges), simplifies when asked, verifies the final path at 1/128 rad (repairing
 /// failing segments) and re-checks it with the independent parry checker. Prints one JSON line
@@ -290,6 +301,7 @@ pub fn bench_plan(args: &BenchPlanArgs) -> anyhow::Result<Value> {
     let robot = SphereChecker::new(&model, &arm, &Scene::new())?;
     for (scene_name, list) in scenes {
         let mut stats = SceneStats::default();
+        let mut planned = Vec::new();
         for (i, p) in list
             .as_array()
             .context("scene is not an array")?
@@ -330,7 +342,6 @@ pub fn bench_plan(args: &BenchPlanArgs) -> anyhow::Result<Value> {
             let (s, mut mv) = run.context("no planning run")?;
             times.sort_by(f64::total_cmp);
             let plan_us = percentile(&times, 0.5);
-            let plan_checks = s.collision_checks;
             let t = Instant::now();
             let short = if args.simplify && s.is_exact() {
                 Simplifier::new(args.seed).simplify(&mut mv, &s.path)
@@ -338,6 +349,28 @@ pub fn bench_plan(args: &BenchPlanArgs) -> anyhow::Result<Value> {
                 s.path.clone()
             };
             let simplify_us = t.elapsed().as_secs_f64() * 1e6;
+            planned.push(Planned {
+                index,
+                scene,
+                solution: s,
+                short,
+                plan_us,
+                simplify_us,
+                mv,
+            });
+        }
+        // Verification after the scene's timed calls, so that its dense checks do not run
+        // between them (a timed call after them started measurably colder).
+        for run in planned {
+            let Planned {
+                index,
+                scene,
+                solution: s,
+                short,
+                plan_us,
+                simplify_us,
+                mut mv,
+            } = run;
             let t = Instant::now();
             mv.set_resolution(VERIFY_RESOLUTION)?;
             mv.set_swept(true);
@@ -368,7 +401,7 @@ pub fn bench_plan(args: &BenchPlanArgs) -> anyhow::Result<Value> {
                         "planning_time_us": plan_us, "simplify_time_us": simplify_us,
                         "verify_time_us": verify_us, "repaired_segments": repaired,
                         "path_length_initial": l0, "path_length_simplified": l1,
-                        "collision_checks": plan_checks, "path_valid": path_valid,
+                        "collision_checks": s.collision_checks, "path_valid": path_valid,
                     })
                 );
             }
