@@ -197,7 +197,9 @@ pub struct BenchPlanArgs {
     #[arg(long, default_value_t = 0)]
     pub seed: u64,
     /// Plan every problem this many times (the same seed gives the same path) and report the
-    /// median planning time, to steady the figures on a busy machine.
+    /// median planning time, to steady the figures on a busy machine. Repeats of one search
+    /// run warm (caches and branch predictors trained on that very search) and read lower
+    /// than the single call of the default.
     #[arg(long, default_value_t = 1, value_parser = clap::value_parser!(u32).range(1..=1000))]
     pub repeat: u32,
     /// Print one JSON line per problem.
@@ -271,9 +273,10 @@ struct Planned {
 }
 
 /// `armkit bench plan`: plans every valid problem of the file (single thread, sphere checker,
-/// 1/32 rad edges), simplifies when asked, verifies the final path at 1/128 rad (repairing
-/// failing segments) and re-checks it with the independent parry checker. Prints one JSON line
-/// per problem with `--json`; returns the per-scene summary.
+/// 1/32 rad edges), simplifies when asked, and once a scene's problems are planned verifies
+/// each final path at 1/128 rad (repairing failing segments) and re-checks it with the
+/// independent parry checker. Prints one JSON line per problem with `--json`; returns the
+/// per-scene summary.
 pub fn bench_plan(args: &BenchPlanArgs) -> anyhow::Result<Value> {
     let kind = planner(&args.planner)?;
     let budget = time_limit(args.time_limit)?;
