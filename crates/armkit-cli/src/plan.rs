@@ -364,30 +364,23 @@ pub fn bench_plan(args: &BenchPlanArgs) -> anyhow::Result<Value> {
         }
         // Verification after the scene's timed calls, so that its dense checks do not run
         // between them (a timed call after them started measurably colder).
-        for run in planned {
-            let Planned {
-                index,
-                scene,
-                solution: s,
-                short,
-                plan_us,
-                simplify_us,
-                mut mv,
-            } = run;
+        for mut run in planned {
+            let (s, short, mv) = (&run.solution, &run.short, &mut run.mv);
+            let (index, plan_us, simplify_us) = (run.index, run.plan_us, run.simplify_us);
             let t = Instant::now();
             mv.set_resolution(VERIFY_RESOLUTION)?;
             mv.set_swept(true);
             let verified = if s.is_exact() && args.simplify {
-                verify_and_shorten(&mut mv, &short, args.seed, &termination)?
+                verify_and_shorten(mv, short, args.seed, &termination)?
             } else if s.is_exact() {
-                verify_path(&mut mv, &short, args.seed, &termination)?
+                verify_path(mv, short, args.seed, &termination)?
             } else {
                 None
             };
             let verify_us = t.elapsed().as_secs_f64() * 1e6;
             let solved = verified.is_some();
             let (final_path, repaired) = verified.unwrap_or_default();
-            let mut independent = GeometryChecker::new(&model, &arm, &scene);
+            let mut independent = GeometryChecker::new(&model, &arm, &run.scene);
             let path_valid = solved
                 && first_violation(&space, &mut independent, &final_path, VERIFY_RESOLUTION)
                     .is_none();
