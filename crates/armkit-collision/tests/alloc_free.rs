@@ -3,8 +3,7 @@
 
 mod common;
 
-use std::alloc::{GlobalAlloc, Layout, System};
-use std::cell::Cell;
+use armkit::alloc_count::{allocations, CountingAllocator};
 use std::path::PathBuf;
 
 use armkit_collision::robot::RobotState;
@@ -12,39 +11,8 @@ use armkit_collision::{Scene, SphereRobot, SphereScene};
 use nalgebra::Isometry3;
 use serde_json::Value;
 
-struct Counting;
-
-thread_local! {
-    /// Allocations made by this thread (the test harness's own threads are not counted).
-    static ALLOCS: Cell<usize> = const { Cell::new(0) };
-}
-
-/// Counts one allocation of the calling thread.
-fn count_one() {
-    let _ = ALLOCS.try_with(|c| c.set(c.get() + 1));
-}
-
-/// This thread's allocations so far.
-fn allocations() -> usize {
-    ALLOCS.with(Cell::get)
-}
-
-unsafe impl GlobalAlloc for Counting {
-    unsafe fn alloc(&self, layout: Layout) -> *mut u8 {
-        count_one();
-        unsafe { System.alloc(layout) }
-    }
-    unsafe fn dealloc(&self, ptr: *mut u8, layout: Layout) {
-        unsafe { System.dealloc(ptr, layout) }
-    }
-    unsafe fn realloc(&self, ptr: *mut u8, layout: Layout, new_size: usize) -> *mut u8 {
-        count_one();
-        unsafe { System.realloc(ptr, layout, new_size) }
-    }
-}
-
 #[global_allocator]
-static GLOBAL: Counting = Counting;
+static GLOBAL: CountingAllocator = CountingAllocator;
 
 #[test]
 fn robot_checks_do_not_allocate() {

@@ -2,9 +2,7 @@
 //! Cartesian limit, DLS step, joint clamping) allocate nothing. Each thread counts its own
 //! allocations, so the harness's threads do not disturb the count.
 
-use std::alloc::{GlobalAlloc, Layout, System};
-use std::cell::Cell;
-
+use armkit::alloc_count::{allocations_during, CountingAllocator};
 use armkit::control::{
     AdmittanceParams, ControlFrame, Driver, HybridParams, HybridTarget, RobotState, Selection,
     WrenchConfig,
@@ -15,48 +13,15 @@ use armkit_sim::scenarios::home_pose;
 use armkit_sim::{AdmittanceStack, HybridStack, SimConfig, Simulator, StackConfig};
 use nalgebra::Vector6;
 
-struct Counting;
-thread_local! {
-    /// Allocations made by this thread (the test harness's own threads are not counted).
-    static ALLOCATIONS: Cell<usize> = const { Cell::new(0) };
-}
-
-/// Counts one allocation of the calling thread.
-fn count_one() {
-    let _ = ALLOCATIONS.try_with(|c| c.set(c.get() + 1));
-}
-
-/// This thread's allocations so far.
-fn allocations() -> usize {
-    ALLOCATIONS.with(Cell::get)
-}
-
-unsafe impl GlobalAlloc for Counting {
-    unsafe fn alloc(&self, layout: Layout) -> *mut u8 {
-        count_one();
-        unsafe { System.alloc(layout) }
-    }
-    unsafe fn dealloc(&self, ptr: *mut u8, layout: Layout) {
-        unsafe { System.dealloc(ptr, layout) }
-    }
-    unsafe fn realloc(&self, ptr: *mut u8, layout: Layout, new_size: usize) -> *mut u8 {
-        count_one();
-        unsafe { System.realloc(ptr, layout, new_size) }
-    }
-}
-
 #[global_allocator]
-static GLOBAL: Counting = Counting;
-
-fn count(f: impl FnOnce()) -> usize {
-    let before = allocations();
-    f();
-    allocations() - before
-}
+static GLOBAL: CountingAllocator = CountingAllocator;
 
 #[test]
 fn the_counter_sees_this_threads_allocations() {
-    assert_eq!(count(|| drop(std::hint::black_box(vec![0u8; 64]))), 1);
+    assert_eq!(
+        allocations_during(|| drop(std::hint::black_box(vec![0u8; 64]))),
+        1
+    );
 }
 
 #[test]
@@ -84,7 +49,7 @@ fn controller_steps_do_not_allocate() {
         wrench: Vector6::new(0.0, 0.0, -10.0, 0.0, 0.0, 0.0),
         wrench_rate: Vector6::zeros(),
     };
-    let n = count(|| {
+    let n = allocations_during(|| {
         for k in 0..200 {
             state.flange_wrench[0] += (k % 3) as f64;
             adm.step(&state, 0).unwrap();

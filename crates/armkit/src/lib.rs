@@ -4,6 +4,7 @@
 //! (a preallocated workspace, one per thread); algorithms take both and never allocate after
 //! `Data::new`. SI units and radians throughout; 6-D vectors are linear first, then angular.
 
+pub mod alloc_count;
 pub mod calibration;
 pub mod control;
 pub mod dynamics;

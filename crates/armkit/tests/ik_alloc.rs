@@ -1,48 +1,15 @@
 //! The analytic IK solvers and the numeric solver allocate nothing after setup (a counting
 //! global allocator counting the allocations of the calling thread only).
 
-use std::alloc::{GlobalAlloc, Layout, System};
-use std::cell::Cell;
-
+use armkit::alloc_count::{allocations, CountingAllocator};
 use armkit::ik::{NumericIk, NumericOptions, Solutions, SphericalWristSolver, UrSolver};
 use armkit::kinematics::{forward_kinematics, frame_placement};
 use armkit::model::presets::preset;
 use armkit::spatial::Se3;
 use armkit::{Data, Model};
 
-struct Counting;
-
-thread_local! {
-    /// Allocations made by this thread (the test harness's own threads are not counted).
-    static ALLOCATIONS: Cell<usize> = const { Cell::new(0) };
-}
-
-/// Counts one allocation of the calling thread.
-fn count_one() {
-    let _ = ALLOCATIONS.try_with(|c| c.set(c.get() + 1));
-}
-
-/// This thread's allocations so far.
-fn allocations() -> usize {
-    ALLOCATIONS.with(Cell::get)
-}
-
-unsafe impl GlobalAlloc for Counting {
-    unsafe fn alloc(&self, layout: Layout) -> *mut u8 {
-        count_one();
-        unsafe { System.alloc(layout) }
-    }
-    unsafe fn dealloc(&self, ptr: *mut u8, layout: Layout) {
-        unsafe { System.dealloc(ptr, layout) }
-    }
-    unsafe fn realloc(&self, ptr: *mut u8, layout: Layout, new_size: usize) -> *mut u8 {
-        count_one();
-        unsafe { System.realloc(ptr, layout, new_size) }
-    }
-}
-
 #[global_allocator]
-static GLOBAL: Counting = Counting;
+static GLOBAL: CountingAllocator = CountingAllocator;
 
 fn targets(model: &Model, qs: &[[f64; 6]]) -> Vec<Se3> {
     let mut data = Data::new(model);

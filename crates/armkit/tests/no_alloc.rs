@@ -2,9 +2,7 @@
 //! nonlinear effects, Coriolis, M⁻¹ and Newton–Euler, checked with a counting global allocator.
 //! Each thread counts its own allocations, so the harness's threads do not disturb the count.
 
-use std::alloc::{GlobalAlloc, Layout, System};
-use std::cell::Cell;
-
+use armkit::alloc_count::{allocations_during, CountingAllocator};
 use armkit::dynamics::{
     aba, coriolis_matrix, crba, gravity, mass_matrix_inverse, newton_euler, nonlinear_effects, rnea,
 };
@@ -15,48 +13,15 @@ use armkit::kinematics::{
 use armkit::model::presets;
 use armkit::Data;
 
-struct Counting;
-thread_local! {
-    /// Allocations made by this thread (the test harness's own threads are not counted).
-    static ALLOCATIONS: Cell<usize> = const { Cell::new(0) };
-}
-
-/// Counts one allocation of the calling thread.
-fn count_one() {
-    let _ = ALLOCATIONS.try_with(|c| c.set(c.get() + 1));
-}
-
-/// This thread's allocations so far.
-fn allocations() -> usize {
-    ALLOCATIONS.with(Cell::get)
-}
-
-unsafe impl GlobalAlloc for Counting {
-    unsafe fn alloc(&self, layout: Layout) -> *mut u8 {
-        count_one();
-        unsafe { System.alloc(layout) }
-    }
-    unsafe fn dealloc(&self, ptr: *mut u8, layout: Layout) {
-        unsafe { System.dealloc(ptr, layout) }
-    }
-    unsafe fn realloc(&self, ptr: *mut u8, layout: Layout, new_size: usize) -> *mut u8 {
-        count_one();
-        unsafe { System.realloc(ptr, layout, new_size) }
-    }
-}
-
 #[global_allocator]
-static GLOBAL: Counting = Counting;
-
-fn count(f: impl FnOnce()) -> usize {
-    let before = allocations();
-    f();
-    allocations() - before
-}
+static GLOBAL: CountingAllocator = CountingAllocator;
 
 #[test]
 fn the_counter_sees_this_threads_allocations() {
-    assert_eq!(count(|| drop(std::hint::black_box(vec![0u8; 64]))), 1);
+    assert_eq!(
+        allocations_during(|| drop(std::hint::black_box(vec![0u8; 64]))),
+        1
+    );
 }
 
 /// The UR5e (axis-aligned: the turned-frame dynamics) and the same arm with one joint
@@ -75,7 +40,7 @@ fn hot_paths_do_not_allocate() {
         hot_paths_of(&model);
     }
     // The counter itself works.
-    assert!(count(|| drop(vec![1u8; 16])) > 0);
+    assert!(allocations_during(|| drop(vec![1u8; 16])) > 0);
 }
 
 fn hot_paths_of(model: &armkit::Model) {
@@ -85,7 +50,7 @@ fn hot_paths_of(model: &armkit::Model) {
     let v = [0.3, -0.2, 0.5, 0.1, -0.4, 0.2];
     let a = [1.0, 0.5, -0.5, 0.2, 0.1, -0.3];
     let tip = model.tip_frame;
-    let n = count(|| {
+    let n = allocations_during(|| {
         for _ in 0..10 {
             forward_kinematics(&model, &mut data, &q).unwrap();
             update_frame_placements(&model, &mut data);

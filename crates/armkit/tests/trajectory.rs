@@ -1,30 +1,13 @@
 //! Trajectory module tests: scipy / toppra fixtures (tools/refgen/trajectory.py), closed forms,
 //! limits at 1 kHz, bad input, allocation-free sampling.
 
-use std::alloc::{GlobalAlloc, Layout, System};
-use std::cell::Cell;
-
+use armkit::alloc_count::{allocations, CountingAllocator};
 use armkit::trajectory::*;
 use nalgebra::{Isometry3, Point3, Translation3, UnitQuaternion, Vector3};
 use serde_json::Value;
 
-// ---------- counting allocator (per thread) ----------
-struct Counting;
-thread_local! { static ALLOCS: Cell<usize> = const { Cell::new(0) }; }
-unsafe impl GlobalAlloc for Counting {
-    unsafe fn alloc(&self, l: Layout) -> *mut u8 {
-        let _ = ALLOCS.try_with(|c| c.set(c.get() + 1));
-        unsafe { System.alloc(l) }
-    }
-    unsafe fn dealloc(&self, p: *mut u8, l: Layout) {
-        unsafe { System.dealloc(p, l) }
-    }
-}
 #[global_allocator]
-static GLOBAL: Counting = Counting;
-fn allocs() -> usize {
-    ALLOCS.with(|c| c.get())
-}
+static GLOBAL: CountingAllocator = CountingAllocator;
 
 // ---------- example data ----------
 const WAYPOINTS: [[f64; 6]; 5] = [
@@ -637,14 +620,14 @@ fn sampling_allocates_nothing() {
     .unwrap();
     let trajs: [&dyn Trajectory; 4] = [&spline, &topp, &scurve, &quintic];
     let mut s = JointSample::new(6);
-    let before = allocs();
+    let before = allocations();
     for traj in trajs {
         for k in 0..1000 {
             traj.sample_into(traj.duration() * k as f64 / 999.0, &mut s)
                 .unwrap();
         }
     }
-    assert_eq!(allocs() - before, 0);
+    assert_eq!(allocations() - before, 0);
 }
 
 // ---------- seeded random sweep ----------
