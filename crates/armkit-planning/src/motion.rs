@@ -256,7 +256,7 @@ impl<C: StateValidityChecker> DiscreteMotionValidator<C> {
         }
         // States past the end repeat it. The state indices are counted in floating point
         // (exact: they are small integers) and scaled by `1/n`, not divided by `n`: integer
-        // conversions and eight divisions cost more than the rest of the round's bookkeeping.
+        // conversions and a division per lane cost more than the rest of the round's bookkeeping.
         // `1 − (n − k)/n` keeps the end exactly 1 without a branch per lane (which the CPU
         // mispredicts once a round).
         let (m_f, n_f, inv_n) = (m as f64, n as f64, 1.0 / n as f64);

@@ -19,7 +19,7 @@ use armkit_collision::{
 use nalgebra::{Isometry3, Vector3};
 
 use crate::error::{PlanningError, Result};
-use crate::lanes::{LaneChain, LaneFrames, LaneSpheres, F8, LANES, MAX_ANGLE};
+use crate::lanes::{LaneChain, LaneF32, LaneFrames, LaneSpheres, LANES, MAX_ANGLE};
 use crate::state_space::{JointSpace, Sampler};
 
 /// Decides whether one configuration is collision-free. Joint limits are checked by the
@@ -263,12 +263,19 @@ impl SphereChecker {
     /// grown over pieces of those half-widths of the segment set up by
     /// [`LaneSpheres::set_sweep`]. `None` when a joint value of `input` is outside the range
     /// the lanes take (never for [`LaneInput::Gathered`], which `gather` range-checked).
-    fn lanes_collide(&mut self, input: LaneInput, half: Option<F8>) -> Option<bool> {
+    fn lanes_collide(&mut self, input: LaneInput, half: Option<LaneF32>) -> Option<bool> {
         #[cfg(target_arch = "x86_64")]
-        if std::arch::is_x86_feature_detected!("avx2") && std::arch::is_x86_feature_detected!("fma")
         {
-            // SAFETY: the CPU supports AVX2 and FMA, the only features the function enables.
-            return unsafe { lanes_collide_avx2(self, input, half) };
+            use std::arch::is_x86_feature_detected as has;
+            if has!("avx512f") && has!("avx512vl") && has!("avx512dq") && has!("avx512bw") {
+                // SAFETY: the CPU supports the AVX-512 subsets the function enables, and AVX2
+                // and FMA, which every CPU with AVX-512F has.
+                return unsafe { lanes_collide_avx512(self, input, half) };
+            }
+            if has!("avx2") && has!("fma") {
+                // SAFETY: the CPU supports AVX2 and FMA, the only features the function enables.
+                return unsafe { lanes_collide_avx2(self, input, half) };
+            }
         }
         lanes_collide_portable::<NATIVE_FMA>(self, input, half)
     }
@@ -359,7 +366,7 @@ impl StateValidityChecker for SphereChecker {
             if !self.gather(batch, dim) || !halves.iter().all(|h| h.is_finite() && *h >= 0.0) {
                 return Some(false);
             }
-            let h = F8(std::array::from_fn(|l| {
+            let h = LaneF32(std::array::from_fn(|l| {
                 halves[l.min(halves.len() - 1)] as f32
             }));
             if self.lanes_collide(LaneInput::Gathered, Some(h)) == Some(true) {
@@ -386,6 +393,18 @@ enum LaneInput<'a> {
     },
 }
 
+/// [`lanes_collide_portable`] compiled for AVX-512: one instruction per sixteen lanes,
+/// comparisons into mask registers, multiply-adds fused.
+#[cfg(target_arch = "x86_64")]
+#[target_feature(enable = "avx2,fma,avx512f,avx512vl,avx512dq,avx512bw")]
+unsafe fn lanes_collide_avx512(
+    c: &mut SphereChecker,
+    input: LaneInput,
+    half: Option<LaneF32>,
+) -> Option<bool> {
+    lanes_collide_portable::<true>(c, input, half)
+}
+
 /// [`lanes_collide_portable`] compiled for AVX2 and FMA: one instruction per eight lanes,
 /// multiply-adds fused.
 #[cfg(target_arch = "x86_64")]
@@ -393,7 +412,7 @@ enum LaneInput<'a> {
 unsafe fn lanes_collide_avx2(
     c: &mut SphereChecker,
     input: LaneInput,
-    half: Option<F8>,
+    half: Option<LaneF32>,
 ) -> Option<bool> {
     lanes_collide_portable::<true>(c, input, half)
 }
@@ -405,7 +424,7 @@ unsafe fn lanes_collide_avx2(
 fn lanes_collide_portable<const FUSED: bool>(
     c: &mut SphereChecker,
     input: LaneInput,
-    half: Option<F8>,
+    half: Option<LaneF32>,
 ) -> Option<bool> {
     if let LaneInput::Along { a, d, t } = input {
         let mut in_range = true;

@@ -1,4 +1,4 @@
-//! The eight-lane single-precision sphere checker against the `f64` sphere checker on the
+//! The lane-batched single-precision sphere checker against the `f64` sphere checker on the
 //! MotionBenchMaker UR5 scenes: a batch it calls free is free in `f64` (it is conservative), and
 //! it calls few free configurations colliding (its padding is small).
 
@@ -240,7 +240,7 @@ fn with_scene_matches_a_checker_built_for_the_scene() {
     let dim = space.dim();
     let robot = SphereChecker::new(&model, &arm, &Scene::new()).unwrap();
     let mut sampler = Sampler::new(41);
-    // Two configurations a batch: random batches of eight nearly always collide.
+    // Two configurations a batch: random batches of a whole lane vector nearly always collide.
     let mut qs = vec![0.0; dim * 2];
     let mut answers = [0, 0];
     for (name, list) in problems["problems"].as_object().unwrap() {

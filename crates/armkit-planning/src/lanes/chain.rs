@@ -9,43 +9,47 @@
 use armkit::model::{JointKind, Model};
 use nalgebra::{Matrix3, Vector3};
 
-use super::f8::{F8, LANES};
+use super::vector::{LaneF32, LANES};
 
 /// A rotation (row-major) and translation per lane.
 #[derive(Clone, Copy, Debug, Default)]
 pub struct LaneFrame {
     /// `r[3·i + j]`: row `i`, column `j`.
-    pub r: [F8; 9],
+    pub r: [LaneF32; 9],
     /// Translation \[m\].
-    pub t: [F8; 3],
+    pub t: [LaneF32; 3],
 }
 
 impl LaneFrame {
     /// The identity in every lane (the world frame).
     pub const IDENTITY: LaneFrame = LaneFrame {
         r: [
-            F8([1.0; LANES]),
-            F8([0.0; LANES]),
-            F8([0.0; LANES]),
-            F8([0.0; LANES]),
-            F8([1.0; LANES]),
-            F8([0.0; LANES]),
-            F8([0.0; LANES]),
-            F8([0.0; LANES]),
-            F8([1.0; LANES]),
+            LaneF32([1.0; LANES]),
+            LaneF32([0.0; LANES]),
+            LaneF32([0.0; LANES]),
+            LaneF32([0.0; LANES]),
+            LaneF32([1.0; LANES]),
+            LaneF32([0.0; LANES]),
+            LaneF32([0.0; LANES]),
+            LaneF32([0.0; LANES]),
+            LaneF32([1.0; LANES]),
         ],
-        t: [F8([0.0; LANES]); 3],
+        t: [LaneF32([0.0; LANES]); 3],
     };
 
     /// Lane-wise `self · p` for a point `p` given in the frame \[m\] (fused multiply-adds
     /// when `FUSED`).
     #[inline(always)]
-    pub fn point<const FUSED: bool>(&self, p: &[f32; 3]) -> [F8; 3] {
+    pub fn point<const FUSED: bool>(&self, p: &[f32; 3]) -> [LaneF32; 3] {
         // No closures or `array::from_fn` on this path: a part not inlined into the caller
         // would lose its target features (and call a library `fmaf`).
         let (r, t) = (&self.r, &self.t);
-        let (x, y, z) = (F8::splat(p[0]), F8::splat(p[1]), F8::splat(p[2]));
-        let mut out = [F8::default(); 3];
+        let (x, y, z) = (
+            LaneF32::splat(p[0]),
+            LaneF32::splat(p[1]),
+            LaneF32::splat(p[2]),
+        );
+        let mut out = [LaneF32::default(); 3];
         for (k, o) in out.iter_mut().enumerate() {
             let tz = r[3 * k + 2].mul_add::<FUSED>(z, t[k]);
             *o = r[3 * k].mul_add::<FUSED>(x, r[3 * k + 1].mul_add::<FUSED>(y, tz));
@@ -220,30 +224,33 @@ impl LaneChain {
             // M = G_parent · P_rot; t = G_parent · P_t + t_parent. Every entry by multiply-adds,
             // quarter turns and zero offsets included: fewer instructions than copying the
             // columns they select or skipping the zeros, which takes a branch each.
-            let mut m = [F8::splat(0.0); 9];
+            let mut m = [LaneF32::splat(0.0); 9];
             for row in 0..3 {
                 for col in 0..3 {
                     m[3 * row + col] = g[3 * row].mul_add::<FUSED>(
-                        F8::splat(pr[col]),
-                        g[3 * row + 1]
-                            .mul_add::<FUSED>(F8::splat(pr[3 + col]), g[3 * row + 2] * pr[6 + col]),
+                        LaneF32::splat(pr[col]),
+                        g[3 * row + 1].mul_add::<FUSED>(
+                            LaneF32::splat(pr[3 + col]),
+                            g[3 * row + 2] * pr[6 + col],
+                        ),
                     );
                 }
             }
             let mut t = parent.t;
             for (k, &offset) in pt.iter().enumerate() {
                 for row in 0..3 {
-                    t[row] = g[3 * row + k].mul_add::<FUSED>(F8::splat(offset), t[row]);
+                    t[row] = g[3 * row + k].mul_add::<FUSED>(LaneF32::splat(offset), t[row]);
                 }
             }
             if joint.prismatic {
                 for row in 0..3 {
-                    t[row] = m[3 * row + 2].mul_add::<FUSED>(F8(q[i].map(|v| v as f32)), t[row]);
+                    t[row] =
+                        m[3 * row + 2].mul_add::<FUSED>(LaneF32(q[i].map(|v| v as f32)), t[row]);
                 }
                 frame.r = m;
             } else {
                 // M · Rz(q): columns (c·m0 + s·m1, c·m1 − s·m0, m2).
-                let (s, c) = F8::sin_cos::<FUSED>(&q[i]);
+                let (s, c) = LaneF32::sin_cos::<FUSED>(&q[i]);
                 let minus_s = -s;
                 for row in 0..3 {
                     let (m0, m1) = (m[3 * row], m[3 * row + 1]);

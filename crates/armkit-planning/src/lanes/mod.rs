@@ -1,10 +1,12 @@
-//! Collision checking of eight configurations at once, for sphere robots against primitive
-//! scenes, in the manner of VAMP (W. Thomason, Z. Kingston and L. E. Kavraki, "Motions in
-//! microseconds via vectorized sampling-based planning", ICRA 2024): every quantity of the
-//! forward kinematics and of the sphere tests is a vector of [`LANES`] `f32`, one lane per
-//! configuration, so one instruction advances all eight.
+//! Collision checking of [`LANES`] (sixteen) configurations at once, for sphere robots against
+//! primitive scenes, in the manner of VAMP (W. Thomason, Z. Kingston and L. E. Kavraki, "Motions
+//! in microseconds via vectorized sampling-based planning", ICRA 2024, eight lanes of AVX2):
+//! every quantity of the forward kinematics and of the sphere tests is a vector of [`LANES`]
+//! `f32`, one lane per configuration, so one AVX-512 instruction (or two AVX2 ones) advances
+//! all of them.
 //!
-//! * [`F8`]: the lane vector, plain arrays the compiler turns into SIMD code.
+//! * [`LaneF32`], [`LaneMask`]: the lane vector and lane set, plain arrays the compiler turns
+//!   into SIMD code.
 //! * [`LaneChain`]: forward kinematics of a joint tree in lanes.
 //! * [`LaneSpheres`]: robot spheres and scene primitives; "does any lane collide".
 //! * self-collision tables (inside [`LaneSpheres`]): the cells of the joints between two
@@ -14,13 +16,13 @@
 //! the worst rounding error of the chain, so a batch reported free is free in `f64` too.
 
 mod chain;
-mod f8;
 mod self_table;
 mod spheres;
+mod vector;
 
 pub use chain::{LaneChain, LaneFrames};
-pub use f8::{F8, LANES, M8};
 pub use spheres::LaneSpheres;
+pub use vector::{LaneF32, LaneMask, LANES};
 
 /// Largest joint value the lanes take [rad or m]; beyond it (rare: continuous joints wrap
 /// into [−π, π)) checkers fall back to `f64`. The single-precision rounding of the angle

@@ -13,7 +13,7 @@
 //! says nothing, and its lanes are tested sphere by sphere.
 
 use super::chain::{LaneChain, LaneFrame};
-use super::f8::{F8, LANES, M8};
+use super::vector::{LaneF32, LaneMask, LANES};
 
 /// Distance added to every cell's clearance bound \[m\]: far above the rounding of posing the
 /// cell centres in single precision (micrometres).
@@ -76,8 +76,8 @@ impl SelfTable {
         let mut q = vec![[0.0; LANES]; chain.dof()];
         let mut frames = chain.frames();
         let mut bits = vec![0u64; cell_count.div_ceil(64)];
-        let mut posed_a = vec![[F8::default(); 3]; a.1.len()];
-        let mut posed_b = vec![[F8::default(); 3]; b.1.len()];
+        let mut posed_a = vec![[LaneF32::default(); 3]; a.1.len()];
+        let mut posed_b = vec![[LaneF32::default(); 3]; b.1.len()];
         for first in (0..cell_count).step_by(LANES) {
             for (m, &j) in joints.iter().enumerate() {
                 for (l, v) in q[j].iter_mut().enumerate() {
@@ -99,7 +99,7 @@ impl SelfTable {
                 let reach = sa.radius + sb.radius + (sa.arm + sb.arm) * half + MARGIN;
                 let (pa, pb) = (&posed_a[i], &posed_b[j]);
                 let d = [pa[0] - pb[0], pa[1] - pb[1], pa[2] - pb[2]];
-                let near = F8::norm2::<false>(&d).lt(F8::splat(reach * reach));
+                let near = LaneF32::norm2::<false>(&d).lt(LaneF32::splat(reach * reach));
                 for (t, n) in touch.iter_mut().zip(near.0) {
                     *t |= n != 0;
                 }
@@ -126,7 +126,7 @@ impl SelfTable {
     /// The lanes whose cells are not free (to be tested sphere by sphere); `cells[j][l]` is lane `l`'s cell of joint `j` at
     /// [`FINE_SHIFT`] ([`cells_of`]).
     #[inline(always)]
-    pub fn unknown(&self, cells: &[[u32; LANES]]) -> M8 {
+    pub fn unknown(&self, cells: &[[u32; LANES]]) -> LaneMask {
         let coarse = FINE_SHIFT - self.shift;
         let mut index = [0u32; LANES];
         for (m, &j) in self.joints.iter().enumerate() {
@@ -140,7 +140,7 @@ impl SelfTable {
             let word = self.bits[(i / 64) as usize];
             *o = (((word >> (i % 64)) & 1) as i32) - 1;
         }
-        M8(out)
+        LaneMask(out)
     }
 
     /// Fraction of free cells (decides whether the table is worth its lookups).
@@ -156,8 +156,10 @@ impl SelfTable {
 ///
 /// In single precision, without a float-to-integer conversion: `q / w − ½` is rounded to an
 /// integer by adding `1.5·2²³` (whose mantissa then holds it plus 2²², a multiple of `n`).
-/// A lane on a cell boundary may land in either cell, and one within 2⁻¹⁰ of a cell (1.5 µrad)
-/// of it in the neighbouring one, which [`MARGIN`] covers.
+/// A lane on a cell boundary may land in either cell, and one within 2⁻⁸ of a cell (6 µrad) of
+/// it in the neighbouring one (at |q| = 16 rad: the rounding of `q`, of `scale` and of the
+/// product, 6·10⁻⁴, 6·10⁻⁴ and 10⁻³ of a cell), which [`MARGIN`] covers (6 µrad moves a sphere
+/// two metres from the joint 12 µm).
 #[inline(always)]
 pub fn cells_of(q: &[f64; LANES], out: &mut [u32; LANES]) {
     const ROUND: f32 = 12_582_912.0;
@@ -188,7 +190,7 @@ mod tests {
                 let exact = (v / w).floor() as i64;
                 assert!(c < n as u32);
                 // The cell found is the exact one, or a neighbour that `v` is within
-                // 2⁻¹⁰ of a cell of.
+                // 2⁻⁸ of a cell of.
                 let off = (c as i64 - exact).rem_euclid(n);
                 let beyond = match off {
                     0 => 0.0,
@@ -199,6 +201,6 @@ mod tests {
                 worst = worst.max(beyond);
             }
         }
-        assert!(worst < 1.0 / 1024.0, "{worst}");
+        assert!(worst < 1.0 / 256.0, "{worst}");
     }
 }

@@ -5,8 +5,8 @@
 //! those of its clusters (four consecutive spheres), then the spheres. Self-collision goes
 //! body, link, sphere over the checked link pairs, grouped by body pair. Every
 //! test yields a mask of the lanes where it holds, and a level is entered only for the lanes
-//! its parent passed, so eight configurations cost little more than one when they are far
-//! apart. Spheres are posed only when a test needs them. Every radius is inflated by
+//! its parent passed, so a batch costs little more than one configuration when its
+//! configurations keep clear of the obstacles. Spheres are posed only when a test needs them. Every radius is inflated by
 //! [`PADDING`], so the answer is conservative with respect to the `f64` checker.
 
 use armkit_collision::{RobotGeometry, Scene, ShapeKind};
@@ -15,8 +15,8 @@ use nalgebra::Vector3;
 use std::sync::Arc;
 
 use super::chain::{LaneChain, LaneFrame, LaneFrames};
-use super::f8::{F8, LANES, M8};
 use super::self_table::{cells_of, SelfTable, TableSphere, MAX_JOINTS};
+use super::vector::{LaneF32, LaneMask, LANES};
 use super::PADDING;
 use crate::error::{PlanningError, Result};
 
@@ -54,26 +54,29 @@ struct LaneObstacle {
 impl LaneObstacle {
     /// The lanes where a sphere at `p` of radius `r` touches the obstacle.
     #[inline(always)]
-    fn touches<const FUSED: bool>(&self, p: &[F8; 3], r: F8) -> M8 {
+    fn touches<const FUSED: bool>(&self, p: &[LaneF32; 3], r: LaneF32) -> LaneMask {
         let c = self.centre;
         let d = [
-            p[0] - F8::splat(c[0]),
-            p[1] - F8::splat(c[1]),
-            p[2] - F8::splat(c[2]),
+            p[0] - LaneF32::splat(c[0]),
+            p[1] - LaneF32::splat(c[1]),
+            p[2] - LaneF32::splat(c[2]),
         ];
         match self.shape {
             Obstacle::Sphere { radius } => {
-                let rr = r + F8::splat(radius);
-                F8::norm2::<FUSED>(&d).lt(rr * rr)
+                let rr = r + LaneF32::splat(radius);
+                LaneF32::norm2::<FUSED>(&d).lt(rr * rr)
             }
             Obstacle::Box { rows, half } => {
-                let mut e2 = F8::splat(0.0);
+                let mut e2 = LaneF32::splat(0.0);
                 for k in 0..3 {
                     let l = d[0].mul_add::<FUSED>(
-                        F8::splat(rows[3 * k]),
-                        d[1].mul_add::<FUSED>(F8::splat(rows[3 * k + 1]), d[2] * rows[3 * k + 2]),
+                        LaneF32::splat(rows[3 * k]),
+                        d[1].mul_add::<FUSED>(
+                            LaneF32::splat(rows[3 * k + 1]),
+                            d[2] * rows[3 * k + 2],
+                        ),
                     );
-                    let e = (l.abs() - F8::splat(half[k])).max(F8::splat(0.0));
+                    let e = (l.abs() - LaneF32::splat(half[k])).max(LaneF32::splat(0.0));
                     e2 = e.mul_add::<FUSED>(e, e2);
                 }
                 e2.lt(r * r)
@@ -85,18 +88,18 @@ impl LaneObstacle {
                 capsule,
             } => {
                 let axial = d[0].mul_add::<FUSED>(
-                    F8::splat(axis[0]),
-                    d[1].mul_add::<FUSED>(F8::splat(axis[1]), d[2] * axis[2]),
+                    LaneF32::splat(axis[0]),
+                    d[1].mul_add::<FUSED>(LaneF32::splat(axis[1]), d[2] * axis[2]),
                 );
                 let radial2 = (-axial)
-                    .mul_add::<FUSED>(axial, F8::norm2::<FUSED>(&d))
-                    .max(F8::splat(0.0));
-                let dz = (axial.abs() - F8::splat(half_length)).max(F8::splat(0.0));
+                    .mul_add::<FUSED>(axial, LaneF32::norm2::<FUSED>(&d))
+                    .max(LaneF32::splat(0.0));
+                let dz = (axial.abs() - LaneF32::splat(half_length)).max(LaneF32::splat(0.0));
                 if capsule {
-                    let rr = r + F8::splat(radius);
+                    let rr = r + LaneF32::splat(radius);
                     return dz.mul_add::<FUSED>(dz, radial2).lt(rr * rr);
                 }
-                let dr = (radial2.sqrt() - F8::splat(radius)).max(F8::splat(0.0));
+                let dr = (radial2.sqrt() - LaneF32::splat(radius)).max(LaneF32::splat(0.0));
                 dz.mul_add::<FUSED>(dz, dr * dr).lt(r * r)
             }
         }
@@ -104,14 +107,14 @@ impl LaneObstacle {
 
     /// The lanes where a point `p` is closer than `sqrt(rr2)` to the obstacle's centre.
     #[inline(always)]
-    fn near<const FUSED: bool>(&self, p: &[F8; 3], rr2: F8) -> M8 {
+    fn near<const FUSED: bool>(&self, p: &[LaneF32; 3], rr2: LaneF32) -> LaneMask {
         let c = self.centre;
         let d = [
-            p[0] - F8::splat(c[0]),
-            p[1] - F8::splat(c[1]),
-            p[2] - F8::splat(c[2]),
+            p[0] - LaneF32::splat(c[0]),
+            p[1] - LaneF32::splat(c[1]),
+            p[2] - LaneF32::splat(c[2]),
         ];
-        F8::norm2::<FUSED>(&d).lt(rr2)
+        LaneF32::norm2::<FUSED>(&d).lt(rr2)
     }
 }
 
@@ -206,15 +209,15 @@ pub struct LaneSpheres {
     reachable: Vec<LaneObstacle>,
     body_obstacles: Vec<(usize, usize)>,
     // Scratch: posed body and link centres and spheres, and what has been posed.
-    body_world: Vec<[F8; 3]>,
-    link_world: Vec<[F8; 3]>,
-    cluster_world: Vec<[F8; 3]>,
+    body_world: Vec<[LaneF32; 3]>,
+    link_world: Vec<[LaneF32; 3]>,
+    cluster_world: Vec<[LaneF32; 3]>,
     clusters_posed: Vec<u32>,
     cluster_spheres_posed: Vec<u32>,
-    world: Vec<[F8; 3]>,
+    world: Vec<[LaneF32; 3]>,
     /// Per sphere, the lanes where it reaches the bounding sphere of the other body of the body
     /// pair being checked.
-    reach: Vec<M8>,
+    reach: Vec<LaneMask>,
     links_posed: Vec<u32>,
     spheres_posed: Vec<u32>,
     /// Stamp of the batch being checked: an entry of a `*_posed` array equal to it was posed
@@ -230,7 +233,7 @@ pub struct LaneSpheres {
     link_speed: Vec<f32>,
     cluster_speed: Vec<f32>,
     body_speed: Vec<f32>,
-    half: F8,
+    half: LaneF32,
     /// The displacement the speeds were computed for, and whether they are all finite.
     sweep_dq: Vec<f64>,
     sweep_finite: bool,
@@ -399,7 +402,7 @@ impl LaneSpheres {
         }
         let (reachable, body_obstacles) = reachable_obstacles(chain, &bodies, scene)?;
         Ok(Self {
-            cluster_world: vec![[F8::default(); 3]; clusters.len()],
+            cluster_world: vec![[LaneF32::default(); 3]; clusters.len()],
             clusters_posed: vec![0; bodies.len()],
             cluster_spheres_posed: vec![0; clusters.len()],
             cluster_speed: vec![0.0; clusters.len()],
@@ -407,16 +410,16 @@ impl LaneSpheres {
             body_clusters,
             reachable,
             body_obstacles,
-            body_world: vec![[F8::default(); 3]; bodies.len()],
-            link_world: vec![[F8::default(); 3]; links.len()],
-            world: vec![[F8::default(); 3]; centres.len()],
-            reach: vec![M8([-1; 8]); centres.len()],
+            body_world: vec![[LaneF32::default(); 3]; bodies.len()],
+            link_world: vec![[LaneF32::default(); 3]; links.len()],
+            world: vec![[LaneF32::default(); 3]; centres.len()],
+            reach: vec![LaneMask([-1; LANES]); centres.len()],
             dof,
             lever,
             speed: vec![0.0; centres.len()],
             link_speed: vec![0.0; links.len()],
             body_speed: vec![0.0; bodies.len()],
-            half: F8::splat(0.0),
+            half: LaneF32::splat(0.0),
             sweep_dq: Vec::with_capacity(dof),
             sweep_finite: false,
             links_posed: vec![0; links.len()],
@@ -506,7 +509,7 @@ impl LaneSpheres {
     pub fn any_collision_swept<const FUSED: bool>(
         &mut self,
         frames: &LaneFrames,
-        half: F8,
+        half: LaneF32,
     ) -> bool {
         self.half = half;
         self.collide::<true, FUSED>(&[], frames)
@@ -514,29 +517,29 @@ impl LaneSpheres {
 
     /// Radius `r` grown, when `SWEPT`, by `speed` times each lane's half-width.
     #[inline(always)]
-    fn grown<const SWEPT: bool>(&self, r: f32, speed: f32) -> F8 {
+    fn grown<const SWEPT: bool>(&self, r: f32, speed: f32) -> LaneF32 {
         if SWEPT {
-            F8::splat(r) + self.half * speed
+            LaneF32::splat(r) + self.half * speed
         } else {
-            F8::splat(r)
+            LaneF32::splat(r)
         }
     }
 
     /// Radius of sphere `s`, grown when `SWEPT`.
     #[inline(always)]
-    fn sphere_radius<const SWEPT: bool>(&self, s: usize) -> F8 {
+    fn sphere_radius<const SWEPT: bool>(&self, s: usize) -> LaneF32 {
         self.grown::<SWEPT>(self.radii[s], self.speed[s])
     }
 
     /// Bounding radius of link `l`, grown when `SWEPT`.
     #[inline(always)]
-    fn link_radius<const SWEPT: bool>(&self, l: usize) -> F8 {
+    fn link_radius<const SWEPT: bool>(&self, l: usize) -> LaneF32 {
         self.grown::<SWEPT>(self.links[l].radius, self.link_speed[l])
     }
 
     /// Bounding radius of body `b`, grown when `SWEPT`.
     #[inline(always)]
-    fn body_radius<const SWEPT: bool>(&self, b: usize) -> F8 {
+    fn body_radius<const SWEPT: bool>(&self, b: usize) -> LaneF32 {
         self.grown::<SWEPT>(self.bodies[b].radius, self.body_speed[b])
     }
 
@@ -589,15 +592,15 @@ impl LaneSpheres {
             let grow = if SWEPT {
                 self.half * self.body_speed[b]
             } else {
-                F8::splat(0.0)
+                LaneF32::splat(0.0)
             };
             let (first, end) = self.body_obstacles[b];
             for obstacle in &reachable[first..end] {
                 let rr2 = if SWEPT {
-                    let rr = F8::splat(obstacle.near_radius) + grow;
+                    let rr = LaneF32::splat(obstacle.near_radius) + grow;
                     rr * rr
                 } else {
-                    F8::splat(obstacle.near_radius2)
+                    LaneF32::splat(obstacle.near_radius2)
                 };
                 let near = obstacle.near::<FUSED>(&centre, rr2);
                 if !near.any() {
@@ -641,14 +644,14 @@ impl LaneSpheres {
         for pair in body_pairs {
             let rr2 = if SWEPT {
                 let grow = self.half * (self.body_speed[pair.a] + self.body_speed[pair.b]);
-                let rr = F8::splat(pair.radius_sum) + grow;
+                let rr = LaneF32::splat(pair.radius_sum) + grow;
                 rr * rr
             } else {
-                F8::splat(pair.radius_sum2)
+                LaneF32::splat(pair.radius_sum2)
             };
             let (wa, wb) = (&self.body_world[pair.a], &self.body_world[pair.b]);
             let mut lanes =
-                F8::norm2::<FUSED>(&[wa[0] - wb[0], wa[1] - wb[1], wa[2] - wb[2]]).lt(rr2);
+                LaneF32::norm2::<FUSED>(&[wa[0] - wb[0], wa[1] - wb[1], wa[2] - wb[2]]).lt(rr2);
             if !lanes.any() {
                 continue;
             }
@@ -737,7 +740,7 @@ impl LaneSpheres {
         frames: &LaneFrames,
         a: usize,
         b: usize,
-        lanes: M8,
+        lanes: LaneMask,
     ) -> bool {
         let (rb, cb) = (self.body_radius::<SWEPT>(b), self.body_world[b]);
         let (bf, be) = self.body_clusters[b];
@@ -780,7 +783,7 @@ impl LaneSpheres {
 
     /// The posed centre of link `l`'s bounding sphere (posed once per batch).
     #[inline(always)]
-    fn link_centre<const FUSED: bool>(&mut self, frames: &LaneFrames, l: usize) -> [F8; 3] {
+    fn link_centre<const FUSED: bool>(&mut self, frames: &LaneFrames, l: usize) -> [LaneF32; 3] {
         if self.links_posed[l] != self.epoch {
             let link = self.links[l];
             self.link_world[l] =
@@ -813,7 +816,7 @@ impl LaneSpheres {
         frames: &LaneFrames,
         a: usize,
         b: usize,
-        lanes: M8,
+        lanes: LaneMask,
         shared: bool,
     ) -> bool {
         let ca = self.link_centre::<FUSED>(frames, a);
@@ -836,9 +839,9 @@ impl LaneSpheres {
         frames: &LaneFrames,
         a: usize,
         b: usize,
-        lanes: M8,
-        cb: &[F8; 3],
-        rb: F8,
+        lanes: LaneMask,
+        cb: &[LaneF32; 3],
+        rb: LaneF32,
         shared: bool,
     ) -> bool {
         let (la, lb) = (self.links[a], self.links[b]);
@@ -998,8 +1001,8 @@ fn reachable_obstacles(chain: &LaneChain, bodies: &[Body], scene: &Scene) -> Res
             Some(j) => chain.reach(j, &c),
             None => (c, 0.0),
         };
-        let centre = to_f32(&centre).map(F8::splat);
-        let radius = F8::splat((reach + body.radius as f64) as f32 + PADDING);
+        let centre = to_f32(&centre).map(LaneF32::splat);
+        let radius = LaneF32::splat((reach + body.radius as f64) as f32 + PADDING);
         let first = reachable.len();
         for obstacle in &obstacles {
             if !reach.is_finite() || obstacle.touches::<false>(&centre, radius).any() {
@@ -1094,7 +1097,7 @@ fn frame_of<'a>(frames: &'a LaneFrames, body: &Body) -> &'a LaneFrame {
 
 /// Poses the points `local` of `frame` into `world`.
 #[inline(always)]
-fn pose<const FUSED: bool>(frame: &LaneFrame, local: &[[f32; 3]], world: &mut [[F8; 3]]) {
+fn pose<const FUSED: bool>(frame: &LaneFrame, local: &[[f32; 3]], world: &mut [[LaneF32; 3]]) {
     for (w, c) in world.iter_mut().zip(local) {
         *w = frame.point::<FUSED>(c);
         one_at_a_time(w);
@@ -1102,7 +1105,7 @@ fn pose<const FUSED: bool>(frame: &LaneFrame, local: &[[f32; 3]], world: &mut [[
 }
 
 /// Keeps the compiler from vectorising a loop over spheres or links across its iterations:
-/// each iteration is already eight lanes wide, and the cross-iteration version (gathers and
+/// each iteration is already a whole lane vector wide, and the cross-iteration version (gathers and
 /// shuffles sized for long loops) costs several times more on these loops of one to ten
 /// items. An opaque use of the item just written, which costs no instruction of its own.
 #[inline(always)]
@@ -1112,6 +1115,6 @@ fn one_at_a_time<T>(item: &T) {
 
 /// The lanes where spheres at `p` and `q` whose radii sum to `rr` overlap.
 #[inline(always)]
-fn overlap<const FUSED: bool>(p: &[F8; 3], q: &[F8; 3], rr: F8) -> M8 {
-    F8::norm2::<FUSED>(&[p[0] - q[0], p[1] - q[1], p[2] - q[2]]).lt(rr * rr)
+fn overlap<const FUSED: bool>(p: &[LaneF32; 3], q: &[LaneF32; 3], rr: LaneF32) -> LaneMask {
+    LaneF32::norm2::<FUSED>(&[p[0] - q[0], p[1] - q[1], p[2] - q[2]]).lt(rr * rr)
 }

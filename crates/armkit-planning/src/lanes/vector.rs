@@ -1,17 +1,21 @@
-//! [`F8`]: eight `f32` lanes with element-wise arithmetic written as fixed-length loops, which
-//! the compiler turns into one AVX instruction (or two SSE instructions) each. Plain loops, no
-//! closures: every operation must inline into the caller compiled for AVX2 and FMA, since a
-//! function left out of line keeps the baseline target features.
+//! [`LaneF32`]: [`LANES`] `f32` lanes with element-wise arithmetic written as fixed-length loops,
+//! which the compiler turns into one AVX-512 instruction (two AVX2, four SSE instructions) each;
+//! [`LaneMask`]: a set of lanes. Plain loops, no closures: every operation must inline into the
+//! caller compiled for AVX-512 or AVX2 and FMA, since a function left out of line keeps the
+//! baseline target features.
 
 use std::ops::{Add, Mul, Neg, Sub};
 
-/// Number of lanes: configurations checked at once.
-pub const LANES: usize = 8;
+/// Number of lanes: configurations checked at once. Sixteen rather than VAMP's eight: on the
+/// MotionBenchMaker UR5 problems (single calls, 16 seeds alternated) the bookshelf scenes take
+/// 13–25 % less time and cage 8 % more, since an edge's first round already spreads sixteen
+/// states along it and a free edge needs half the rounds.
+pub const LANES: usize = 16;
 
-/// Eight single-precision lanes.
+/// [`LANES`] single-precision lanes.
 #[derive(Clone, Copy, Debug, Default, PartialEq)]
-#[repr(C, align(32))]
-pub struct F8(pub [f32; LANES]);
+#[repr(C, align(64))]
+pub struct LaneF32(pub [f32; LANES]);
 
 macro_rules! lanewise {
     ($a:expr, $b:expr, |$x:ident, $y:ident| $e:expr) => {{
@@ -21,11 +25,11 @@ macro_rules! lanewise {
             let ($x, $y) = (a[l], b[l]);
             out[l] = $e;
         }
-        F8(out)
+        LaneF32(out)
     }};
 }
 
-impl F8 {
+impl LaneF32 {
     /// Every lane `v`.
     #[inline(always)]
     pub fn splat(v: f32) -> Self {
@@ -44,7 +48,7 @@ impl F8 {
         for l in 0..LANES {
             out[l] = a[l].mul_add(b[l], c[l]);
         }
-        F8(out)
+        LaneF32(out)
     }
 
     /// Lane-wise `|self|² = x² + y² + z²` of a vector of lanes.
@@ -82,12 +86,12 @@ impl F8 {
     /// The lanes where `self < o`.
     #[inline(always)]
     #[allow(clippy::needless_range_loop)] // indexed: 1.6 % fewer instructions than zipped iterators
-    pub fn lt(self, o: Self) -> M8 {
+    pub fn lt(self, o: Self) -> LaneMask {
         let mut out = [0i32; LANES];
         for l in 0..LANES {
             out[l] = -i32::from(self.0[l] < o.0[l]);
         }
-        M8(out)
+        LaneMask(out)
     }
 
     /// Sines and cosines of `f64` angles \[rad\], `|x| ≤` [`super::MAX_ANGLE`], in single precision:
@@ -102,8 +106,8 @@ impl F8 {
         const DP1: f32 = 1.570_312_5;
         const DP2: f32 = 4.837_513e-4;
         const DP3: f32 = 7.549_79e-8;
-        // Converted in a loop of its own, so the arithmetic below runs on eight f32 lanes (a
-        // mixed f64/f32 loop is vectorised four lanes wide).
+        // Converted in a loop of its own, so the arithmetic below runs on whole f32 vectors (a
+        // mixed f64/f32 loop is vectorised at the f64 width).
         let mut xf = [0.0f32; LANES];
         for l in 0..LANES {
             xf[l] = x[l] as f32;
@@ -147,9 +151,9 @@ impl F8 {
 /// A set of lanes: all bits set in a member lane, clear elsewhere (the layout of a SIMD
 /// comparison result, so sets stay in vector registers).
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
-pub struct M8(pub [i32; LANES]);
+pub struct LaneMask(pub [i32; LANES]);
 
-impl M8 {
+impl LaneMask {
     /// Whether the set has a lane.
     #[inline(always)]
     pub fn any(self) -> bool {
@@ -161,10 +165,10 @@ impl M8 {
     }
 }
 
-impl std::ops::BitAnd for M8 {
+impl std::ops::BitAnd for LaneMask {
     type Output = Self;
     #[inline(always)]
-    #[allow(clippy::needless_range_loop)] // indexed, as in `F8::lt`
+    #[allow(clippy::needless_range_loop)] // indexed, as in `LaneF32::lt`
     fn bitand(self, o: Self) -> Self {
         let mut out = self.0;
         for l in 0..LANES {
@@ -174,7 +178,7 @@ impl std::ops::BitAnd for M8 {
     }
 }
 
-impl Add for F8 {
+impl Add for LaneF32 {
     type Output = Self;
     #[inline(always)]
     fn add(self, o: Self) -> Self {
@@ -182,7 +186,7 @@ impl Add for F8 {
     }
 }
 
-impl Sub for F8 {
+impl Sub for LaneF32 {
     type Output = Self;
     #[inline(always)]
     fn sub(self, o: Self) -> Self {
@@ -190,7 +194,7 @@ impl Sub for F8 {
     }
 }
 
-impl Mul for F8 {
+impl Mul for LaneF32 {
     type Output = Self;
     #[inline(always)]
     fn mul(self, o: Self) -> Self {
@@ -198,15 +202,15 @@ impl Mul for F8 {
     }
 }
 
-impl Mul<f32> for F8 {
+impl Mul<f32> for LaneF32 {
     type Output = Self;
     #[inline(always)]
     fn mul(self, o: f32) -> Self {
-        self * F8::splat(o)
+        self * LaneF32::splat(o)
     }
 }
 
-impl Neg for F8 {
+impl Neg for LaneF32 {
     type Output = Self;
     #[inline(always)]
     fn neg(self) -> Self {
@@ -230,8 +234,8 @@ mod tests {
             for (l, v) in x.iter_mut().enumerate() {
                 *v = -16.0 + 32.0 * ((i * LANES + l) as f64 / (20_000.0 * LANES as f64));
             }
-            let (s, c) = F8::sin_cos::<false>(&x);
-            let (fs, fc) = F8::sin_cos::<true>(&x);
+            let (s, c) = LaneF32::sin_cos::<false>(&x);
+            let (fs, fc) = LaneF32::sin_cos::<true>(&x);
             for l in 0..LANES {
                 assert!((fs.0[l] - s.0[l]).abs() < 1e-6 && (fc.0[l] - c.0[l]).abs() < 1e-6);
             }
@@ -246,18 +250,27 @@ mod tests {
 
     #[test]
     fn lane_ops() {
-        let a = F8([1.0, -2.0, 3.0, -4.0, 5.0, -6.0, 7.0, -8.0]);
-        let b = F8::splat(2.0);
+        let a = LaneF32(std::array::from_fn(|l| {
+            let v = (l % 8 + 1) as f32;
+            if l % 2 == 0 {
+                v
+            } else {
+                -v
+            }
+        }));
+        let b = LaneF32::splat(2.0);
         assert_eq!((a * b).0[1], -4.0);
         assert_eq!((a - b).0[2], 1.0);
         assert_eq!(a.abs().0[3], 4.0);
         assert_eq!(a.max(b).0[1], 2.0);
         assert_eq!((-a).0[0], -1.0);
-        assert_eq!(F8::splat(9.0).sqrt().0[5], 3.0);
-        let m = a.lt(F8::splat(-5.5));
-        assert_eq!(m.0, [0, 0, 0, 0, 0, -1, 0, -1]);
+        assert_eq!(LaneF32::splat(9.0).sqrt().0[5], 3.0);
+        let m = a.lt(LaneF32::splat(-5.5));
+        let expected: [i32; LANES] = std::array::from_fn(|l| -i32::from(l % 8 == 5 || l % 8 == 7));
+        assert_eq!(m.0, expected);
         assert!(m.any());
-        assert!(!a.lt(F8::splat(-8.0)).any());
-        assert_eq!((m & a.lt(F8::splat(-7.0))).0, [0, 0, 0, 0, 0, 0, 0, -1]);
+        assert!(!a.lt(LaneF32::splat(-8.0)).any());
+        let last: [i32; LANES] = std::array::from_fn(|l| -i32::from(l % 8 == 7));
+        assert_eq!((m & a.lt(LaneF32::splat(-7.0))).0, last);
     }
 }
