@@ -10,7 +10,8 @@ use armkit_collision::Scene;
 use armkit_planning::{
     first_violation, path_length, plan_path, verify_and_shorten, verify_path, ArmGeometry,
     DiscreteMotionValidator, GeometryChecker, Goal, InverseKinematics, JointSpace, PlanOptions,
-    PlannerKind, Simplifier, Solution, SphereChecker, Termination, VERIFY_RESOLUTION,
+    PlannerKind, Simplifier, Solution, SphereChecker, StateValidityChecker, Termination,
+    VERIFY_RESOLUTION,
 };
 use nalgebra::{Isometry3, Quaternion, Translation3, UnitQuaternion};
 use serde_json::{json, Map, Value};
@@ -416,5 +417,10 @@ pub fn bench_plan(args: &BenchPlanArgs) -> anyhow::Result<Value> {
         summary.insert(scene_name.clone(), stats.summary());
     }
     summary.insert("all".into(), all.summary());
-    Ok(json!({ "planner": kind.name(), "simplify": args.simplify, "scenes": summary }))
+    Ok(json!({
+        "planner": kind.name(),
+        "simplify": args.simplify,
+        "batch_width": robot.batch_size(),
+        "scenes": summary,
+    }))
 }

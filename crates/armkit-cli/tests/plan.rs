@@ -157,6 +157,8 @@ fn bench_plan_prints_one_line_per_problem_and_a_summary() {
     let summary: Value = serde_json::from_str(summary).unwrap();
     assert_eq!(summary["scenes"]["box"]["solved"], 3);
     assert!(summary["scenes"]["all"]["planning_time_us_p95"].is_number());
+    let width = summary["batch_width"].as_u64().unwrap();
+    assert!(width == 8 || width == 16, "{width}");
     std::fs::remove_dir_all(&dir).ok();
 }
 

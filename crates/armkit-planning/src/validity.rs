@@ -19,7 +19,7 @@ use armkit_collision::{
 use nalgebra::{Isometry3, Vector3};
 
 use crate::error::{PlanningError, Result};
-use crate::lanes::{LaneChain, LaneF32, LaneFrames, LaneSpheres, LANES, MAX_ANGLE};
+use crate::lanes::{has_avx512, LaneBatch, LaneChain};
 use crate::state_space::{JointSpace, Sampler};
 
 /// Decides whether one configuration is collision-free. Joint limits are checked by the
@@ -198,9 +198,10 @@ impl ArmGeometry {
 }
 
 /// Robot–scene and self-collision checking for sphere robots (structure-of-arrays layout).
-/// One configuration is checked in `f64` ([`StateValidityChecker::is_valid`]); batches of
-/// [`LANES`] are checked at once in padded single precision ([`crate::lanes`]), which is what
-/// edge checks use. Allocation-free per configuration.
+/// One configuration is checked in `f64` ([`StateValidityChecker::is_valid`]); batches are
+/// checked at once in padded single precision ([`crate::lanes`]), which is what edge checks
+/// use: sixteen configurations at a time where the CPU has AVX-512, eight (VAMP's width)
+/// elsewhere. Allocation-free per configuration.
 #[derive(Clone, Debug)]
 pub struct SphereChecker {
     model: Model,
@@ -210,16 +211,49 @@ pub struct SphereChecker {
     /// (geometry link, joint) of every link with spheres that moves.
     moving: Vec<(usize, usize)>,
     chain: LaneChain,
-    frames: LaneFrames,
-    lanes: LaneSpheres,
-    /// Scratch: `q_lanes[j][l]`, joint `j` of the batch's configuration `l`.
-    q_lanes: Vec<[f64; LANES]>,
+    lanes: Lanes,
+}
+
+/// The batch checker, at the width chosen for this CPU.
+#[derive(Clone, Debug)]
+enum Lanes {
+    Eight(LaneBatch<8>),
+    Sixteen(LaneBatch<16>),
+}
+
+/// Runs `$e` with `$b` bound to the batch checker of `$lanes`, whatever its width.
+macro_rules! with_batch {
+    ($lanes:expr, $b:ident => $e:expr) => {
+        match $lanes {
+            Lanes::Eight($b) => $e,
+            Lanes::Sixteen($b) => $e,
+        }
+    };
 }
 
 impl SphereChecker {
     /// A checker for `arm` (all spheres) of `model` in `scene` (boxes, cylinders, capsules,
-    /// spheres).
+    /// spheres), checking sixteen configurations at a time where the CPU has AVX-512 and eight
+    /// elsewhere.
     pub fn new(model: &Model, arm: &ArmGeometry, scene: &Scene) -> Result<Self> {
+        Self::with_batch_width(model, arm, scene, if has_avx512() { 16 } else { 8 })
+    }
+
+    /// [`Self::new`] checking `width` configurations at a time, 8 or 16 (16 without AVX-512
+    /// runs two AVX2 instructions per lane vector).
+    pub fn with_batch_width(
+        model: &Model,
+        arm: &ArmGeometry,
+        scene: &Scene,
+        width: usize,
+    ) -> Result<Self> {
+        if width != 8 && width != 16 {
+            return Err(PlanningError::InvalidParameter {
+                name: "batch width",
+                value: width as f64,
+                expected: "8 or 16",
+            });
+        }
         let mut robot = SphereRobot::from_robot(&arm.geometry)?;
         let sphere_scene = SphereScene::from_scene(scene)?;
         let mut moving = Vec::new();
@@ -234,15 +268,18 @@ impl SphereChecker {
             }
         }
         let chain = LaneChain::new(model);
-        let lanes = LaneSpheres::new(&chain, &arm.geometry, &arm.link_joint, scene)?;
+        let (geometry, link_joint) = (&arm.geometry, &arm.link_joint);
+        let lanes = if width == 16 {
+            Lanes::Sixteen(LaneBatch::new(&chain, geometry, link_joint, scene)?)
+        } else {
+            Lanes::Eight(LaneBatch::new(&chain, geometry, link_joint, scene)?)
+        };
         Ok(Self {
             model: model.clone(),
             data: Data::new(model),
             robot,
             scene: sphere_scene,
             moving,
-            frames: chain.frames(),
-            q_lanes: vec![[0.0; LANES]; chain.dof()],
             chain,
             lanes,
         })
@@ -252,44 +289,15 @@ impl SphereChecker {
     /// robot's precomputed self-collision tables: cheaper than [`Self::new`] when one robot
     /// plans in many scenes.
     pub fn with_scene(&self, scene: &Scene) -> Result<Self> {
+        let lanes = match &self.lanes {
+            Lanes::Eight(b) => Lanes::Eight(b.with_scene(&self.chain, scene)?),
+            Lanes::Sixteen(b) => Lanes::Sixteen(b.with_scene(&self.chain, scene)?),
+        };
         Ok(Self {
             scene: SphereScene::from_scene(scene)?,
-            lanes: self.lanes.with_scene(&self.chain, scene)?,
+            lanes,
             ..self.clone()
         })
-    }
-
-    /// Whether any of the (up to [`LANES`]) configurations of `input` collides; with `half`,
-    /// grown over pieces of those half-widths of the segment set up by
-    /// [`LaneSpheres::set_sweep`]. `None` when a joint value of `input` is outside the range
-    /// the lanes take (never for [`LaneInput::Gathered`], which `gather` range-checked).
-    fn lanes_collide(&mut self, input: LaneInput, half: Option<LaneF32>) -> Option<bool> {
-        #[cfg(target_arch = "x86_64")]
-        {
-            use std::arch::is_x86_feature_detected as has;
-            if has!("avx512f") && has!("avx512vl") && has!("avx512dq") && has!("avx512bw") {
-                // SAFETY: the CPU supports the AVX-512 subsets the function enables, and AVX2
-                // and FMA, which every CPU with AVX-512F has.
-                return unsafe { lanes_collide_avx512(self, input, half) };
-            }
-            if has!("avx2") && has!("fma") {
-                // SAFETY: the CPU supports AVX2 and FMA, the only features the function enables.
-                return unsafe { lanes_collide_avx2(self, input, half) };
-            }
-        }
-        lanes_collide_portable::<NATIVE_FMA>(self, input, half)
-    }
-
-    /// Gathers configurations `batch` (at most [`LANES`], `dim` each) into `q_lanes`, repeating
-    /// the last one; `false` when a joint value is outside the range the lanes take.
-    fn gather(&mut self, batch: &[f64], dim: usize) -> bool {
-        let count = batch.len() / dim;
-        for (j, lanes) in self.q_lanes.iter_mut().enumerate() {
-            for (l, v) in lanes.iter_mut().enumerate() {
-                *v = batch[l.min(count - 1) * dim + j];
-            }
-        }
-        self.q_lanes.iter().flatten().all(|v| v.abs() <= MAX_ANGLE)
     }
 
     /// The posed sphere robot (after the last check).
@@ -313,39 +321,30 @@ impl StateValidityChecker for SphereChecker {
     }
 
     fn batch_size(&self) -> usize {
-        LANES
+        match self.lanes {
+            Lanes::Eight(_) => 8,
+            Lanes::Sixteen(_) => 16,
+        }
     }
 
     fn all_valid(&mut self, qs: &[f64], dim: usize) -> bool {
-        if dim != self.q_lanes.len() || qs.len() % dim != 0 {
+        if dim != self.chain.dof() || qs.len() % dim != 0 {
             return false;
         }
-        for batch in qs.chunks(dim * LANES) {
-            if !self.gather(batch, dim) {
-                return qs.chunks_exact(dim).all(|q| self.is_valid(q));
-            }
-            if self.lanes_collide(LaneInput::Gathered, None) == Some(true) {
-                return false;
-            }
+        let chain = &self.chain;
+        match with_batch!(&mut self.lanes, b => b.all_valid(chain, qs, dim)) {
+            Some(free) => free,
+            None => qs.chunks_exact(dim).all(|q| self.is_valid(q)),
         }
-        true
     }
 
     fn all_valid_along(&mut self, a: &[f64], d: &[f64], ts: &[f64]) -> Option<bool> {
-        let dim = self.q_lanes.len();
+        let dim = self.chain.dof();
         if a.len() != dim || d.len() != dim || ts.is_empty() {
             return Some(false);
         }
-        for batch in ts.chunks(LANES) {
-            let mut t = [0.0; LANES];
-            for (l, v) in t.iter_mut().enumerate() {
-                *v = batch[l.min(batch.len() - 1)];
-            }
-            if self.lanes_collide(LaneInput::Along { a, d, t }, None)? {
-                return Some(false);
-            }
-        }
-        Some(true)
+        let chain = &self.chain;
+        with_batch!(&mut self.lanes, b => b.all_valid_along(chain, a, d, ts))
     }
 
     fn all_valid_swept(
@@ -356,93 +355,15 @@ impl StateValidityChecker for SphereChecker {
         half: &[f64],
     ) -> Option<bool> {
         let count = qs.len() / dim.max(1);
-        if dim != self.q_lanes.len() || qs.len() % dim != 0 || half.len() != count {
+        if dim != self.chain.dof() || qs.len() % dim != 0 || half.len() != count {
             return Some(false);
         }
-        if dq.len() != dim || !self.lanes.set_sweep(dq) {
+        if dq.len() != dim {
             return None;
         }
-        for (batch, halves) in qs.chunks(dim * LANES).zip(half.chunks(LANES)) {
-            if !self.gather(batch, dim) || !halves.iter().all(|h| h.is_finite() && *h >= 0.0) {
-                return Some(false);
-            }
-            let h = LaneF32(std::array::from_fn(|l| {
-                halves[l.min(halves.len() - 1)] as f32
-            }));
-            if self.lanes_collide(LaneInput::Gathered, Some(h)) == Some(true) {
-                return Some(false);
-            }
-        }
-        Some(true)
+        let chain = &self.chain;
+        with_batch!(&mut self.lanes, b => b.all_valid_swept(chain, qs, dim, dq, half))
     }
-}
-
-/// Whether the build target always has fused multiply-add (every aarch64 CPU does).
-const NATIVE_FMA: bool = cfg!(any(target_arch = "aarch64", target_feature = "fma"));
-
-/// The configurations of one lane check.
-#[derive(Clone, Copy, Debug)]
-enum LaneInput<'a> {
-    /// Already in [`SphereChecker::q_lanes`] (and in range).
-    Gathered,
-    /// The states `a + t[l]·d` of a straight segment, built in the lanes.
-    Along {
-        a: &'a [f64],
-        d: &'a [f64],
-        t: [f64; LANES],
-    },
-}
-
-/// [`lanes_collide_portable`] compiled for AVX-512: one instruction per sixteen lanes,
-/// comparisons into mask registers, multiply-adds fused.
-#[cfg(target_arch = "x86_64")]
-#[target_feature(enable = "avx2,fma,avx512f,avx512vl,avx512dq,avx512bw")]
-unsafe fn lanes_collide_avx512(
-    c: &mut SphereChecker,
-    input: LaneInput,
-    half: Option<LaneF32>,
-) -> Option<bool> {
-    lanes_collide_portable::<true>(c, input, half)
-}
-
-/// [`lanes_collide_portable`] compiled for AVX2 and FMA: one instruction per eight lanes,
-/// multiply-adds fused.
-#[cfg(target_arch = "x86_64")]
-#[target_feature(enable = "avx2,fma")]
-unsafe fn lanes_collide_avx2(
-    c: &mut SphereChecker,
-    input: LaneInput,
-    half: Option<LaneF32>,
-) -> Option<bool> {
-    lanes_collide_portable::<true>(c, input, half)
-}
-
-/// Forward kinematics and sphere tests of a batch; `FUSED` only where the CPU has FMA
-/// (elsewhere a fused multiply-add is a slow library call). `None` when a joint value is
-/// outside the range the lanes take.
-#[inline(always)]
-fn lanes_collide_portable<const FUSED: bool>(
-    c: &mut SphereChecker,
-    input: LaneInput,
-    half: Option<LaneF32>,
-) -> Option<bool> {
-    if let LaneInput::Along { a, d, t } = input {
-        let mut in_range = true;
-        for (lanes, (&aj, &dj)) in c.q_lanes.iter_mut().zip(a.iter().zip(d)) {
-            for (v, &tl) in lanes.iter_mut().zip(&t) {
-                *v = aj + tl * dj;
-                in_range &= v.abs() <= MAX_ANGLE;
-            }
-        }
-        if !in_range {
-            return None;
-        }
-    }
-    c.chain.forward::<FUSED>(&c.q_lanes, &mut c.frames);
-    Some(match half {
-        None => c.lanes.any_collision::<FUSED>(&c.q_lanes, &c.frames),
-        Some(h) => c.lanes.any_collision_swept::<FUSED>(&c.frames, h),
-    })
 }
 
 /// Robot–scene and self-collision checking for any geometry (parry narrow phase).

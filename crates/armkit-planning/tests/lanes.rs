@@ -5,7 +5,6 @@
 use std::path::PathBuf;
 
 use armkit_collision::Scene;
-use armkit_planning::lanes::LANES;
 use armkit_planning::*;
 use serde_json::Value;
 
@@ -29,11 +28,17 @@ fn lanes_agree_with_f64_checker_on_every_mbm_scene() {
     let dim = space.dim();
     let mut sampler = Sampler::new(17);
     let (mut configs, mut free_configs, mut too_careful) = (0, 0, 0);
-    for (name, list) in problems["problems"].as_object().unwrap() {
+    for ((name, list), width) in problems["problems"]
+        .as_object()
+        .unwrap()
+        .iter()
+        .zip([8, 16].into_iter().cycle())
+    {
+        // Both batch widths, whichever this CPU would choose.
         let p = &list[0];
         let scene = Scene::from_mbm_value(p, &dir).unwrap();
-        let mut checker = SphereChecker::new(&model, &arm, &scene).unwrap();
-        assert_eq!(checker.batch_size(), LANES);
+        let mut checker = SphereChecker::with_batch_width(&model, &arm, &scene, width).unwrap();
+        assert_eq!(checker.batch_size(), width);
         // Random configurations, and configurations along edges from the start (near contact
         // more often than random ones).
         let start: Vec<f64> = serde_json::from_value(p["start"].clone()).unwrap();
@@ -49,7 +54,7 @@ fn lanes_agree_with_f64_checker_on_every_mbm_scene() {
                 qs.extend_from_slice(&e);
             }
         }
-        for batch in qs.chunks(dim * LANES) {
+        for batch in qs.chunks(dim * width) {
             let exact: Vec<bool> = batch.chunks(dim).map(|q| checker.is_valid(q)).collect();
             let lanes_free = checker.all_valid(batch, dim);
             if lanes_free {

@@ -1,4 +1,4 @@
-//! Forward kinematics of a joint tree for [`LANES`] configurations at once.
+//! Forward kinematics of a joint tree for `N` configurations at once.
 //!
 //! Each joint frame is turned by a constant rotation `C` whose z column is the joint axis, so
 //! that every joint rotates about (or slides along) its own z: with `G = world_t_joint · C`,
@@ -9,38 +9,38 @@
 use armkit::model::{JointKind, Model};
 use nalgebra::{Matrix3, Vector3};
 
-use super::vector::{LaneF32, LANES};
+use super::vector::LaneF32;
 
 /// A rotation (row-major) and translation per lane.
 #[derive(Clone, Copy, Debug, Default)]
-pub struct LaneFrame {
+pub struct LaneFrame<const N: usize> {
     /// `r[3·i + j]`: row `i`, column `j`.
-    pub r: [LaneF32; 9],
+    pub r: [LaneF32<N>; 9],
     /// Translation \[m\].
-    pub t: [LaneF32; 3],
+    pub t: [LaneF32<N>; 3],
 }
 
-impl LaneFrame {
+impl<const N: usize> LaneFrame<N> {
     /// The identity in every lane (the world frame).
-    pub const IDENTITY: LaneFrame = LaneFrame {
+    pub const IDENTITY: LaneFrame<N> = LaneFrame {
         r: [
-            LaneF32([1.0; LANES]),
-            LaneF32([0.0; LANES]),
-            LaneF32([0.0; LANES]),
-            LaneF32([0.0; LANES]),
-            LaneF32([1.0; LANES]),
-            LaneF32([0.0; LANES]),
-            LaneF32([0.0; LANES]),
-            LaneF32([0.0; LANES]),
-            LaneF32([1.0; LANES]),
+            LaneF32([1.0; N]),
+            LaneF32([0.0; N]),
+            LaneF32([0.0; N]),
+            LaneF32([0.0; N]),
+            LaneF32([1.0; N]),
+            LaneF32([0.0; N]),
+            LaneF32([0.0; N]),
+            LaneF32([0.0; N]),
+            LaneF32([1.0; N]),
         ],
-        t: [LaneF32([0.0; LANES]); 3],
+        t: [LaneF32([0.0; N]); 3],
     };
 
     /// Lane-wise `self · p` for a point `p` given in the frame \[m\] (fused multiply-adds
     /// when `FUSED`).
     #[inline(always)]
-    pub fn point<const FUSED: bool>(&self, p: &[f32; 3]) -> [LaneF32; 3] {
+    pub fn point<const FUSED: bool>(&self, p: &[f32; 3]) -> [LaneF32<N>; 3] {
         // No closures or `array::from_fn` on this path: a part not inlined into the caller
         // would lose its target features (and call a library `fmaf`).
         let (r, t) = (&self.r, &self.t);
@@ -88,14 +88,14 @@ pub struct LaneChain {
 
 /// Per joint, the turned frames of the last [`LaneChain::forward`] call.
 #[derive(Clone, Debug)]
-pub struct LaneFrames {
-    frames: Vec<LaneFrame>,
+pub struct LaneFrames<const N: usize> {
+    frames: Vec<LaneFrame<N>>,
 }
 
-impl LaneFrames {
+impl<const N: usize> LaneFrames<N> {
     /// The turned frame of joint `j`.
     #[inline(always)]
-    pub fn joint(&self, j: usize) -> &LaneFrame {
+    pub fn joint(&self, j: usize) -> &LaneFrame<N> {
         &self.frames[j]
     }
 }
@@ -203,7 +203,7 @@ impl LaneChain {
     }
 
     /// Storage for the frames of this chain.
-    pub fn frames(&self) -> LaneFrames {
+    pub fn frames<const N: usize>(&self) -> LaneFrames<N> {
         LaneFrames {
             frames: vec![LaneFrame::default(); self.joints.len()],
         }
@@ -213,7 +213,11 @@ impl LaneChain {
     /// finite, `|q| ≤` [`super::MAX_ANGLE`]), with fused multiply-adds when `FUSED`.
     /// Allocation-free.
     #[inline(always)]
-    pub fn forward<const FUSED: bool>(&self, q: &[[f64; LANES]], out: &mut LaneFrames) {
+    pub fn forward<const N: usize, const FUSED: bool>(
+        &self,
+        q: &[[f64; N]],
+        out: &mut LaneFrames<N>,
+    ) {
         for (i, joint) in self.joints.iter().enumerate() {
             // Parents come first: read the parent's frame in place, write joint i's.
             let (done, rest) = out.frames.split_at_mut(i);
@@ -267,6 +271,7 @@ impl LaneChain {
 #[cfg(test)]
 mod tests {
     use super::*;
+    const LANES: usize = 16;
     use armkit::kinematics::forward_kinematics;
     use armkit::model::presets;
     use armkit::Data;
@@ -287,8 +292,8 @@ mod tests {
                 }
             }
             let mut fused = chain.frames();
-            chain.forward::<false>(&q, &mut frames);
-            chain.forward::<true>(&q, &mut fused);
+            chain.forward::<LANES, false>(&q, &mut frames);
+            chain.forward::<LANES, true>(&q, &mut fused);
             let probe = Vector3::new(0.1, -0.2, 0.3);
             for l in 0..LANES {
                 let ql: Vec<f64> = q.iter().map(|col| col[l]).collect();

@@ -13,7 +13,7 @@
 //! says nothing, and its lanes are tested sphere by sphere.
 
 use super::chain::{LaneChain, LaneFrame};
-use super::vector::{LaneF32, LaneMask, LANES};
+use super::vector::{LaneF32, LaneMask};
 
 /// Distance added to every cell's clearance bound \[m\]: far above the rounding of posing the
 /// cell centres in single precision (micrometres).
@@ -32,6 +32,9 @@ fn cells_log2(joints: usize) -> u32 {
 /// Cells per period of the joint angles given to [`SelfTable::unknown`], as a power of two (the
 /// finest table's); a table of `2^shift` cells per joint reads the top `shift` bits.
 pub const FINE_SHIFT: u32 = 12;
+
+/// Cells posed at once while building a table.
+const LANES: usize = 16;
 
 /// Largest number of joints a table spans.
 pub const MAX_JOINTS: usize = 3;
@@ -85,7 +88,7 @@ impl SelfTable {
                     *v = (cell as f64 + 0.5) * width;
                 }
             }
-            chain.forward::<false>(&q, &mut frames);
+            chain.forward::<LANES, false>(&q, &mut frames);
             let frame_a = a.0.map_or(&LaneFrame::IDENTITY, |j| frames.joint(j));
             for (p, s) in posed_a.iter_mut().zip(a.1) {
                 *p = frame_a.point::<false>(&s.centre);
@@ -126,16 +129,16 @@ impl SelfTable {
     /// The lanes whose cells are not free (to be tested sphere by sphere); `cells[j][l]` is lane `l`'s cell of joint `j` at
     /// [`FINE_SHIFT`] ([`cells_of`]).
     #[inline(always)]
-    pub fn unknown(&self, cells: &[[u32; LANES]]) -> LaneMask {
+    pub fn unknown<const N: usize>(&self, cells: &[[u32; N]]) -> LaneMask<N> {
         let coarse = FINE_SHIFT - self.shift;
-        let mut index = [0u32; LANES];
+        let mut index = [0u32; N];
         for (m, &j) in self.joints.iter().enumerate() {
             let s = self.shift * m as u32;
             for (i, &c) in index.iter_mut().zip(&cells[j]) {
                 *i |= (c >> coarse) << s;
             }
         }
-        let mut out = [0i32; LANES];
+        let mut out = [0i32; N];
         for (o, &i) in out.iter_mut().zip(&index) {
             let word = self.bits[(i / 64) as usize];
             *o = (((word >> (i % 64)) & 1) as i32) - 1;
@@ -161,7 +164,7 @@ impl SelfTable {
 /// product, 6·10⁻⁴, 6·10⁻⁴ and 10⁻³ of a cell), which [`MARGIN`] covers (6 µrad moves a sphere
 /// two metres from the joint 12 µm).
 #[inline(always)]
-pub fn cells_of(q: &[f64; LANES], out: &mut [u32; LANES]) {
+pub fn cells_of<const N: usize>(q: &[f64; N], out: &mut [u32; N]) {
     const ROUND: f32 = 12_582_912.0;
     let scale = (1u32 << FINE_SHIFT) as f32 / std::f32::consts::TAU;
     let mask = (1u32 << FINE_SHIFT) - 1;
@@ -173,6 +176,7 @@ pub fn cells_of(q: &[f64; LANES], out: &mut [u32; LANES]) {
 #[cfg(test)]
 mod tests {
     use super::*;
+    const LANES: usize = 16;
 
     #[test]
     fn cells_are_floors_of_the_angle_over_the_width_modulo_a_period() {

@@ -1,4 +1,4 @@
-//! Robot spheres against scene primitives for [`LANES`] configurations at once.
+//! Robot spheres against scene primitives for `N` configurations at once.
 //!
 //! Three levels of bounding spheres. Per obstacle, a body's (the links that move with one
 //! joint) is tested first (against the obstacle's bounding sphere, then its exact shape), then
@@ -16,7 +16,7 @@ use std::sync::Arc;
 
 use super::chain::{LaneChain, LaneFrame, LaneFrames};
 use super::self_table::{cells_of, SelfTable, TableSphere, MAX_JOINTS};
-use super::vector::{LaneF32, LaneMask, LANES};
+use super::vector::{LaneF32, LaneMask};
 use super::PADDING;
 use crate::error::{PlanningError, Result};
 
@@ -54,7 +54,11 @@ struct LaneObstacle {
 impl LaneObstacle {
     /// The lanes where a sphere at `p` of radius `r` touches the obstacle.
     #[inline(always)]
-    fn touches<const FUSED: bool>(&self, p: &[LaneF32; 3], r: LaneF32) -> LaneMask {
+    fn touches<const N: usize, const FUSED: bool>(
+        &self,
+        p: &[LaneF32<N>; 3],
+        r: LaneF32<N>,
+    ) -> LaneMask<N> {
         let c = self.centre;
         let d = [
             p[0] - LaneF32::splat(c[0]),
@@ -107,7 +111,11 @@ impl LaneObstacle {
 
     /// The lanes where a point `p` is closer than `sqrt(rr2)` to the obstacle's centre.
     #[inline(always)]
-    fn near<const FUSED: bool>(&self, p: &[LaneF32; 3], rr2: LaneF32) -> LaneMask {
+    fn near<const N: usize, const FUSED: bool>(
+        &self,
+        p: &[LaneF32<N>; 3],
+        rr2: LaneF32<N>,
+    ) -> LaneMask<N> {
         let c = self.centre;
         let d = [
             p[0] - LaneF32::splat(c[0]),
@@ -181,7 +189,7 @@ struct BodyPair {
 
 /// Sphere robot and primitive scene for lane-wise checking.
 #[derive(Clone, Debug)]
-pub struct LaneSpheres {
+pub struct LaneSpheres<const N: usize> {
     bodies: Vec<Body>,
     links: Vec<LaneLink>,
     /// Sphere centres in their body's turned frame and padded radii.
@@ -195,7 +203,7 @@ pub struct LaneSpheres {
     /// first read).
     tables: Arc<[SelfTable]>,
     table_joints: Vec<usize>,
-    cells: Vec<[u32; LANES]>,
+    cells: Vec<[u32; N]>,
     cells_posed: u32,
     /// Whole bodies taken as one link for self-collision: `(link index, body)`, the links
     /// appended after the real ones.
@@ -209,15 +217,15 @@ pub struct LaneSpheres {
     reachable: Vec<LaneObstacle>,
     body_obstacles: Vec<(usize, usize)>,
     // Scratch: posed body and link centres and spheres, and what has been posed.
-    body_world: Vec<[LaneF32; 3]>,
-    link_world: Vec<[LaneF32; 3]>,
-    cluster_world: Vec<[LaneF32; 3]>,
+    body_world: Vec<[LaneF32<N>; 3]>,
+    link_world: Vec<[LaneF32<N>; 3]>,
+    cluster_world: Vec<[LaneF32<N>; 3]>,
     clusters_posed: Vec<u32>,
     cluster_spheres_posed: Vec<u32>,
-    world: Vec<[LaneF32; 3]>,
+    world: Vec<[LaneF32<N>; 3]>,
     /// Per sphere, the lanes where it reaches the bounding sphere of the other body of the body
     /// pair being checked.
-    reach: Vec<LaneMask>,
+    reach: Vec<LaneMask<N>>,
     links_posed: Vec<u32>,
     spheres_posed: Vec<u32>,
     /// Stamp of the batch being checked: an entry of a `*_posed` array equal to it was posed
@@ -233,7 +241,7 @@ pub struct LaneSpheres {
     link_speed: Vec<f32>,
     cluster_speed: Vec<f32>,
     body_speed: Vec<f32>,
-    half: LaneF32,
+    half: LaneF32<N>,
     /// The displacement the speeds were computed for, and whether they are all finite.
     sweep_dq: Vec<f64>,
     sweep_finite: bool,
@@ -269,7 +277,7 @@ fn to_f32(v: &Vector3<f64>) -> [f32; 3] {
     [v.x as f32, v.y as f32, v.z as f32]
 }
 
-impl LaneSpheres {
+impl<const N: usize> LaneSpheres<N> {
     /// From a robot whose elements are all spheres (`link_joint[link]`: the joint its frame
     /// moves with) and a scene of spheres, boxes, cylinders and capsules.
     pub fn new(
@@ -413,7 +421,7 @@ impl LaneSpheres {
             body_world: vec![[LaneF32::default(); 3]; bodies.len()],
             link_world: vec![[LaneF32::default(); 3]; links.len()],
             world: vec![[LaneF32::default(); 3]; centres.len()],
-            reach: vec![LaneMask([-1; LANES]); centres.len()],
+            reach: vec![LaneMask([-1; N]); centres.len()],
             dof,
             lever,
             speed: vec![0.0; centres.len()],
@@ -427,7 +435,7 @@ impl LaneSpheres {
             epoch: 0,
             tables: tables.into(),
             table_joints,
-            cells: vec![[0; LANES]; dof],
+            cells: vec![[0; N]; dof],
             cells_posed: 0,
             bodies,
             links,
@@ -455,8 +463,8 @@ impl LaneSpheres {
     #[inline(always)]
     pub fn any_collision<const FUSED: bool>(
         &mut self,
-        q: &[[f64; LANES]],
-        frames: &LaneFrames,
+        q: &[[f64; N]],
+        frames: &LaneFrames<N>,
     ) -> bool {
         self.collide::<false, FUSED>(q, frames)
     }
@@ -508,8 +516,8 @@ impl LaneSpheres {
     #[inline(always)]
     pub fn any_collision_swept<const FUSED: bool>(
         &mut self,
-        frames: &LaneFrames,
-        half: LaneF32,
+        frames: &LaneFrames<N>,
+        half: LaneF32<N>,
     ) -> bool {
         self.half = half;
         self.collide::<true, FUSED>(&[], frames)
@@ -517,7 +525,7 @@ impl LaneSpheres {
 
     /// Radius `r` grown, when `SWEPT`, by `speed` times each lane's half-width.
     #[inline(always)]
-    fn grown<const SWEPT: bool>(&self, r: f32, speed: f32) -> LaneF32 {
+    fn grown<const SWEPT: bool>(&self, r: f32, speed: f32) -> LaneF32<N> {
         if SWEPT {
             LaneF32::splat(r) + self.half * speed
         } else {
@@ -527,27 +535,27 @@ impl LaneSpheres {
 
     /// Radius of sphere `s`, grown when `SWEPT`.
     #[inline(always)]
-    fn sphere_radius<const SWEPT: bool>(&self, s: usize) -> LaneF32 {
+    fn sphere_radius<const SWEPT: bool>(&self, s: usize) -> LaneF32<N> {
         self.grown::<SWEPT>(self.radii[s], self.speed[s])
     }
 
     /// Bounding radius of link `l`, grown when `SWEPT`.
     #[inline(always)]
-    fn link_radius<const SWEPT: bool>(&self, l: usize) -> LaneF32 {
+    fn link_radius<const SWEPT: bool>(&self, l: usize) -> LaneF32<N> {
         self.grown::<SWEPT>(self.links[l].radius, self.link_speed[l])
     }
 
     /// Bounding radius of body `b`, grown when `SWEPT`.
     #[inline(always)]
-    fn body_radius<const SWEPT: bool>(&self, b: usize) -> LaneF32 {
+    fn body_radius<const SWEPT: bool>(&self, b: usize) -> LaneF32<N> {
         self.grown::<SWEPT>(self.bodies[b].radius, self.body_speed[b])
     }
 
     #[inline(always)]
     fn collide<const SWEPT: bool, const FUSED: bool>(
         &mut self,
-        q: &[[f64; LANES]],
-        frames: &LaneFrames,
+        q: &[[f64; N]],
+        frames: &LaneFrames<N>,
     ) -> bool {
         self.epoch = self.epoch.wrapping_add(1);
         if self.epoch == 0 {
@@ -581,7 +589,7 @@ impl LaneSpheres {
     #[inline(always)]
     fn scene_hit<const SWEPT: bool, const FUSED: bool>(
         &mut self,
-        frames: &LaneFrames,
+        frames: &LaneFrames<N>,
         reachable: &[LaneObstacle],
     ) -> bool {
         for b in (0..self.bodies.len()).rev() {
@@ -602,11 +610,11 @@ impl LaneSpheres {
                 } else {
                     LaneF32::splat(obstacle.near_radius2)
                 };
-                let near = obstacle.near::<FUSED>(&centre, rr2);
+                let near = obstacle.near::<N, FUSED>(&centre, rr2);
                 if !near.any() {
                     continue;
                 }
-                let lanes = near & obstacle.touches::<FUSED>(&centre, body_radius);
+                let lanes = near & obstacle.touches::<N, FUSED>(&centre, body_radius);
                 if !lanes.any() {
                     continue;
                 }
@@ -615,14 +623,15 @@ impl LaneSpheres {
                 for c in cf..ce {
                     let cluster = self.clusters[c];
                     let radius = self.grown::<SWEPT>(cluster.radius, self.cluster_speed[c]);
-                    let lanes = lanes & obstacle.touches::<FUSED>(&self.cluster_world[c], radius);
+                    let lanes =
+                        lanes & obstacle.touches::<N, FUSED>(&self.cluster_world[c], radius);
                     if !lanes.any() {
                         continue;
                     }
                     self.pose_cluster_spheres::<FUSED>(frames, b, c);
                     for s in cluster.first..cluster.end {
                         let radius = self.sphere_radius::<SWEPT>(s);
-                        if (lanes & obstacle.touches::<FUSED>(&self.world[s], radius)).any() {
+                        if (lanes & obstacle.touches::<N, FUSED>(&self.world[s], radius)).any() {
                             return true;
                         }
                     }
@@ -637,8 +646,8 @@ impl LaneSpheres {
     #[inline(always)]
     fn self_hit<const SWEPT: bool, const FUSED: bool>(
         &mut self,
-        q: &[[f64; LANES]],
-        frames: &LaneFrames,
+        q: &[[f64; N]],
+        frames: &LaneFrames<N>,
         body_pairs: &[BodyPair],
     ) -> bool {
         for pair in body_pairs {
@@ -683,7 +692,7 @@ impl LaneSpheres {
                     let link = self.links[l];
                     for s in link.first..link.end {
                         let rr = self.sphere_radius::<SWEPT>(s) + rb;
-                        self.reach[s] = overlap::<FUSED>(&self.world[s], &cb, rr);
+                        self.reach[s] = overlap::<N, FUSED>(&self.world[s], &cb, rr);
                         one_at_a_time(&self.reach[s]);
                     }
                 }
@@ -700,7 +709,7 @@ impl LaneSpheres {
 
     /// Poses the cluster bounding spheres of body `b` (once per batch).
     #[inline(always)]
-    fn pose_clusters<const FUSED: bool>(&mut self, frames: &LaneFrames, b: usize) {
+    fn pose_clusters<const FUSED: bool>(&mut self, frames: &LaneFrames<N>, b: usize) {
         if self.clusters_posed[b] == self.epoch {
             return;
         }
@@ -718,12 +727,17 @@ impl LaneSpheres {
 
     /// Poses the spheres of cluster `c` of body `b` (once per batch).
     #[inline(always)]
-    fn pose_cluster_spheres<const FUSED: bool>(&mut self, frames: &LaneFrames, b: usize, c: usize) {
+    fn pose_cluster_spheres<const FUSED: bool>(
+        &mut self,
+        frames: &LaneFrames<N>,
+        b: usize,
+        c: usize,
+    ) {
         if self.cluster_spheres_posed[c] == self.epoch {
             return;
         }
         let (first, end) = (self.clusters[c].first, self.clusters[c].end);
-        pose::<FUSED>(
+        pose::<N, FUSED>(
             frame_of(frames, &self.bodies[b]),
             &self.centres[first..end],
             &mut self.world[first..end],
@@ -737,10 +751,10 @@ impl LaneSpheres {
     #[inline(always)]
     fn bodies_collide<const SWEPT: bool, const FUSED: bool>(
         &mut self,
-        frames: &LaneFrames,
+        frames: &LaneFrames<N>,
         a: usize,
         b: usize,
-        lanes: LaneMask,
+        lanes: LaneMask<N>,
     ) -> bool {
         let (rb, cb) = (self.body_radius::<SWEPT>(b), self.body_world[b]);
         let (bf, be) = self.body_clusters[b];
@@ -748,7 +762,7 @@ impl LaneSpheres {
         self.pose_clusters::<FUSED>(frames, a);
         for ca in af..ae {
             let ra = self.grown::<SWEPT>(self.clusters[ca].radius, self.cluster_speed[ca]);
-            let lanes = lanes & overlap::<FUSED>(&self.cluster_world[ca], &cb, ra + rb);
+            let lanes = lanes & overlap::<N, FUSED>(&self.cluster_world[ca], &cb, ra + rb);
             if !lanes.any() {
                 continue;
             }
@@ -756,14 +770,14 @@ impl LaneSpheres {
             let c1 = self.clusters[ca];
             for i in c1.first..c1.end {
                 let (p, ri) = (self.world[i], self.sphere_radius::<SWEPT>(i));
-                let lanes = lanes & overlap::<FUSED>(&p, &cb, ri + rb);
+                let lanes = lanes & overlap::<N, FUSED>(&p, &cb, ri + rb);
                 if !lanes.any() {
                     continue;
                 }
                 self.pose_clusters::<FUSED>(frames, b);
                 for cc in bf..be {
                     let rc = self.grown::<SWEPT>(self.clusters[cc].radius, self.cluster_speed[cc]);
-                    let lanes = lanes & overlap::<FUSED>(&p, &self.cluster_world[cc], ri + rc);
+                    let lanes = lanes & overlap::<N, FUSED>(&p, &self.cluster_world[cc], ri + rc);
                     if !lanes.any() {
                         continue;
                     }
@@ -771,7 +785,7 @@ impl LaneSpheres {
                     let c2 = self.clusters[cc];
                     for j in c2.first..c2.end {
                         let rr = ri + self.sphere_radius::<SWEPT>(j);
-                        if (lanes & overlap::<FUSED>(&p, &self.world[j], rr)).any() {
+                        if (lanes & overlap::<N, FUSED>(&p, &self.world[j], rr)).any() {
                             return true;
                         }
                     }
@@ -783,7 +797,11 @@ impl LaneSpheres {
 
     /// The posed centre of link `l`'s bounding sphere (posed once per batch).
     #[inline(always)]
-    fn link_centre<const FUSED: bool>(&mut self, frames: &LaneFrames, l: usize) -> [LaneF32; 3] {
+    fn link_centre<const FUSED: bool>(
+        &mut self,
+        frames: &LaneFrames<N>,
+        l: usize,
+    ) -> [LaneF32<N>; 3] {
         if self.links_posed[l] != self.epoch {
             let link = self.links[l];
             self.link_world[l] =
@@ -795,12 +813,12 @@ impl LaneSpheres {
 
     /// Poses the spheres of link `l` (once per batch).
     #[inline(always)]
-    fn pose_spheres<const FUSED: bool>(&mut self, frames: &LaneFrames, l: usize) {
+    fn pose_spheres<const FUSED: bool>(&mut self, frames: &LaneFrames<N>, l: usize) {
         if self.spheres_posed[l] == self.epoch {
             return;
         }
         let link = self.links[l];
-        pose::<FUSED>(
+        pose::<N, FUSED>(
             frame_of(frames, &self.bodies[link.body]),
             &self.centres[link.first..link.end],
             &mut self.world[link.first..link.end],
@@ -813,16 +831,16 @@ impl LaneSpheres {
     #[inline(always)]
     fn links_collide<const SWEPT: bool, const FUSED: bool>(
         &mut self,
-        frames: &LaneFrames,
+        frames: &LaneFrames<N>,
         a: usize,
         b: usize,
-        lanes: LaneMask,
+        lanes: LaneMask<N>,
         shared: bool,
     ) -> bool {
         let ca = self.link_centre::<FUSED>(frames, a);
         let cb = self.link_centre::<FUSED>(frames, b);
         let rb = self.link_radius::<SWEPT>(b);
-        let lanes = lanes & overlap::<FUSED>(&ca, &cb, self.link_radius::<SWEPT>(a) + rb);
+        let lanes = lanes & overlap::<N, FUSED>(&ca, &cb, self.link_radius::<SWEPT>(a) + rb);
         if !lanes.any() {
             return false;
         }
@@ -836,12 +854,12 @@ impl LaneSpheres {
     #[inline(always)]
     fn spheres_collide<const SWEPT: bool, const FUSED: bool>(
         &mut self,
-        frames: &LaneFrames,
+        frames: &LaneFrames<N>,
         a: usize,
         b: usize,
-        lanes: LaneMask,
-        cb: &[LaneF32; 3],
-        rb: LaneF32,
+        lanes: LaneMask<N>,
+        cb: &[LaneF32<N>; 3],
+        rb: LaneF32<N>,
         shared: bool,
     ) -> bool {
         let (la, lb) = (self.links[a], self.links[b]);
@@ -854,7 +872,7 @@ impl LaneSpheres {
             let p = self.world[i];
             // Cull by link b's bounding sphere before testing its spheres.
             let ri = self.sphere_radius::<SWEPT>(i);
-            let lanes = lanes & overlap::<FUSED>(&p, cb, ri + rb);
+            let lanes = lanes & overlap::<N, FUSED>(&p, cb, ri + rb);
             if !lanes.any() {
                 continue;
             }
@@ -862,7 +880,7 @@ impl LaneSpheres {
             self.pose_spheres::<FUSED>(frames, b);
             for j in lb.first..lb.end {
                 let rr = ri + self.sphere_radius::<SWEPT>(j);
-                if (lanes & overlap::<FUSED>(&p, &self.world[j], rr)).any() {
+                if (lanes & overlap::<N, FUSED>(&p, &self.world[j], rr)).any() {
                     return true;
                 }
             }
@@ -1001,11 +1019,11 @@ fn reachable_obstacles(chain: &LaneChain, bodies: &[Body], scene: &Scene) -> Res
             Some(j) => chain.reach(j, &c),
             None => (c, 0.0),
         };
-        let centre = to_f32(&centre).map(LaneF32::splat);
-        let radius = LaneF32::splat((reach + body.radius as f64) as f32 + PADDING);
+        let centre = to_f32(&centre).map(LaneF32::<1>::splat);
+        let radius = LaneF32::<1>::splat((reach + body.radius as f64) as f32 + PADDING);
         let first = reachable.len();
         for obstacle in &obstacles {
-            if !reach.is_finite() || obstacle.touches::<false>(&centre, radius).any() {
+            if !reach.is_finite() || obstacle.touches::<1, false>(&centre, radius).any() {
                 let near_radius = obstacle.bounding_radius + body.radius;
                 reachable.push(LaneObstacle {
                     near_radius,
@@ -1091,13 +1109,17 @@ fn self_tables(
 
 /// The turned frame a body moves with (the world frame for a fixed body).
 #[inline(always)]
-fn frame_of<'a>(frames: &'a LaneFrames, body: &Body) -> &'a LaneFrame {
+fn frame_of<'a, const N: usize>(frames: &'a LaneFrames<N>, body: &Body) -> &'a LaneFrame<N> {
     body.joint.map_or(&LaneFrame::IDENTITY, |j| frames.joint(j))
 }
 
 /// Poses the points `local` of `frame` into `world`.
 #[inline(always)]
-fn pose<const FUSED: bool>(frame: &LaneFrame, local: &[[f32; 3]], world: &mut [[LaneF32; 3]]) {
+fn pose<const N: usize, const FUSED: bool>(
+    frame: &LaneFrame<N>,
+    local: &[[f32; 3]],
+    world: &mut [[LaneF32<N>; 3]],
+) {
     for (w, c) in world.iter_mut().zip(local) {
         *w = frame.point::<FUSED>(c);
         one_at_a_time(w);
@@ -1115,6 +1137,10 @@ fn one_at_a_time<T>(item: &T) {
 
 /// The lanes where spheres at `p` and `q` whose radii sum to `rr` overlap.
 #[inline(always)]
-fn overlap<const FUSED: bool>(p: &[LaneF32; 3], q: &[LaneF32; 3], rr: LaneF32) -> LaneMask {
+fn overlap<const N: usize, const FUSED: bool>(
+    p: &[LaneF32<N>; 3],
+    q: &[LaneF32<N>; 3],
+    rr: LaneF32<N>,
+) -> LaneMask<N> {
     LaneF32::norm2::<FUSED>(&[p[0] - q[0], p[1] - q[1], p[2] - q[2]]).lt(rr * rr)
 }

@@ -1,4 +1,4 @@
-//! [`LaneF32`]: [`LANES`] `f32` lanes with element-wise arithmetic written as fixed-length loops,
+//! [`LaneF32`]: `N` `f32` lanes with element-wise arithmetic written as fixed-length loops,
 //! which the compiler turns into one AVX-512 instruction (two AVX2, four SSE instructions) each;
 //! [`LaneMask`]: a set of lanes. Plain loops, no closures: every operation must inline into the
 //! caller compiled for AVX-512 or AVX2 and FMA, since a function left out of line keeps the
@@ -6,22 +6,16 @@
 
 use std::ops::{Add, Mul, Neg, Sub};
 
-/// Number of lanes: configurations checked at once. Sixteen rather than VAMP's eight: on the
-/// MotionBenchMaker UR5 problems (single calls, 16 seeds alternated) the bookshelf scenes take
-/// 13–25 % less time and cage 8 % more, since an edge's first round already spreads sixteen
-/// states along it and a free edge needs half the rounds.
-pub const LANES: usize = 16;
-
-/// [`LANES`] single-precision lanes.
-#[derive(Clone, Copy, Debug, Default, PartialEq)]
+/// `N` single-precision lanes (eight for AVX2, sixteen for AVX-512).
+#[derive(Clone, Copy, Debug, PartialEq)]
 #[repr(C, align(64))]
-pub struct LaneF32(pub [f32; LANES]);
+pub struct LaneF32<const N: usize>(pub [f32; N]);
 
 macro_rules! lanewise {
     ($a:expr, $b:expr, |$x:ident, $y:ident| $e:expr) => {{
         let (a, b) = ($a.0, $b.0);
-        let mut out = [0.0f32; LANES];
-        for l in 0..LANES {
+        let mut out = [0.0f32; N];
+        for l in 0..N {
             let ($x, $y) = (a[l], b[l]);
             out[l] = $e;
         }
@@ -29,11 +23,17 @@ macro_rules! lanewise {
     }};
 }
 
-impl LaneF32 {
+impl<const N: usize> Default for LaneF32<N> {
+    fn default() -> Self {
+        Self([0.0; N])
+    }
+}
+
+impl<const N: usize> LaneF32<N> {
     /// Every lane `v`.
     #[inline(always)]
     pub fn splat(v: f32) -> Self {
-        Self([v; LANES])
+        Self([v; N])
     }
 
     /// Lane-wise `self · b + c`: fused (one instruction, one rounding) when `FUSED`, for code
@@ -44,8 +44,8 @@ impl LaneF32 {
             return self * b + c;
         }
         let (a, b, c) = (self.0, b.0, c.0);
-        let mut out = [0.0f32; LANES];
-        for l in 0..LANES {
+        let mut out = [0.0f32; N];
+        for l in 0..N {
             out[l] = a[l].mul_add(b[l], c[l]);
         }
         LaneF32(out)
@@ -86,9 +86,9 @@ impl LaneF32 {
     /// The lanes where `self < o`.
     #[inline(always)]
     #[allow(clippy::needless_range_loop)] // indexed: 1.6 % fewer instructions than zipped iterators
-    pub fn lt(self, o: Self) -> LaneMask {
-        let mut out = [0i32; LANES];
-        for l in 0..LANES {
+    pub fn lt(self, o: Self) -> LaneMask<N> {
+        let mut out = [0i32; N];
+        for l in 0..N {
             out[l] = -i32::from(self.0[l] < o.0[l]);
         }
         LaneMask(out)
@@ -99,7 +99,7 @@ impl LaneF32 {
     /// `sinf`/`cosf` minimax polynomials on `[−π/4, π/4]` (error below 5e-7 at |x| ≤ 8 and
     /// 1e-6 at 16, the rounding of x included).
     #[inline(always)]
-    pub fn sin_cos<const FUSED: bool>(x: &[f64; LANES]) -> (Self, Self) {
+    pub fn sin_cos<const FUSED: bool>(x: &[f64; N]) -> (Self, Self) {
         // Round to nearest by adding and removing 1.5·2^23; the low mantissa bits of the
         // shifted value are the quadrant.
         const SHIFTER: f32 = 12_582_912.0;
@@ -108,8 +108,8 @@ impl LaneF32 {
         const DP3: f32 = 7.549_79e-8;
         // Converted in a loop of its own, so the arithmetic below runs on whole f32 vectors (a
         // mixed f64/f32 loop is vectorised at the f64 width).
-        let mut xf = [0.0f32; LANES];
-        for l in 0..LANES {
+        let mut xf = [0.0f32; N];
+        for l in 0..N {
             xf[l] = x[l] as f32;
         }
         let x = Self(xf);
@@ -128,9 +128,9 @@ impl LaneF32 {
         let cp = z.mul_add::<FUSED>(c(2.443_315_7e-5), c(-1.388_731_6e-3));
         let cp = z.mul_add::<FUSED>(cp, c(4.166_664_6e-2));
         let cr = (z * z).mul_add::<FUSED>(cp, z.mul_add::<FUSED>(c(-0.5), c(1.0)));
-        let mut s = [0.0f32; LANES];
-        let mut co = [0.0f32; LANES];
-        for l in 0..LANES {
+        let mut s = [0.0f32; N];
+        let mut co = [0.0f32; N];
+        for l in 0..N {
             let quadrant = shifted.0[l].to_bits();
             let (sr, cr) = (sr.0[l], cr.0[l]);
             let (sv, cv) = if quadrant & 1 == 0 {
@@ -151,34 +151,34 @@ impl LaneF32 {
 /// A set of lanes: all bits set in a member lane, clear elsewhere (the layout of a SIMD
 /// comparison result, so sets stay in vector registers).
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
-pub struct LaneMask(pub [i32; LANES]);
+pub struct LaneMask<const N: usize>(pub [i32; N]);
 
-impl LaneMask {
+impl<const N: usize> LaneMask<N> {
     /// Whether the set has a lane.
     #[inline(always)]
     pub fn any(self) -> bool {
         let mut acc = 0;
-        for l in 0..LANES {
+        for l in 0..N {
             acc |= self.0[l];
         }
         acc != 0
     }
 }
 
-impl std::ops::BitAnd for LaneMask {
+impl<const N: usize> std::ops::BitAnd for LaneMask<N> {
     type Output = Self;
     #[inline(always)]
     #[allow(clippy::needless_range_loop)] // indexed, as in `LaneF32::lt`
     fn bitand(self, o: Self) -> Self {
         let mut out = self.0;
-        for l in 0..LANES {
+        for l in 0..N {
             out[l] &= o.0[l];
         }
         Self(out)
     }
 }
 
-impl Add for LaneF32 {
+impl<const N: usize> Add for LaneF32<N> {
     type Output = Self;
     #[inline(always)]
     fn add(self, o: Self) -> Self {
@@ -186,7 +186,7 @@ impl Add for LaneF32 {
     }
 }
 
-impl Sub for LaneF32 {
+impl<const N: usize> Sub for LaneF32<N> {
     type Output = Self;
     #[inline(always)]
     fn sub(self, o: Self) -> Self {
@@ -194,7 +194,7 @@ impl Sub for LaneF32 {
     }
 }
 
-impl Mul for LaneF32 {
+impl<const N: usize> Mul for LaneF32<N> {
     type Output = Self;
     #[inline(always)]
     fn mul(self, o: Self) -> Self {
@@ -202,7 +202,7 @@ impl Mul for LaneF32 {
     }
 }
 
-impl Mul<f32> for LaneF32 {
+impl<const N: usize> Mul<f32> for LaneF32<N> {
     type Output = Self;
     #[inline(always)]
     fn mul(self, o: f32) -> Self {
@@ -210,7 +210,7 @@ impl Mul<f32> for LaneF32 {
     }
 }
 
-impl Neg for LaneF32 {
+impl<const N: usize> Neg for LaneF32<N> {
     type Output = Self;
     #[inline(always)]
     fn neg(self) -> Self {
@@ -225,6 +225,7 @@ impl Neg for LaneF32 {
 #[cfg(test)]
 mod tests {
     use super::*;
+    const LANES: usize = 16;
 
     #[test]
     fn sin_cos_matches_std_over_joint_ranges() {
@@ -250,7 +251,12 @@ mod tests {
 
     #[test]
     fn lane_ops() {
-        let a = LaneF32(std::array::from_fn(|l| {
+        lane_ops_at::<8>();
+        lane_ops_at::<16>();
+    }
+
+    fn lane_ops_at<const N: usize>() {
+        let a = LaneF32::<N>(std::array::from_fn(|l| {
             let v = (l % 8 + 1) as f32;
             if l % 2 == 0 {
                 v
@@ -264,13 +270,13 @@ mod tests {
         assert_eq!(a.abs().0[3], 4.0);
         assert_eq!(a.max(b).0[1], 2.0);
         assert_eq!((-a).0[0], -1.0);
-        assert_eq!(LaneF32::splat(9.0).sqrt().0[5], 3.0);
+        assert_eq!(LaneF32::<N>::splat(9.0).sqrt().0[5], 3.0);
         let m = a.lt(LaneF32::splat(-5.5));
-        let expected: [i32; LANES] = std::array::from_fn(|l| -i32::from(l % 8 == 5 || l % 8 == 7));
+        let expected: [i32; N] = std::array::from_fn(|l| -i32::from(l % 8 == 5 || l % 8 == 7));
         assert_eq!(m.0, expected);
         assert!(m.any());
         assert!(!a.lt(LaneF32::splat(-8.0)).any());
-        let last: [i32; LANES] = std::array::from_fn(|l| -i32::from(l % 8 == 7));
+        let last: [i32; N] = std::array::from_fn(|l| -i32::from(l % 8 == 7));
         assert_eq!((m & a.lt(LaneF32::splat(-7.0))).0, last);
     }
 }
