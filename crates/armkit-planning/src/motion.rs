@@ -146,7 +146,7 @@ impl<C: StateValidityChecker> MotionValidator for DiscreteMotionValidator<C> {
 
     fn all_valid(&mut self, qs: &[f64]) -> bool {
         let dim = self.space.dim();
-        if qs.len() % dim != 0 || !qs.chunks(dim).all(|q| self.space.contains(q)) {
+        if !qs.len().is_multiple_of(dim) || !qs.chunks(dim).all(|q| self.space.contains(q)) {
             return false;
         }
         self.checks += (qs.len() / dim) as u64;

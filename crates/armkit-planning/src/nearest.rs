@@ -67,7 +67,7 @@ impl Tree {
     pub fn push(&mut self, q: &[f64], parent: u32) -> u32 {
         let n = self.parents.len();
         self.states.extend_from_slice(&q[..self.dim]);
-        if n % LANES == 0 {
+        if n.is_multiple_of(LANES) {
             self.blocks
                 .resize(self.blocks.len() + self.dim, [f64::INFINITY; LANES]);
         }

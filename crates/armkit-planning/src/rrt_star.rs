@@ -276,7 +276,7 @@ impl RrtStar {
 /// Volume of the unit ball in `d` dimensions, `π^(d/2) / Γ(d/2 + 1)`.
 fn unit_ball_volume(d: usize) -> f64 {
     // Γ(d/2 + 1) by recursion from Γ(1) = 1 or Γ(3/2) = √π / 2.
-    let (mut x, mut gamma) = if d % 2 == 0 {
+    let (mut x, mut gamma) = if d.is_multiple_of(2) {
         (1.0, 1.0)
     } else {
         (1.5, std::f64::consts::PI.sqrt() / 2.0)

@@ -107,7 +107,7 @@ impl Clock {
             return true;
         }
         match self.deadline {
-            Some(d) => iteration % CLOCK_STRIDE == 0 && Instant::now() >= d,
+            Some(d) => iteration.is_multiple_of(CLOCK_STRIDE) && Instant::now() >= d,
             None => !self.unlimited_time && self.max_iterations.is_none(),
         }
     }

@@ -328,7 +328,7 @@ impl StateValidityChecker for SphereChecker {
     }
 
     fn all_valid(&mut self, qs: &[f64], dim: usize) -> bool {
-        if dim != self.chain.dof() || qs.len() % dim != 0 {
+        if dim != self.chain.dof() || !qs.len().is_multiple_of(dim) {
             return false;
         }
         let chain = &self.chain;
@@ -355,7 +355,7 @@ impl StateValidityChecker for SphereChecker {
         half: &[f64],
     ) -> Option<bool> {
         let count = qs.len() / dim.max(1);
-        if dim != self.chain.dof() || qs.len() % dim != 0 || half.len() != count {
+        if dim != self.chain.dof() || !qs.len().is_multiple_of(dim) || half.len() != count {
             return Some(false);
         }
         if dq.len() != dim {

@@ -56,7 +56,7 @@ pub struct SelfTable {
     /// Cells per joint: `1 << shift`.
     shift: u32,
     /// Bit `Σₘ cₘ << (shift·m)` set when cell `(c₀, c₁, …)` is free.
-    bits: Vec<u64>,
+    bits: Vec<u32>,
 }
 
 impl SelfTable {
@@ -78,7 +78,7 @@ impl SelfTable {
         let half = (0.5 * width) as f32;
         let mut q = vec![[0.0; LANES]; chain.dof()];
         let mut frames = chain.frames();
-        let mut bits = vec![0u64; cell_count.div_ceil(64)];
+        let mut bits = vec![0u32; cell_count.div_ceil(32)];
         let mut posed_a = vec![[LaneF32::default(); 3]; a.1.len()];
         let mut posed_b = vec![[LaneF32::default(); 3]; b.1.len()];
         for first in (0..cell_count).step_by(LANES) {
@@ -110,7 +110,7 @@ impl SelfTable {
             for (l, &t) in touch.iter().enumerate() {
                 let cell = first + l;
                 if !t && cell < cell_count {
-                    bits[cell / 64] |= 1 << (cell % 64);
+                    bits[cell / 32] |= 1 << (cell % 32);
                 }
             }
         }
@@ -138,10 +138,17 @@ impl SelfTable {
                 *i |= (c >> coarse) << s;
             }
         }
+        #[cfg(target_arch = "x86_64")]
+        if let (Ok(index), true) = (<&[u32; 16]>::try_from(&index[..]), has_avx512f()) {
+            // SAFETY: the CPU has AVX-512F, and every index lies inside the table: it has the
+            // table's `shift · joints` bits only.
+            let found = unsafe { gather_bits16(&self.bits, index) };
+            return LaneMask(std::array::from_fn(|l| found[l]));
+        }
         let mut out = [0i32; N];
         for (o, &i) in out.iter_mut().zip(&index) {
-            let word = self.bits[(i / 64) as usize];
-            *o = (((word >> (i % 64)) & 1) as i32) - 1;
+            let word = self.bits[(i / 32) as usize];
+            *o = (((word >> (i % 32)) & 1) as i32) - 1;
         }
         LaneMask(out)
     }
@@ -151,6 +158,31 @@ impl SelfTable {
         let set: u32 = self.bits.iter().map(|w| w.count_ones()).sum();
         set as f64 / (1u64 << (self.shift * self.joints.len() as u32)) as f64
     }
+}
+
+/// Whether the CPU has AVX-512F (a cached flag: one load and a predictable branch).
+#[cfg(target_arch = "x86_64")]
+#[inline(always)]
+fn has_avx512f() -> bool {
+    std::arch::is_x86_feature_detected!("avx512f")
+}
+
+/// The bits `index[l]` of `words` (bit `i % 32` of word `i / 32`) as a lane set: one gather
+/// instead of sixteen loads. Every index must lie inside `words`.
+#[cfg(target_arch = "x86_64")]
+#[target_feature(enable = "avx512f")]
+unsafe fn gather_bits16(words: &[u32], index: &[u32; 16]) -> [i32; 16] {
+    use std::arch::x86_64::*;
+    let index = _mm512_loadu_si512(index.as_ptr().cast());
+    let word = _mm512_i32gather_epi32::<4>(_mm512_srli_epi32::<5>(index), words.as_ptr().cast());
+    let bit = _mm512_and_si512(index, _mm512_set1_epi32(31));
+    let one = _mm512_and_si512(_mm512_srlv_epi32(word, bit), _mm512_set1_epi32(1));
+    let mut out = [0i32; 16];
+    _mm512_storeu_si512(
+        out.as_mut_ptr().cast(),
+        _mm512_sub_epi32(one, _mm512_set1_epi32(1)),
+    );
+    out
 }
 
 /// Each lane's cell of the angles `q` [rad] at `n = 2^FINE_SHIFT` cells per period:
@@ -177,6 +209,36 @@ pub fn cells_of<const N: usize>(q: &[f64; N], out: &mut [u32; N]) {
 mod tests {
     use super::*;
     const LANES: usize = 16;
+
+    #[test]
+    fn sixteen_lane_lookups_match_eight_lane_ones() {
+        // A three-joint table with pseudo-random bits, read at pseudo-random cells.
+        let mut state = 0x9e37_79b9_7f4a_7c15u64;
+        let mut next = move || {
+            state ^= state << 13;
+            state ^= state >> 7;
+            state ^= state << 17;
+            state
+        };
+        let table = SelfTable {
+            joints: vec![0, 2, 3],
+            shift: 6,
+            bits: (0..(1 << 18) / 32).map(|_| next() as u32).collect(),
+        };
+        for _ in 0..1000 {
+            let cells: Vec<[u32; 16]> = (0..4)
+                .map(|_| std::array::from_fn(|_| next() as u32 & ((1 << FINE_SHIFT) - 1)))
+                .collect();
+            let wide = table.unknown(&cells);
+            for half in 0..2 {
+                let narrow: Vec<[u32; 8]> = cells
+                    .iter()
+                    .map(|c| std::array::from_fn(|l| c[8 * half + l]))
+                    .collect();
+                assert_eq!(table.unknown(&narrow).0, wide.0[8 * half..8 * half + 8]);
+            }
+        }
+    }
 
     #[test]
     fn cells_are_floors_of_the_angle_over_the_width_modulo_a_period() {
