@@ -4,8 +4,9 @@
 //! forward kinematics and of the sphere tests is a vector of `N` `f32`, one lane per
 //! configuration, so one instruction advances all of them. `N` is VAMP's eight with AVX2 and
 //! sixteen where the CPU has AVX-512 ([`LaneBatch`]): on the MotionBenchMaker UR5 problems
-//! sixteen lanes took the bookshelf scenes 4–25 % less time than eight (cage up to 45 % more), since an edge's first
-//! round already spreads sixteen states along it and a free edge needs half the rounds.
+//! sixteen lanes took the bookshelf scenes 4–25 % less time than eight (cage up to 45 % more),
+//! since an edge's first round already spreads sixteen states along it and a free edge needs
+//! half the rounds.
 //!
 //! * [`LaneF32`], [`LaneMask`]: the lane vector and lane set, plain arrays the compiler turns
 //!   into SIMD code.
