@@ -212,24 +212,21 @@ mod tests {
 
     #[test]
     fn sixteen_lane_lookups_match_eight_lane_ones() {
-        // A three-joint table with pseudo-random bits, read at pseudo-random cells.
-        let mut state = 0x9e37_79b9_7f4a_7c15u64;
-        let mut next = move || {
-            state ^= state << 13;
-            state ^= state >> 7;
-            state ^= state << 17;
-            state
-        };
+        // A three-joint table with scrambled bits (a multiplicative hash of the word index),
+        // read at scrambled cells.
+        let hash = |i: usize| (i as u32).wrapping_mul(2_654_435_761).rotate_left(7);
         let table = SelfTable {
             joints: vec![0, 2, 3],
             shift: 6,
-            bits: (0..(1 << 18) / 32).map(|_| next() as u32).collect(),
+            bits: (0..(1 << 18) / 32).map(hash).collect(),
         };
-        for _ in 0..1000 {
+        let mut unknown_lanes = 0;
+        for k in 0..1000 {
             let cells: Vec<[u32; 16]> = (0..4)
-                .map(|_| std::array::from_fn(|_| next() as u32 & ((1 << FINE_SHIFT) - 1)))
+                .map(|j| std::array::from_fn(|l| hash(1 << 20 | (k * 64 + j * 16 + l)) >> 20))
                 .collect();
             let wide = table.unknown(&cells);
+            unknown_lanes += wide.0.iter().filter(|&&m| m != 0).count();
             for half in 0..2 {
                 let narrow: Vec<[u32; 8]> = cells
                     .iter()
@@ -238,6 +235,8 @@ mod tests {
                 assert_eq!(table.unknown(&narrow).0, wide.0[8 * half..8 * half + 8]);
             }
         }
+        // Both answers occur.
+        assert!((4_000..12_000).contains(&unknown_lanes), "{unknown_lanes}");
     }
 
     #[test]
