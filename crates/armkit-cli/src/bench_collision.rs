@@ -53,7 +53,8 @@ pub fn run(args: &BenchCollisionArgs) -> anyhow::Result<Value> {
     let mut spheres = SphereChecker::new(&model, &arm, &scene)?;
     let mut general = GeometryChecker::new(&model, &arm, &scene);
     let colliding = qs.iter().filter(|q| !spheres.is_valid(q)).count();
-    // Edge checks test batches of collision-free configurations: time 8 free ones at once.
+    // Edge checks test batches of collision-free configurations: time a batch width of free
+    // ones at once.
     let dim = model.nv();
     let lanes = spheres.batch_size();
     let free: Vec<f64> = qs
@@ -78,6 +79,7 @@ pub fn run(args: &BenchCollisionArgs) -> anyhow::Result<Value> {
         "sphere_check_ns": median_ns(|i| {
             black_box(spheres.is_valid(&qs[i]));
         }),
+        "batch_width": lanes,
         "sphere_batch_ns_per_configuration": median_ns(|i| {
             black_box(spheres.all_valid(batches[i % batches.len()], dim));
         }) / lanes as f64,
