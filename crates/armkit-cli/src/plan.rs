@@ -174,6 +174,15 @@ pub fn run_with_ik(args: &PlanArgs, ik: Option<&dyn InverseKinematics>) -> anyho
     Ok(value)
 }
 
+/// `--batch-width`: 8 or 16.
+fn batch_width(text: &str) -> Result<usize, String> {
+    match text {
+        "8" => Ok(8),
+        "16" => Ok(16),
+        _ => Err(format!("{text:?}: the batch width is 8 or 16")),
+    }
+}
+
 /// Arguments of `armkit bench plan`.
 #[derive(clap::Args)]
 pub struct BenchPlanArgs {
@@ -203,6 +212,10 @@ pub struct BenchPlanArgs {
     /// than the single call of the default.
     #[arg(long, default_value_t = 1, value_parser = clap::value_parser!(u32).range(1..=1000))]
     pub repeat: u32,
+    /// Configurations per collision batch: 8 (VAMP's width, the default) or 16 (AVX-512:
+    /// faster in open scenes, slower in narrow passages; see the planning benchmarks).
+    #[arg(long, default_value_t = 8, value_parser = batch_width)]
+    pub batch_width: usize,
     /// Print one JSON line per problem.
     #[arg(long)]
     pub json: bool,
@@ -302,7 +315,7 @@ pub fn bench_plan(args: &BenchPlanArgs) -> anyhow::Result<Value> {
     let mut summary = Map::new();
     let mut all = SceneStats::default();
     // The robot's precomputation once; each problem only adds its scene.
-    let robot = SphereChecker::new(&model, &arm, &Scene::new())?;
+    let robot = SphereChecker::with_batch_width(&model, &arm, &Scene::new(), args.batch_width)?;
     for (scene_name, list) in scenes {
         let mut stats = SceneStats::default();
         let mut planned = Vec::new();

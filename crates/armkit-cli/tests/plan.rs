@@ -131,6 +131,8 @@ fn bench_plan_prints_one_line_per_problem_and_a_summary() {
         &file.to_string_lossy(),
         "--simplify",
         "--json",
+        "--batch-width",
+        "16",
     ]);
     assert_eq!(code, 0, "{stderr}");
     let (lines, summary) = stdout.split_at(stdout.find("\n{\n").unwrap());
@@ -157,8 +159,19 @@ fn bench_plan_prints_one_line_per_problem_and_a_summary() {
     let summary: Value = serde_json::from_str(summary).unwrap();
     assert_eq!(summary["scenes"]["box"]["solved"], 3);
     assert!(summary["scenes"]["all"]["planning_time_us_p95"].is_number());
-    let width = summary["batch_width"].as_u64().unwrap();
-    assert!(width == 8 || width == 16, "{width}");
+    assert_eq!(summary["batch_width"], 16);
+    let (code, _, stderr) = armkit(&[
+        "bench",
+        "plan",
+        "--robot",
+        &robot,
+        "--problems",
+        &file.to_string_lossy(),
+        "--batch-width",
+        "12",
+    ]);
+    assert_eq!(code, 2);
+    assert!(stderr.contains("8 or 16"), "{stderr}");
     std::fs::remove_dir_all(&dir).ok();
 }
 

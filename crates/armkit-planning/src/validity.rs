@@ -19,7 +19,7 @@ use armkit_collision::{
 use nalgebra::{Isometry3, Vector3};
 
 use crate::error::{PlanningError, Result};
-use crate::lanes::{has_avx512, LaneBatch, LaneChain};
+use crate::lanes::{LaneBatch, LaneChain};
 use crate::state_space::{JointSpace, Sampler};
 
 /// Decides whether one configuration is collision-free. Joint limits are checked by the
@@ -200,8 +200,8 @@ impl ArmGeometry {
 /// Robot–scene and self-collision checking for sphere robots (structure-of-arrays layout).
 /// One configuration is checked in `f64` ([`StateValidityChecker::is_valid`]); batches are
 /// checked at once in padded single precision ([`crate::lanes`]), which is what edge checks
-/// use: sixteen configurations at a time where the CPU has AVX-512, eight (VAMP's width)
-/// elsewhere. Allocation-free per configuration.
+/// use: eight configurations at a time (VAMP's width), or sixteen
+/// ([`Self::with_batch_width`]). Allocation-free per configuration.
 #[derive(Clone, Debug)]
 pub struct SphereChecker {
     model: Model,
@@ -214,7 +214,7 @@ pub struct SphereChecker {
     lanes: Lanes,
 }
 
-/// The batch checker, at the width chosen for this CPU.
+/// The batch checker, at its width.
 #[derive(Clone, Debug)]
 enum Lanes {
     Eight(LaneBatch<8>),
@@ -233,14 +233,15 @@ macro_rules! with_batch {
 
 impl SphereChecker {
     /// A checker for `arm` (all spheres) of `model` in `scene` (boxes, cylinders, capsules,
-    /// spheres), checking sixteen configurations at a time where the CPU has AVX-512 and eight
-    /// elsewhere.
+    /// spheres), checking eight configurations at a time (VAMP's width).
     pub fn new(model: &Model, arm: &ArmGeometry, scene: &Scene) -> Result<Self> {
-        Self::with_batch_width(model, arm, scene, if has_avx512() { 16 } else { 8 })
+        Self::with_batch_width(model, arm, scene, 8)
     }
 
-    /// [`Self::new`] checking `width` configurations at a time, 8 or 16 (16 without AVX-512
-    /// runs two AVX2 instructions per lane vector).
+    /// [`Self::new`] checking `width` configurations at a time, 8 or 16. Sixteen, on a CPU
+    /// with AVX-512 (elsewhere two AVX2 instructions per lane vector, slower than eight),
+    /// plans the MotionBenchMaker UR5 problems of open scenes 5–20 % faster and those of
+    /// narrow passages (cage) 10–30 % slower than eight, with a higher p95.
     pub fn with_batch_width(
         model: &Model,
         arm: &ArmGeometry,

@@ -2,11 +2,10 @@
 //! scenes, in the manner of VAMP (W. Thomason, Z. Kingston and L. E. Kavraki, "Motions in
 //! microseconds via vectorized sampling-based planning", ICRA 2024): every quantity of the
 //! forward kinematics and of the sphere tests is a vector of `N` `f32`, one lane per
-//! configuration, so one instruction advances all of them. `N` is VAMP's eight with AVX2 and
-//! sixteen where the CPU has AVX-512 ([`LaneBatch`]): on the MotionBenchMaker UR5 problems
-//! sixteen lanes took the bookshelf scenes 4–25 % less time than eight (cage up to 45 % more),
-//! since an edge's first round already spreads sixteen states along it and a free edge needs
-//! half the rounds.
+//! configuration, so one instruction advances all of them. `N` is VAMP's eight (AVX2), or
+//! sixteen (AVX-512) on request ([`LaneBatch`]): on the MotionBenchMaker UR5 problems sixteen
+//! lanes took the open scenes 4–25 % less time than eight and the narrow passages of cage
+//! 10–30 % more, so eight is the default.
 //!
 //! * [`LaneF32`], [`LaneMask`]: the lane vector and lane set, plain arrays the compiler turns
 //!   into SIMD code.
