@@ -139,11 +139,13 @@ impl SelfTable {
             }
         }
         #[cfg(target_arch = "x86_64")]
-        if let (Ok(index), true) = (<&[u32; 16]>::try_from(&index[..]), has_avx512f()) {
-            // SAFETY: the CPU has AVX-512F, and every index lies inside the table: it has the
-            // table's `shift · joints` bits only.
-            let found = unsafe { gather_bits16(&self.bits, index) };
-            return LaneMask(std::array::from_fn(|l| found[l]));
+        if N == 16 && has_avx512f() {
+            if let Ok(index) = <&[u32; 16]>::try_from(&index[..]) {
+                // SAFETY: the CPU has AVX-512F, and every index lies inside the table: it has
+                // the table's `shift · joints` bits only.
+                let found = unsafe { gather_bits16(&self.bits, index) };
+                return LaneMask(std::array::from_fn(|l| found[l]));
+            }
         }
         let mut out = [0i32; N];
         for (o, &i) in out.iter_mut().zip(&index) {
