@@ -147,14 +147,6 @@ impl SelfTable {
                 return LaneMask(std::array::from_fn(|l| found[l]));
             }
         }
-        #[cfg(target_arch = "x86_64")]
-        if N == 8 && has_avx2() {
-            if let Ok(index) = <&[u32; 8]>::try_from(&index[..]) {
-                // SAFETY: the CPU has AVX2, and every index lies inside the table.
-                let found = unsafe { gather_bits8(&self.bits, index) };
-                return LaneMask(std::array::from_fn(|l| found[l]));
-            }
-        }
         let mut out = [0i32; N];
         for (o, &i) in out.iter_mut().zip(&index) {
             let word = self.bits[(i / 32) as usize];
@@ -175,30 +167,6 @@ impl SelfTable {
 #[inline(always)]
 fn has_avx512f() -> bool {
     std::arch::is_x86_feature_detected!("avx512f")
-}
-
-/// Whether the CPU has AVX2 (a cached flag).
-#[cfg(target_arch = "x86_64")]
-#[inline(always)]
-fn has_avx2() -> bool {
-    std::arch::is_x86_feature_detected!("avx2")
-}
-
-/// [`gather_bits16`] for eight lanes, in AVX2.
-#[cfg(target_arch = "x86_64")]
-#[target_feature(enable = "avx2")]
-unsafe fn gather_bits8(words: &[u32], index: &[u32; 8]) -> [i32; 8] {
-    use std::arch::x86_64::*;
-    let index = _mm256_loadu_si256(index.as_ptr().cast());
-    let word = _mm256_i32gather_epi32::<4>(words.as_ptr().cast(), _mm256_srli_epi32::<5>(index));
-    let bit = _mm256_and_si256(index, _mm256_set1_epi32(31));
-    let one = _mm256_and_si256(_mm256_srlv_epi32(word, bit), _mm256_set1_epi32(1));
-    let mut out = [0i32; 8];
-    _mm256_storeu_si256(
-        out.as_mut_ptr().cast(),
-        _mm256_sub_epi32(one, _mm256_set1_epi32(1)),
-    );
-    out
 }
 
 /// The bits `index[l]` of `words` (bit `i % 32` of word `i / 32`) as a lane set: one gather
@@ -247,7 +215,7 @@ mod tests {
     #[test]
     fn gathered_lookups_match_plain_bit_reads() {
         // A three-joint table with scrambled bits (a multiplicative hash of the word index),
-        // read at scrambled cells, sixteen and eight lanes at a time.
+        // read at scrambled cells, sixteen lanes (gathered) and eight (plain loads) at a time.
         let hash = |i: usize| (i as u32).wrapping_mul(2_654_435_761).rotate_left(7);
         let table = SelfTable {
             joints: vec![0, 2, 3],
