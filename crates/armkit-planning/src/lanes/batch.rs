@@ -10,9 +10,40 @@ use crate::error::Result;
 /// frames and the sphere robot with its scene.
 #[derive(Clone, Debug)]
 pub struct LaneBatch<const N: usize> {
+    /// The compilation of the check this CPU runs, chosen once.
+    kernel: Kernel,
     q: Vec<[f64; N]>,
     frames: LaneFrames<N>,
     spheres: LaneSpheres<N>,
+}
+
+/// The compilations of the batch check (off x86-64, only the portable one).
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+#[cfg_attr(not(target_arch = "x86_64"), allow(dead_code))]
+enum Kernel {
+    /// AVX-512 (sixteen lanes on a CPU that has it).
+    Avx512,
+    /// AVX2 and FMA.
+    Avx2,
+    /// The build target's baseline.
+    Portable,
+}
+
+impl Kernel {
+    /// The fastest compilation for `N` lanes on this CPU.
+    fn detect<const N: usize>() -> Self {
+        #[cfg(target_arch = "x86_64")]
+        {
+            use std::arch::is_x86_feature_detected as has;
+            if N > 8 && has_avx512() {
+                return Self::Avx512;
+            }
+            if has!("avx2") && has!("fma") {
+                return Self::Avx2;
+            }
+        }
+        Self::Portable
+    }
 }
 
 /// The configurations of one lane check.
@@ -38,6 +69,7 @@ impl<const N: usize> LaneBatch<N> {
         scene: &Scene,
     ) -> Result<Self> {
         Ok(Self {
+            kernel: Kernel::detect::<N>(),
             q: vec![[0.0; N]; chain.dof()],
             frames: chain.frames(),
             spheres: LaneSpheres::new(chain, geometry, link_joint, scene)?,
@@ -134,20 +166,17 @@ impl<const N: usize> LaneBatch<N> {
         input: Input<N>,
         half: Option<LaneF32<N>>,
     ) -> Option<bool> {
-        #[cfg(target_arch = "x86_64")]
-        {
-            use std::arch::is_x86_feature_detected as has;
-            if N > 8 && has_avx512() {
-                // SAFETY: the CPU supports the AVX-512 subsets the function enables, and AVX2
-                // and FMA, which every CPU with AVX-512F has.
-                return unsafe { collide_avx512(self, chain, input, half) };
-            }
-            if has!("avx2") && has!("fma") {
-                // SAFETY: the CPU supports AVX2 and FMA, the only features the function enables.
-                return unsafe { collide_avx2(self, chain, input, half) };
-            }
+        match self.kernel {
+            #[cfg(target_arch = "x86_64")]
+            // SAFETY: `Kernel::detect` found the AVX-512 subsets the function enables, and AVX2
+            // and FMA, which every CPU with AVX-512F has.
+            Kernel::Avx512 => unsafe { collide_avx512(self, chain, input, half) },
+            #[cfg(target_arch = "x86_64")]
+            // SAFETY: `Kernel::detect` found AVX2 and FMA, the only features the function
+            // enables.
+            Kernel::Avx2 => unsafe { collide_avx2(self, chain, input, half) },
+            _ => collide_portable::<N, NATIVE_FMA>(self, chain, input, half),
         }
-        collide_portable::<N, NATIVE_FMA>(self, chain, input, half)
     }
 }
 

@@ -1,5 +1,6 @@
 //! [`LaneF32`]: `N` `f32` lanes with element-wise arithmetic written as fixed-length loops,
-//! which the compiler turns into one AVX-512 instruction (two AVX2, four SSE instructions) each;
+//! which the compiler turns into one vector instruction per sixteen lanes (AVX-512), eight
+//! (AVX2) or four (SSE);
 //! [`LaneMask`]: a set of lanes. Plain loops, no closures: every operation must inline into the
 //! caller compiled for AVX-512 or AVX2 and FMA, since a function left out of line keeps the
 //! baseline target features.
