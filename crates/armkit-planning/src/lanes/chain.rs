@@ -58,6 +58,19 @@ impl<const N: usize> LaneFrame<N> {
     }
 }
 
+impl<const N: usize> LaneFrame<N> {
+    /// Lane-wise `selfᵀ · (p − t)`: a world point `p` \[m\] in the frame.
+    pub fn local_point(&self, p: &[LaneF32<N>; 3]) -> [LaneF32<N>; 3] {
+        let (r, t) = (&self.r, &self.t);
+        let d = [p[0] - t[0], p[1] - t[1], p[2] - t[2]];
+        let mut out = [LaneF32::default(); 3];
+        for (k, o) in out.iter_mut().enumerate() {
+            *o = r[k] * d[0] + r[3 + k] * d[1] + r[6 + k] * d[2];
+        }
+        out
+    }
+}
+
 /// One joint's constants, in single precision.
 #[derive(Clone, Copy, Debug)]
 struct LaneJoint {

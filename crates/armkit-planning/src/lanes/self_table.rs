@@ -3,6 +3,13 @@
 //! those joints' angles, set when no checked sphere pair of the two bodies can touch anywhere
 //! in the cell. A lookup replaces the sphere tests of the lanes whose cells are set.
 //!
+//! A table may also leave out the second body's own joint (the tool flange against the upper
+//! arm: four joints, one too many): it then takes each sphere of that body swept about the
+//! joint's axis, a torus, so that the relative pose of the torus depends on the other joints
+//! only. The distance from a point to the torus about `z` whose tube circle has radius `ρ` at
+//! height `h` is `√((√(x² + y²) − ρ)² + (z − h)²)`, exact, so the table is as tight as the
+//! sweep allows.
+//!
 //! The relative pose of a body and its descendant is a function of the joints between them
 //! only, and 2π-periodic in each revolute joint, so a table covers one period in `2ᵏ` cells
 //! per joint. A cell is set when, at its centre, every sphere pair is farther apart than its
@@ -63,13 +70,17 @@ impl SelfTable {
     /// The table of the spheres `a` (moving with joint `a_joint`, or fixed in the world) and `b`
     /// (moving with `b_joint`) whose relative pose depends on `joints` only (revolute,
     /// descendants of `a_joint` on the way to `b_joint`), over the sphere pairs `pairs`
-    /// (indices into `a` and `b`).
+    /// (indices into `a` and `b`). With `spun`, `joints` leaves out the revolute `b_joint`,
+    /// and `b`'s spheres count as swept about its axis (the module documentation); their
+    /// `arm`s still bound the speeds about `joints`, which are the same at every point of a
+    /// sphere's circle (the lever arms depend on the distance from `b_joint`'s origin only).
     pub fn build(
         chain: &LaneChain,
         joints: Vec<usize>,
         a: (Option<usize>, &[TableSphere]),
         b: (usize, &[TableSphere]),
         pairs: &[(usize, usize)],
+        spun: bool,
     ) -> Self {
         let shift = cells_log2(joints.len());
         let per_joint = 1usize << shift;
@@ -90,18 +101,35 @@ impl SelfTable {
             }
             chain.forward::<LANES, false>(&q, &mut frames);
             let frame_a = a.0.map_or(&LaneFrame::IDENTITY, |j| frames.joint(j));
+            let frame_b = frames.joint(b.0);
             for (p, s) in posed_a.iter_mut().zip(a.1) {
                 *p = frame_a.point::<false>(&s.centre);
+                if spun {
+                    *p = frame_b.local_point(p);
+                }
             }
             for (p, s) in posed_b.iter_mut().zip(b.1) {
-                *p = frames.joint(b.0).point::<false>(&s.centre);
+                *p = frame_b.point::<false>(&s.centre);
             }
             let mut touch = [false; LANES];
             for &(i, j) in pairs {
                 let (sa, sb) = (&a.1[i], &b.1[j]);
                 let reach = sa.radius + sb.radius + (sa.arm + sb.arm) * half + MARGIN;
-                let (pa, pb) = (&posed_a[i], &posed_b[j]);
-                let d = [pa[0] - pb[0], pa[1] - pb[1], pa[2] - pb[2]];
+                let pa = &posed_a[i];
+                let d = if spun {
+                    // From `a`'s centre (in `b`'s frame) to the circle of `b`'s centre.
+                    let c = &sb.centre;
+                    let rho = (c[0] * c[0] + c[1] * c[1]).sqrt();
+                    let radial = (pa[0] * pa[0] + pa[1] * pa[1]).sqrt();
+                    [
+                        radial - LaneF32::splat(rho),
+                        pa[2] - LaneF32::splat(c[2]),
+                        LaneF32::splat(0.0),
+                    ]
+                } else {
+                    let pb = &posed_b[j];
+                    [pa[0] - pb[0], pa[1] - pb[1], pa[2] - pb[2]]
+                };
                 let near = LaneF32::norm2::<false>(&d).lt(LaneF32::splat(reach * reach));
                 for (t, n) in touch.iter_mut().zip(near.0) {
                     *t |= n != 0;
@@ -248,6 +276,95 @@ mod tests {
         }
         // Both answers occur.
         assert!((4_000..12_000).contains(&unknown_lanes), "{unknown_lanes}");
+    }
+
+    /// A set cell is free in exact arithmetic, for a table over every joint between the
+    /// bodies and for one whose second body is swept about its own joint: spheres on the
+    /// UR5e's upper arm (joint 1) and flange (joint 5, spheres off its axis), random
+    /// configurations posed in `f64`. Both answers occur, and the contacts found all lie in
+    /// unset cells.
+    #[test]
+    fn set_cells_are_free_in_exact_arithmetic() {
+        use armkit::kinematics::forward_kinematics;
+        use armkit::model::presets;
+        use armkit::Data;
+        use nalgebra::Vector3;
+        let model = presets::preset("ur5e").unwrap();
+        let chain = LaneChain::new(&model);
+        let dof = chain.dof();
+        let on_arm = [
+            (Vector3::new(0.0, 0.0, 0.14), 0.06),
+            (Vector3::new(-0.2, 0.0, 0.14), 0.06),
+        ];
+        let on_flange = [
+            (Vector3::new(0.04, 0.0, 0.05), 0.03),
+            (Vector3::new(0.0, -0.05, 0.12), 0.04),
+        ];
+        let spheres = |joint: usize, list: &[(Vector3<f64>, f64)], over: &[usize]| {
+            let mut arms = vec![0.0; dof];
+            list.iter()
+                .map(|(p, r)| {
+                    let c = chain.to_turned(joint, p);
+                    chain.lever_arms(joint, &c, &mut arms);
+                    TableSphere {
+                        centre: [c.x as f32, c.y as f32, c.z as f32],
+                        radius: *r as f32,
+                        arm: over.iter().map(|&k| arms[k]).sum::<f64>() as f32,
+                    }
+                })
+                .collect::<Vec<_>>()
+        };
+        let pairs: Vec<(usize, usize)> = (0..2).flat_map(|i| (0..2).map(move |j| (i, j))).collect();
+        let mut data = Data::new(&model);
+        let mut hash = 0x9e37_79b9_7f4a_7c15u64;
+        let mut next = move || {
+            hash ^= hash << 13;
+            hash ^= hash >> 7;
+            hash ^= hash << 17;
+            (hash >> 11) as f64 / (1u64 << 53) as f64
+        };
+        // Wrist 3 (joint 5) against the upper arm: joints 2..=4 spun, or 3..=5 against the
+        // forearm (joint 2) unspun.
+        for (a_joint, joints, spun) in [(1, vec![4, 3, 2], true), (2, vec![5, 4, 3], false)] {
+            let a = spheres(a_joint, &on_arm, &joints);
+            let b = spheres(5, &on_flange, &joints);
+            let table =
+                SelfTable::build(&chain, joints, (Some(a_joint), &a), (5, &b), &pairs, spun);
+            let (mut free, mut contacts) = (0, 0);
+            for _ in 0..4000 {
+                let mut q = vec![0.0; dof];
+                for v in q.iter_mut().skip(a_joint + 1) {
+                    *v = (next() - 0.5) * 4.0 * std::f64::consts::PI;
+                }
+                let cells: Vec<[u32; 16]> = q
+                    .iter()
+                    .map(|&v| {
+                        let mut c = [0; 16];
+                        cells_of(&[v; 16], &mut c);
+                        c
+                    })
+                    .collect();
+                let set = table.unknown(&cells).0[0] == 0;
+                let placements = forward_kinematics(&model, &mut data, &q).unwrap();
+                let touch = on_arm.iter().any(|(pa, ra)| {
+                    on_flange.iter().any(|(pb, rb)| {
+                        let wa = placements[a_joint].transform_point(pa);
+                        let wb = placements[5].transform_point(pb);
+                        (wa - wb).norm() <= ra + rb
+                    })
+                });
+                assert!(
+                    !(set && touch),
+                    "{q:?} touches in a set cell (spun: {spun})"
+                );
+                free += usize::from(set);
+                contacts += usize::from(touch);
+            }
+            assert!(
+                free > 1000 && contacts > 20,
+                "spun {spun}: {free} free, {contacts} contacts"
+            );
+        }
     }
 
     #[test]
