@@ -71,6 +71,16 @@ impl<const N: usize> LaneFrame<N> {
     }
 }
 
+/// How a joint's constant rotation `P` turns its parent's frame.
+#[derive(Clone, Copy, Debug)]
+enum Turn {
+    /// Any rotation: `G · P` by multiply-adds.
+    General,
+    /// Every column of `P` is a unit axis or its opposite (quarter turns, the common case):
+    /// column `c` of `G · P` is `sign[c]` times column `source[c]` of `G`.
+    Axes { source: [usize; 3], sign: [f32; 3] },
+}
+
 /// One joint's constants, in single precision.
 #[derive(Clone, Copy, Debug)]
 struct LaneJoint {
@@ -78,6 +88,9 @@ struct LaneJoint {
     /// `P = C_parentᵀ · placement · C`, row-major rotation and translation.
     pr: [f32; 9],
     pt: [f32; 3],
+    turn: Turn,
+    /// The axis `k` of `pt`'s only nonzero entry, when it has one only.
+    offset_axis: Option<usize>,
     prismatic: bool,
     /// Largest distance \[m\] the joint frame's origin can be from its parent's: the offset, plus
     /// the travel of a prismatic joint (infinite when unbounded).
@@ -90,6 +103,28 @@ struct LaneJoint {
 /// Placement offsets this close to 0 are taken as 0 (URDFs write π/2 as 1.57079632679, whose
 /// cosine is 4.9e-12, so turned offsets keep such residues).
 const EXACT: f64 = 1e-9;
+
+/// Rotation entries this close to 0 or ±1 are taken as such when a joint's turn is classed
+/// as [`Turn::Axes`] (URDFs write π/2 as 1.570796325, whose cosine is 1.8e-9): below single
+/// precision's resolution of 1, so the frames move by less than their own rounding.
+const AXIS_EXACT: f64 = 1e-7;
+
+/// The class of the rotation `r` (see [`Turn`]).
+fn turn_of(r: &Matrix3<f64>) -> Turn {
+    let mut source = [0; 3];
+    let mut sign = [0.0; 3];
+    for c in 0..3 {
+        let big: Vec<usize> = (0..3).filter(|&k| r[(k, c)].abs() > AXIS_EXACT).collect();
+        match big[..] {
+            [k] if (r[(k, c)].abs() - 1.0).abs() <= AXIS_EXACT => {
+                source[c] = k;
+                sign[c] = r[(k, c)].signum() as f32;
+            }
+            _ => return Turn::General,
+        }
+    }
+    Turn::Axes { source, sign }
+}
 
 /// The turned joint tree of a model.
 #[derive(Clone, Debug)]
@@ -150,10 +185,13 @@ impl LaneChain {
                 } else {
                     0.0
                 };
+                let nonzero: Vec<usize> = (0..3).filter(|&k| t[k] != 0.0).collect();
                 LaneJoint {
                     parent: j.parent,
                     pr: std::array::from_fn(|k| r[(k / 3, k % 3)] as f32),
                     pt: std::array::from_fn(|k| t[k] as f32),
+                    turn: turn_of(&r),
+                    offset_axis: (nonzero.len() == 1).then(|| nonzero[0]),
                     prismatic: j.kind == JointKind::Prismatic,
                     reach: t.norm() + travel,
                     offset: t,
@@ -234,29 +272,58 @@ impl LaneChain {
         for (i, joint) in self.joints.iter().enumerate() {
             // Parents come first: read the parent's frame in place, write joint i's.
             let (done, rest) = out.frames.split_at_mut(i);
-            let parent = joint.parent.map_or(&LaneFrame::IDENTITY, |p| &done[p]);
             let frame = &mut rest[0];
             let (pr, pt) = (&joint.pr, &joint.pt);
-            let g = &parent.r;
-            // M = G_parent · P_rot; t = G_parent · P_t + t_parent. Every entry by multiply-adds,
-            // quarter turns and zero offsets included: fewer instructions than copying the
-            // columns they select or skipping the zeros, which takes a branch each.
+            // M = G_parent · P_rot; t = G_parent · P_t + t_parent: the constants themselves for
+            // a root joint, the columns of G that quarter turns select, and multiply-adds for
+            // the other rotations and offsets (one along the axis of a single offset). A branch
+            // per joint, the same every batch: on the UR5 12 % less time than multiply-adds
+            // everywhere (a loop over the nonzero offsets instead took 60 % more).
             let mut m = [LaneF32::splat(0.0); 9];
-            for row in 0..3 {
-                for col in 0..3 {
-                    m[3 * row + col] = g[3 * row].mul_add::<FUSED>(
-                        LaneF32::splat(pr[col]),
-                        g[3 * row + 1].mul_add::<FUSED>(
-                            LaneF32::splat(pr[3 + col]),
-                            g[3 * row + 2] * pr[6 + col],
-                        ),
-                    );
+            let mut t;
+            match joint.parent.map(|p| &done[p]) {
+                None => {
+                    m = pr.map(LaneF32::splat);
+                    t = pt.map(LaneF32::splat);
                 }
-            }
-            let mut t = parent.t;
-            for (k, &offset) in pt.iter().enumerate() {
-                for row in 0..3 {
-                    t[row] = g[3 * row + k].mul_add::<FUSED>(LaneF32::splat(offset), t[row]);
+                Some(parent) => {
+                    let g = &parent.r;
+                    match joint.turn {
+                        Turn::Axes { source, sign } => {
+                            for row in 0..3 {
+                                for col in 0..3 {
+                                    m[3 * row + col] = g[3 * row + source[col]] * sign[col];
+                                }
+                            }
+                        }
+                        Turn::General => {
+                            for row in 0..3 {
+                                for col in 0..3 {
+                                    m[3 * row + col] = g[3 * row].mul_add::<FUSED>(
+                                        LaneF32::splat(pr[col]),
+                                        g[3 * row + 1].mul_add::<FUSED>(
+                                            LaneF32::splat(pr[3 + col]),
+                                            g[3 * row + 2] * pr[6 + col],
+                                        ),
+                                    );
+                                }
+                            }
+                        }
+                    }
+                    t = parent.t;
+                    if let Some(k) = joint.offset_axis {
+                        let offset = LaneF32::splat(pt[k]);
+                        for row in 0..3 {
+                            t[row] = g[3 * row + k].mul_add::<FUSED>(offset, t[row]);
+                        }
+                    } else {
+                        for (k, &offset) in pt.iter().enumerate() {
+                            for row in 0..3 {
+                                t[row] =
+                                    g[3 * row + k].mul_add::<FUSED>(LaneF32::splat(offset), t[row]);
+                            }
+                        }
+                    }
                 }
             }
             if joint.prismatic {
@@ -292,9 +359,26 @@ mod tests {
     #[test]
     #[allow(clippy::needless_range_loop)] // `l` picks one lane of every joint's vector
     fn lanes_match_forward_kinematics() {
-        for name in ["ur5e", "rm65", "panda"] {
-            let model = presets::preset(name).unwrap();
+        // The presets turn by quarter turns; a UR5e with skewed twists and offsets exercises
+        // the general rotations.
+        let mut skewed = presets::table("ur5e").unwrap();
+        for (k, j) in skewed.joints.iter_mut().enumerate() {
+            j.alpha += 0.3 + 0.1 * k as f64;
+            j.offset += 0.2;
+        }
+        let models = ["ur5e", "rm65", "panda"]
+            .map(|name| (name, presets::preset(name).unwrap()))
+            .into_iter()
+            .chain([("skewed ur5e", skewed.build().unwrap())]);
+        let (mut general, mut axes) = (0, 0);
+        for (name, model) in models {
             let chain = LaneChain::new(&model);
+            for joint in chain.joints.iter().filter(|j| j.parent.is_some()) {
+                match joint.turn {
+                    Turn::General => general += 1,
+                    Turn::Axes { .. } => axes += 1,
+                }
+            }
             let mut frames = chain.frames();
             let mut data = Data::new(&model);
             let n = model.nv();
@@ -321,7 +405,7 @@ mod tests {
                         for got in [got[k].0[l], got_fused[k].0[l]] {
                             assert!(
                                 (got as f64 - expected[k]).abs() < 5e-6,
-                                "joint {j} lane {l}: {got} vs {}",
+                                "{name} joint {j} lane {l}: {got} vs {}",
                                 expected[k]
                             );
                         }
@@ -329,6 +413,10 @@ mod tests {
                 }
             }
         }
+        assert!(
+            general >= 5 && axes >= 10,
+            "{general} general, {axes} quarter turns"
+        );
     }
 
     #[test]
