@@ -3,12 +3,12 @@
 //! those joints' angles, set when no checked sphere pair of the two bodies can touch anywhere
 //! in the cell. A lookup replaces the sphere tests of the lanes whose cells are set.
 //!
-//! A table may also leave out the second body's own joint (the tool flange against the upper
-//! arm: four joints, one too many): it then takes each sphere of that body swept about the
-//! joint's axis, a torus, so that the relative pose of the torus depends on the other joints
-//! only. The distance from a point to the torus about `z` whose tube circle has radius `ρ` at
-//! height `h` is `√((√(x² + y²) − ρ)² + (z − h)²)`, exact, so the table is as tight as the
-//! sweep allows.
+//! A table may also leave out the joint at one body's end of the chain between them (the tool
+//! flange against the upper arm: four joints, one too many): the second body's own joint, or
+//! the first joint after the first body. That body's spheres then count as swept about the
+//! joint's axis, tori, so that the relative pose of the tori depends on the other joints only.
+//! The distance from a point to the torus about `z` whose tube circle has radius `ρ` at height
+//! `h` is `√((√(x² + y²) − ρ)² + (z − h)²)`, exact, so the table is as tight as the sweep allows.
 //!
 //! The relative pose of a body and its descendant is a function of the joints between them
 //! only, and 2π-periodic in each revolute joint, so a table covers one period in `2ᵏ` cells
@@ -46,6 +46,17 @@ const LANES: usize = 16;
 /// Largest number of joints a table spans.
 pub const MAX_JOINTS: usize = 3;
 
+/// Which body of a table's pair, if any, counts as swept about a joint's axis.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum Sweep {
+    /// Neither: the table spans every joint between the bodies.
+    None,
+    /// The second body, about its own joint.
+    Second,
+    /// The first body, about the given joint (the first after it on the way to the second).
+    First(usize),
+}
+
 /// A sphere of one of the two bodies, in its body's turned frame: centre \[m\], padded radius
 /// \[m\], and the sum of its lever arms about the table's joints \[m/rad\].
 #[derive(Clone, Copy, Debug)]
@@ -70,17 +81,17 @@ impl SelfTable {
     /// The table of the spheres `a` (moving with joint `a_joint`, or fixed in the world) and `b`
     /// (moving with `b_joint`) whose relative pose depends on `joints` only (revolute,
     /// descendants of `a_joint` on the way to `b_joint`), over the sphere pairs `pairs`
-    /// (indices into `a` and `b`). With `spun`, `joints` leaves out the revolute `b_joint`,
-    /// and `b`'s spheres count as swept about its axis (the module documentation); their
-    /// `arm`s still bound the speeds about `joints`, which are the same at every point of a
-    /// sphere's circle (the lever arms depend on the distance from `b_joint`'s origin only).
+    /// (indices into `a` and `b`). With a [`Sweep`], `joints` leaves out the joint swept
+    /// about; the `arm`s still bound the speeds about `joints`, which are the same at every
+    /// point of a sphere's circle (lever arms depend on the distance from the joint's origin
+    /// only).
     pub fn build(
         chain: &LaneChain,
         joints: Vec<usize>,
         a: (Option<usize>, &[TableSphere]),
         b: (usize, &[TableSphere]),
         pairs: &[(usize, usize)],
-        spun: bool,
+        sweep: Sweep,
     ) -> Self {
         let shift = cells_log2(joints.len());
         let per_joint = 1usize << shift;
@@ -102,33 +113,31 @@ impl SelfTable {
             chain.forward::<LANES, false>(&q, &mut frames);
             let frame_a = a.0.map_or(&LaneFrame::IDENTITY, |j| frames.joint(j));
             let frame_b = frames.joint(b.0);
-            for (p, s) in posed_a.iter_mut().zip(a.1) {
-                *p = frame_a.point::<false>(&s.centre);
-                if spun {
-                    *p = frame_b.local_point(p);
+            // Both bodies' centres, in the frame of the joint swept about when there is one.
+            let swept = match sweep {
+                Sweep::None => None,
+                Sweep::Second => Some(frame_b),
+                Sweep::First(j) => Some(frames.joint(j)),
+            };
+            for (posed, frame, spheres) in
+                [(&mut posed_a, frame_a, a.1), (&mut posed_b, frame_b, b.1)]
+            {
+                for (p, s) in posed.iter_mut().zip(spheres) {
+                    *p = frame.point::<false>(&s.centre);
+                    if let Some(f) = swept {
+                        *p = f.local_point(p);
+                    }
                 }
-            }
-            for (p, s) in posed_b.iter_mut().zip(b.1) {
-                *p = frame_b.point::<false>(&s.centre);
             }
             let mut touch = [false; LANES];
             for &(i, j) in pairs {
                 let (sa, sb) = (&a.1[i], &b.1[j]);
                 let reach = sa.radius + sb.radius + (sa.arm + sb.arm) * half + MARGIN;
-                let pa = &posed_a[i];
-                let d = if spun {
-                    // From `a`'s centre (in `b`'s frame) to the circle of `b`'s centre.
-                    let c = &sb.centre;
-                    let rho = (c[0] * c[0] + c[1] * c[1]).sqrt();
-                    let radial = (pa[0] * pa[0] + pa[1] * pa[1]).sqrt();
-                    [
-                        radial - LaneF32::splat(rho),
-                        pa[2] - LaneF32::splat(c[2]),
-                        LaneF32::splat(0.0),
-                    ]
-                } else {
-                    let pb = &posed_b[j];
-                    [pa[0] - pb[0], pa[1] - pb[1], pa[2] - pb[2]]
+                let (pa, pb) = (&posed_a[i], &posed_b[j]);
+                let d = match sweep {
+                    Sweep::None => [pa[0] - pb[0], pa[1] - pb[1], pa[2] - pb[2]],
+                    Sweep::Second => to_circle(pa, pb),
+                    Sweep::First(_) => to_circle(pb, pa),
                 };
                 let near = LaneF32::norm2::<false>(&d).lt(LaneF32::splat(reach * reach));
                 for (t, n) in touch.iter_mut().zip(near.0) {
@@ -188,6 +197,14 @@ impl SelfTable {
         let set: u32 = self.bits.iter().map(|w| w.count_ones()).sum();
         set as f64 / (1u64 << (self.shift * self.joints.len() as u32)) as f64
     }
+}
+
+/// The offset from `p` to the nearest point of the circle that `c` sweeps about `z`, in the
+/// plane through `z` and `p` (its norm is the distance).
+fn to_circle<const N: usize>(p: &[LaneF32<N>; 3], c: &[LaneF32<N>; 3]) -> [LaneF32<N>; 3] {
+    let rho = (c[0] * c[0] + c[1] * c[1]).sqrt();
+    let radial = (p[0] * p[0] + p[1] * p[1]).sqrt();
+    [radial - rho, p[2] - c[2], LaneF32::splat(0.0)]
 }
 
 /// Whether the CPU has AVX-512F (a cached flag: one load and a predictable branch).
@@ -279,8 +296,8 @@ mod tests {
     }
 
     /// A set cell is free in exact arithmetic, for a table over every joint between the
-    /// bodies and for one whose second body is swept about its own joint: spheres on the
-    /// UR5e's upper arm (joint 1) and flange (joint 5, spheres off its axis), random
+    /// bodies and for those with either body swept: spheres on the UR5e's upper arm or
+    /// forearm (joints 1, 2) and flange (joint 5, spheres off its axis), random
     /// configurations posed in `f64`. Both answers occur, and the contacts found all lie in
     /// unset cells.
     #[test]
@@ -299,6 +316,12 @@ mod tests {
         let on_flange = [
             (Vector3::new(0.04, 0.0, 0.05), 0.03),
             (Vector3::new(0.0, -0.05, 0.12), 0.04),
+        ];
+        // On the forearm (joint 2) about the wrist's first joint (joint 3), to be swept about it.
+        let wrist = model.joints[3].placement.translation;
+        let at_wrist = [
+            (wrist + Vector3::new(0.03, 0.0, 0.0), 0.05),
+            (wrist + Vector3::new(0.0, 0.04, 0.03), 0.04),
         ];
         let spheres = |joint: usize, list: &[(Vector3<f64>, f64)], over: &[usize]| {
             let mut arms = vec![0.0; dof];
@@ -323,13 +346,18 @@ mod tests {
             hash ^= hash << 17;
             (hash >> 11) as f64 / (1u64 << 53) as f64
         };
-        // Wrist 3 (joint 5) against the upper arm: joints 2..=4 spun, or 3..=5 against the
-        // forearm (joint 2) unspun.
-        for (a_joint, joints, spun) in [(1, vec![4, 3, 2], true), (2, vec![5, 4, 3], false)] {
-            let a = spheres(a_joint, &on_arm, &joints);
+        // Wrist 3 (joint 5) against the upper arm (joint 1): joints 2..=4, the flange swept;
+        // against the forearm (joint 2): joints 3..=5, or 4..=5 with the forearm's wrist end
+        // swept about joint 3.
+        for (a_joint, on_a, joints, sweep) in [
+            (1, &on_arm, vec![4, 3, 2], Sweep::Second),
+            (2, &on_arm, vec![5, 4, 3], Sweep::None),
+            (2, &at_wrist, vec![5, 4], Sweep::First(3)),
+        ] {
+            let a = spheres(a_joint, on_a, &joints);
             let b = spheres(5, &on_flange, &joints);
             let table =
-                SelfTable::build(&chain, joints, (Some(a_joint), &a), (5, &b), &pairs, spun);
+                SelfTable::build(&chain, joints, (Some(a_joint), &a), (5, &b), &pairs, sweep);
             let (mut free, mut contacts) = (0, 0);
             for _ in 0..4000 {
                 let mut q = vec![0.0; dof];
@@ -346,23 +374,20 @@ mod tests {
                     .collect();
                 let set = table.unknown(&cells).0[0] == 0;
                 let placements = forward_kinematics(&model, &mut data, &q).unwrap();
-                let touch = on_arm.iter().any(|(pa, ra)| {
+                let touch = on_a.iter().any(|(pa, ra)| {
                     on_flange.iter().any(|(pb, rb)| {
                         let wa = placements[a_joint].transform_point(pa);
                         let wb = placements[5].transform_point(pb);
                         (wa - wb).norm() <= ra + rb
                     })
                 });
-                assert!(
-                    !(set && touch),
-                    "{q:?} touches in a set cell (spun: {spun})"
-                );
+                assert!(!(set && touch), "{q:?} touches in a set cell ({sweep:?})");
                 free += usize::from(set);
                 contacts += usize::from(touch);
             }
             assert!(
                 free > 1000 && contacts > 20,
-                "spun {spun}: {free} free, {contacts} contacts"
+                "{sweep:?}: {free} free, {contacts} contacts"
             );
         }
     }

@@ -15,7 +15,7 @@ use nalgebra::Vector3;
 use std::sync::Arc;
 
 use super::chain::{LaneChain, LaneFrame, LaneFrames};
-use super::self_table::{cells_of, SelfTable, TableSphere, MAX_JOINTS};
+use super::self_table::{cells_of, SelfTable, Sweep, TableSphere, MAX_JOINTS};
 use super::vector::{LaneF32, LaneMask};
 use super::PADDING;
 use crate::error::{PlanningError, Result};
@@ -1070,17 +1070,23 @@ fn self_tables(
         if j != a_joint || joints.is_empty() || joints.iter().any(|&i| chain.is_prismatic(i)) {
             continue;
         }
-        // The table over every joint between the bodies, and the one over all but the second
-        // body's own, whose spheres then count as swept about that joint; the one with more
-        // free cells serves (the second needs one joint less: finer cells, or a table at all).
-        let unspun = (joints.len() <= MAX_JOINTS).then(|| (joints.clone(), false));
-        let spun = (2..=MAX_JOINTS + 1)
-            .contains(&joints.len())
-            .then(|| (joints[1..].to_vec(), true));
-        let Some(table) = [unspun, spun]
+        // The table over every joint between the bodies, and those over all but the joint at
+        // either end, its body's spheres swept about it; the one with the most free cells
+        // serves (one joint less: finer cells, or a table at all).
+        let n = joints.len();
+        let full = (n <= MAX_JOINTS).then(|| (joints.clone(), Sweep::None));
+        let (second, first) = if (2..=MAX_JOINTS + 1).contains(&n) {
+            (
+                Some((joints[1..].to_vec(), Sweep::Second)),
+                Some((joints[..n - 1].to_vec(), Sweep::First(joints[n - 1]))),
+            )
+        } else {
+            (None, None)
+        };
+        let Some(table) = [full, second, first]
             .into_iter()
             .flatten()
-            .map(|(joints, spun)| {
+            .map(|(joints, sweep)| {
                 let spheres = PairSpheres {
                     links,
                     link_pairs: &link_pairs[pair.first..pair.end],
@@ -1088,7 +1094,7 @@ fn self_tables(
                     radii,
                     lever,
                 };
-                spheres.table(chain, (a_joint, b_joint), joints, spun)
+                spheres.table(chain, (a_joint, b_joint), joints, sweep)
             })
             .max_by(|x, y| x.free_fraction().total_cmp(&y.free_fraction()))
         else {
@@ -1117,14 +1123,14 @@ struct PairSpheres<'a> {
 }
 
 impl PairSpheres<'_> {
-    /// The pair's table over `joints` (`spun`: see [`SelfTable::build`]); `moving` holds the
+    /// The pair's table over `joints` (`sweep`: see [`SelfTable::build`]); `moving` holds the
     /// joints the two bodies move with.
     fn table(
         &self,
         chain: &LaneChain,
         moving: (Option<usize>, usize),
         joints: Vec<usize>,
-        spun: bool,
+        sweep: Sweep,
     ) -> SelfTable {
         let dof = chain.dof();
         let table_sphere = |s: usize| TableSphere {
@@ -1149,7 +1155,7 @@ impl PairSpheres<'_> {
             (moving.0, &on_a),
             (moving.1, &on_b),
             &sphere_pairs,
-            spun,
+            sweep,
         )
     }
 }
