@@ -60,6 +60,7 @@ impl<const N: usize> LaneFrame<N> {
 
 impl<const N: usize> LaneFrame<N> {
     /// Lane-wise `selfᵀ · (p − t)`: a world point `p` \[m\] in the frame.
+    #[inline(always)]
     pub fn local_point(&self, p: &[LaneF32<N>; 3]) -> [LaneF32<N>; 3] {
         let (r, t) = (&self.r, &self.t);
         let d = [p[0] - t[0], p[1] - t[1], p[2] - t[2]];

@@ -201,6 +201,7 @@ impl SelfTable {
 
 /// The offset from `p` to the nearest point of the circle that `c` sweeps about `z`, in the
 /// plane through `z` and `p` (its norm is the distance).
+#[inline(always)]
 fn to_circle<const N: usize>(p: &[LaneF32<N>; 3], c: &[LaneF32<N>; 3]) -> [LaneF32<N>; 3] {
     let rho = (c[0] * c[0] + c[1] * c[1]).sqrt();
     let radial = (p[0] * p[0] + p[1] * p[1]).sqrt();
