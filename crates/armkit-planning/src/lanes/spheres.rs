@@ -1038,12 +1038,12 @@ fn reachable_obstacles(chain: &LaneChain, bodies: &[Body], scene: &Scene) -> Res
 }
 
 /// Builds the self-collision tables of the body pairs whose relative pose depends on at most
-/// [`MAX_JOINTS`] revolute joints, or one more when the second body is swept about its own
-/// (the second body a descendant of the first), and records each in its pair's `table`. On
-/// the spherized UR5 the swept tables serve six of the eleven tabled pairs, three of which
-/// (the upper arm against the gripper among them) span four joints and had none before; they
-/// take about a fifth off the self-collision test's time and 4 % off bookshelf_small's
-/// planning time (40 seeds, alternated).
+/// [`MAX_JOINTS`] revolute joints, or one more when the body at either end of the chain is
+/// swept about its joint (the second body a descendant of the first), and records each in its
+/// pair's `table`. On the spherized UR5 swept tables serve nine of the eleven tabled pairs,
+/// three of which (the upper arm against the gripper among them) span four joints and had
+/// none before; they take about a fifth off the self-collision test's time and 4–6 % off
+/// bookshelf_small's planning time (40 seeds, alternated).
 #[allow(clippy::too_many_arguments)] // the robot's tables, read where `new` built them
 fn self_tables(
     chain: &LaneChain,
