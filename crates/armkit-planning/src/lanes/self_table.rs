@@ -340,13 +340,7 @@ mod tests {
         };
         let pairs: Vec<(usize, usize)> = (0..2).flat_map(|i| (0..2).map(move |j| (i, j))).collect();
         let mut data = Data::new(&model);
-        let mut hash = 0x9e37_79b9_7f4a_7c15u64;
-        let mut next = move || {
-            hash ^= hash << 13;
-            hash ^= hash >> 7;
-            hash ^= hash << 17;
-            (hash >> 11) as f64 / (1u64 << 53) as f64
-        };
+        let mut sampler = crate::state_space::Sampler::new(7);
         // Wrist 3 (joint 5) against the upper arm (joint 1): joints 2..=4, the flange swept;
         // against the forearm (joint 2): joints 3..=5, or 4..=5 with the forearm's wrist end
         // swept about joint 3.
@@ -363,7 +357,7 @@ mod tests {
             for _ in 0..4000 {
                 let mut q = vec![0.0; dof];
                 for v in q.iter_mut().skip(a_joint + 1) {
-                    *v = (next() - 0.5) * 4.0 * std::f64::consts::PI;
+                    *v = (sampler.unit() - 0.5) * 4.0 * std::f64::consts::PI;
                 }
                 let cells: Vec<[u32; 16]> = q
                     .iter()
