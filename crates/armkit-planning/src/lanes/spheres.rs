@@ -1083,28 +1083,29 @@ fn self_tables(
         } else {
             (None, None)
         };
-        let Some(table) = [full, second, first]
+        let spheres = PairSpheres {
+            links,
+            link_pairs: &link_pairs[pair.first..pair.end],
+            centres,
+            radii,
+            lever,
+        };
+        let Some((free, table)) = [full, second, first]
             .into_iter()
             .flatten()
             .map(|(joints, sweep)| {
-                let spheres = PairSpheres {
-                    links,
-                    link_pairs: &link_pairs[pair.first..pair.end],
-                    centres,
-                    radii,
-                    lever,
-                };
-                spheres.table(chain, (a_joint, b_joint), joints, sweep)
+                let table = spheres.table(chain, (a_joint, b_joint), joints, sweep);
+                (table.free_fraction(), table)
             })
-            .max_by(|x, y| x.free_fraction().total_cmp(&y.free_fraction()))
+            .max_by(|x, y| x.0.total_cmp(&y.0))
         else {
             continue;
         };
         // A pair free in every cell never touches: no test at all. A table that rarely
         // answers costs more lookups than it saves.
-        if table.free_fraction() == 1.0 {
+        if free == 1.0 {
             pair.never = true;
-        } else if table.free_fraction() >= MIN_FREE_FRACTION {
+        } else if free >= MIN_FREE_FRACTION {
             pair.table = Some(tables.len());
             tables.push(table);
         }
