@@ -12,7 +12,8 @@ microseconds. With --simplify each solved path is simplified after planning, unt
 evaluate_mbm.py does between problems.
 
 Output: one JSON line per problem and trial (scene, index, planning_time_us, solved,
-iterations, path_length_initial and, with --simplify, path_length_simplified), then one
+iterations, path_length_initial and, with --simplify, path_length_simplified and
+simplify_time_us), then one
 summary line per scene and one for all scenes (median and p95 over solved runs).
 
 Usage: python vamp_mbm.py [--input PATH] [--trials K] [--scenes a,b] [--simplify]
@@ -114,6 +115,7 @@ def main():
                 if ok and args.simplify:
                     simple = vamp_module.simplify(result.path, env, simp_settings, sampler)
                     rec["path_length_simplified"] = float(simple.path.cost())
+                    rec["simplify_time_us"] = simple.nanoseconds / 1000.0
                 if args.trials > 1:
                     rec["trial"] = trial
                 print(json.dumps(rec), flush=True)

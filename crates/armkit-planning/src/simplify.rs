@@ -73,9 +73,10 @@ impl Simplifier {
             }
             // `a` and `b` cut validated edges between their checked samples, so the two
             // remaining pieces of those edges are checked as edges of their own too: every
-            // edge of the result has passed `check_motion` with its own samples.
-            if mv.check_motion(&path[i], &a)
-                && mv.check_motion(&a, &b)
+            // edge of the result has passed `check_motion` with its own samples. The shortcut
+            // goes first: most attempts fail there, and then the pieces cost nothing.
+            if mv.check_motion(&a, &b)
+                && mv.check_motion(&path[i], &a)
                 && mv.check_motion(&b, &path[j + 1])
             {
                 let tail = path.split_off(j + 1);
