@@ -81,6 +81,25 @@ pub enum PlanningError {
 /// Result alias.
 pub type Result<T> = std::result::Result<T, PlanningError>;
 
+/// `value` when it is `valid`, else the [`PlanningError::InvalidParameter`] saying that
+/// parameter `name` must be `expected`.
+pub(crate) fn check_parameter(
+    name: &'static str,
+    value: f64,
+    valid: bool,
+    expected: &'static str,
+) -> Result<f64> {
+    if valid {
+        Ok(value)
+    } else {
+        Err(PlanningError::InvalidParameter {
+            name,
+            value,
+            expected,
+        })
+    }
+}
+
 /// Checks a vector's length and that every entry is finite.
 pub(crate) fn check_vector(what: &'static str, v: &[f64], expected: usize) -> Result<()> {
     if v.len() != expected {

@@ -13,7 +13,7 @@
 //! within the piece; a piece that fails is halved, down to 2⁻¹² of its first length, before the
 //! edge is declared in collision.
 
-use crate::error::{PlanningError, Result};
+use crate::error::{check_parameter, Result};
 use crate::state_space::JointSpace;
 use crate::validity::StateValidityChecker;
 
@@ -90,14 +90,8 @@ impl<C: StateValidityChecker> DiscreteMotionValidator<C> {
     /// Changes the resolution \[rad\] (finite, > 0), e.g. to verify a path more densely than it
     /// was planned.
     pub fn set_resolution(&mut self, resolution: f64) -> Result<()> {
-        if !(resolution.is_finite() && resolution > 0.0) {
-            return Err(PlanningError::InvalidParameter {
-                name: "resolution",
-                value: resolution,
-                expected: "finite and > 0",
-            });
-        }
-        self.resolution = resolution;
+        let valid = resolution.is_finite() && resolution > 0.0;
+        self.resolution = check_parameter("resolution", resolution, valid, "finite and > 0")?;
         Ok(())
     }
 

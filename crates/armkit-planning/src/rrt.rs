@@ -2,7 +2,7 @@
 //! size (S. M. LaValle, "Rapidly-exploring random trees: A new tool for path planning",
 //! TR 98-11, Iowa State University, 1998).
 
-use crate::error::{PlanningError, Result};
+use crate::error::{check_parameter, Result};
 use crate::goal::{prepare, Goal};
 use crate::motion::{path_length, MotionValidator};
 use crate::nearest::{Tree, NO_PARENT};
@@ -143,25 +143,11 @@ impl Rrt {
 }
 
 pub(crate) fn check_range(range: f64) -> Result<f64> {
-    if range.is_finite() && range > 0.0 {
-        Ok(range)
-    } else {
-        Err(PlanningError::InvalidParameter {
-            name: "range",
-            value: range,
-            expected: "finite and > 0",
-        })
-    }
+    let valid = range.is_finite() && range > 0.0;
+    check_parameter("range", range, valid, "finite and > 0")
 }
 
 pub(crate) fn check_goal_bias(goal_bias: f64) -> Result<f64> {
-    if (0.0..=1.0).contains(&goal_bias) {
-        Ok(goal_bias)
-    } else {
-        Err(PlanningError::InvalidParameter {
-            name: "goal_bias",
-            value: goal_bias,
-            expected: "in [0, 1]",
-        })
-    }
+    let valid = (0.0..=1.0).contains(&goal_bias);
+    check_parameter("goal_bias", goal_bias, valid, "in [0, 1]")
 }

@@ -7,7 +7,7 @@
 //! IJRR 30(7), 2011). Anytime: it keeps improving until the termination condition and records
 //! the best cost over time.
 
-use crate::error::{PlanningError, Result};
+use crate::error::{check_parameter, Result};
 use crate::goal::{prepare, Goal};
 use crate::motion::MotionValidator;
 use crate::nearest::{Tree, NO_PARENT};
@@ -60,14 +60,8 @@ impl RrtStar {
 
     /// Sets the rewire factor (finite, > 0).
     pub fn with_rewire_factor(mut self, factor: f64) -> Result<Self> {
-        if !(factor.is_finite() && factor > 0.0) {
-            return Err(PlanningError::InvalidParameter {
-                name: "rewire_factor",
-                value: factor,
-                expected: "finite and > 0",
-            });
-        }
-        self.rewire_factor = factor;
+        let valid = factor.is_finite() && factor > 0.0;
+        self.rewire_factor = check_parameter("rewire_factor", factor, valid, "finite and > 0")?;
         Ok(self)
     }
 

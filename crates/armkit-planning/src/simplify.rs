@@ -6,7 +6,7 @@
 //! check and together shorten the path by little. The path never gets longer. The result goes
 //! to `armkit::trajectory` for timing.
 
-use crate::error::{PlanningError, Result};
+use crate::error::{check_parameter, Result};
 use crate::motion::{path_length, MotionValidator};
 use crate::state_space::Sampler;
 
@@ -51,14 +51,8 @@ impl Simplifier {
     /// Sets the least length \[rad, weighted distance\] a shortcut must save to be checked
     /// (finite, ≥ 0; 0 checks every shortcut that saves anything).
     pub fn with_min_gain(mut self, gain: f64) -> Result<Self> {
-        if !(gain.is_finite() && gain >= 0.0) {
-            return Err(PlanningError::InvalidParameter {
-                name: "minimum shortcut gain",
-                value: gain,
-                expected: "finite and >= 0",
-            });
-        }
-        self.min_gain = gain;
+        let valid = gain.is_finite() && gain >= 0.0;
+        self.min_gain = check_parameter("minimum shortcut gain", gain, valid, "finite and >= 0")?;
         Ok(self)
     }
 
