@@ -11,7 +11,7 @@ use armkit_planning::ArmGeometry;
 use nalgebra::Isometry3;
 use serde_json::{json, Value};
 
-use crate::input::numbers;
+use crate::input::numbers_n;
 use crate::robot::RobotArgs;
 
 /// Arguments of `armkit check`.
@@ -33,7 +33,7 @@ pub struct CheckArgs {
 /// Runs `armkit check`.
 pub fn run(args: &CheckArgs) -> anyhow::Result<Value> {
     let model = args.robot.load()?;
-    let q = numbers("q", &args.q)?;
+    let q = numbers_n("q", &args.q, model.nv())?;
     let srdf = args
         .srdf
         .as_ref()

@@ -13,6 +13,8 @@ use armkit_collision::{
 use nalgebra::{Isometry3, Point3, Vector3};
 use serde_json::{json, Value};
 
+use crate::input::UsageError;
+
 /// Arguments of `armkit collide`.
 #[derive(clap::Args, Debug, Clone)]
 pub struct CollideArgs {
@@ -20,13 +22,13 @@ pub struct CollideArgs {
     #[arg(long, required_unless_present = "cases")]
     pub a: Option<PathBuf>,
     /// Pose of A: 16 numbers of a 4×4 matrix, row-major (default identity).
-    #[arg(long = "pose-a", allow_hyphen_values = true)]
+    #[arg(long = "pose-a", allow_hyphen_values = true, conflicts_with = "cases")]
     pub pose_a: Option<String>,
     /// Mesh file of object B.
     #[arg(long, required_unless_present = "cases")]
     pub b: Option<PathBuf>,
     /// Pose of B: 16 numbers, row-major (default identity).
-    #[arg(long = "pose-b", allow_hyphen_values = true)]
+    #[arg(long = "pose-b", allow_hyphen_values = true, conflicts_with = "cases")]
     pub pose_b: Option<String>,
     /// Also compute the minimum distance and closest points.
     #[arg(long)]
@@ -52,8 +54,8 @@ pub fn run(args: &CollideArgs) -> anyhow::Result<Value> {
     };
     let sa = load(a)?;
     let sb = load(b)?;
-    let pa = parse_pose(args.pose_a.as_deref()).context("--pose-a")?;
-    let pb = parse_pose(args.pose_b.as_deref()).context("--pose-b")?;
+    let pa = parse_pose("pose-a", args.pose_a.as_deref())?;
+    let pb = parse_pose("pose-b", args.pose_b.as_deref())?;
     let mut out = json!({ "collision": intersects(&sa, &pa, &sb, &pb)? });
     if args.distance {
         let d = distance(&sa, &pa, &sb, &pb)?;
@@ -166,19 +168,12 @@ fn point(p: &Point3<f64>) -> Value {
 }
 
 /// Pose from "16 numbers, row-major" separated by spaces or commas; identity when absent.
-fn parse_pose(s: Option<&str>) -> anyhow::Result<Isometry3<f64>> {
+fn parse_pose(what: &str, s: Option<&str>) -> anyhow::Result<Isometry3<f64>> {
     let Some(s) = s else {
         return Ok(Isometry3::identity());
     };
-    let nums: Vec<f64> = s
-        .split(|c: char| c.is_whitespace() || c == ',')
-        .filter(|t| !t.is_empty())
-        .map(|t| {
-            t.parse::<f64>()
-                .with_context(|| format!("not a number: {t:?}"))
-        })
-        .collect::<anyhow::Result<_>>()?;
-    Ok(isometry_from_row_major(&nums)?)
+    let nums = crate::input::numbers_n(what, s, 16)?;
+    isometry_from_row_major(&nums).map_err(|e| UsageError(format!("--{what}: {e}")).into())
 }
 
 /// Pose from JSON: 16 numbers or 4 rows of 4, row-major.

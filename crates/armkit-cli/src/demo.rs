@@ -470,12 +470,20 @@ pub fn run(args: &DemoArgs) -> anyhow::Result<Value> {
         "report": args.report.as_ref().map(|d| d.join("index.html")),
     });
     if args.json {
-        return Ok(json!({
+        let value = json!({
             "robot": model.name,
             "seed": args.seed,
             "stages": stages.iter().map(|s| s.json.clone()).collect::<Vec<_>>(),
             "summary": summary,
-        }));
+        });
+        if !all_ok {
+            return Err(crate::NotDone {
+                value,
+                reason: "a demo stage missed its threshold (see \"stages\")".into(),
+            }
+            .into());
+        }
+        return Ok(value);
     }
     if !printer.quiet {
         println!();

@@ -10,7 +10,7 @@ use armkit::{Data, Model};
 use nalgebra::Vector3;
 use serde_json::{json, Value};
 
-use crate::input::{case_vector, numbers, numbers_n, UsageError};
+use crate::input::{case_vector, numbers_n, UsageError};
 use crate::kinematics::per_case;
 use crate::output::rows;
 use crate::robot::{frame, RobotArgs};
@@ -122,12 +122,12 @@ pub fn run(args: &DynamicsArgs) -> anyhow::Result<Value> {
     let mut data = Data::new(&model);
     let wrench_frame = frame(&model, args.wrench_frame.as_deref())?;
     let parse = |name: &str, v: &Option<String>| -> Result<Option<Vec<f64>>, UsageError> {
-        v.as_deref().map(|s| numbers(name, s)).transpose()
+        v.as_deref().map(|s| numbers_n(name, s, n)).transpose()
     };
     match &args.cases {
         None => {
             let inputs = Inputs {
-                q: numbers("q", args.q.as_deref().unwrap_or_default())?,
+                q: numbers_n("q", args.q.as_deref().unwrap_or_default(), n)?,
                 v: or_zero(parse("v", &args.v)?, n),
                 a: or_zero(parse("a", &args.a)?, n),
                 tau: or_zero(parse("tau", &args.tau)?, n),

@@ -11,21 +11,24 @@
 use std::time::Instant;
 
 use anyhow::{anyhow, bail, Context};
-use armkit::ik::{IkError, IkSolver, NumericStatus, Solutions};
+use armkit::ik::{IkQuery, IkSolver, IkStatus, NumericReport, NumericStatus, Solutions};
 use armkit::kinematics::{forward_kinematics, frame_placement};
 use armkit::spatial::{so3, Se3};
 use armkit::{Data, Model};
 use nalgebra::{Matrix4, Vector3};
 use serde_json::{json, Value};
 
+use crate::input::{matrix16, numbers_n, pose7, UsageError};
+use crate::NotDone;
+
 /// Arguments of `armkit ik`.
 #[derive(clap::Args, Debug, Clone, Default)]
 pub struct IkArgs {
     /// Target pose "x,y,z,qw,qx,qy,qz" [m, unit quaternion w first], in the base frame.
-    #[arg(long, conflicts_with_all = ["matrix", "cases"])]
+    #[arg(long, allow_hyphen_values = true, conflicts_with_all = ["matrix", "cases"])]
     pub pose: Option<String>,
     /// Target pose as 16 numbers of a 4×4 homogeneous matrix, row-major \[m\].
-    #[arg(long, conflicts_with = "cases")]
+    #[arg(long, allow_hyphen_values = true, conflicts_with = "cases")]
     pub matrix: Option<String>,
     /// A JSON file with a list of targets: [{"pose": [7 numbers]} or {"matrix": [[4×4]]}, …];
     /// a case may carry its own "seed".
@@ -36,22 +39,11 @@ pub struct IkArgs {
     pub frame: Option<String>,
     /// Seed configuration "q1,q2,…" \[rad\]: nearest solution first; also the value kept for a
     /// joint left free by a singularity, and the start of the numeric solver.
-    #[arg(long)]
+    #[arg(long, allow_hyphen_values = true)]
     pub seed: Option<String>,
     /// List every 2π-equivalent of every solution inside the joint limits.
     #[arg(long)]
     pub all: bool,
-}
-
-fn numbers(text: &str) -> anyhow::Result<Vec<f64>> {
-    text.split([',', ' ', ';'])
-        .filter(|s| !s.trim().is_empty())
-        .map(|s| {
-            s.trim()
-                .parse::<f64>()
-                .with_context(|| format!("'{s}' is not a number"))
-        })
-        .collect()
 }
 
 /// A pose from "x,y,z,qw,qx,qy,qz".
@@ -81,11 +73,8 @@ pub fn pose_from_matrix(v: &[f64]) -> anyhow::Result<Se3> {
     Ok(Se3::try_from_matrix(&m, 1e-6)?)
 }
 
-fn parse_seed(model: &Model, text: Option<&str>) -> anyhow::Result<Option<Vec<f64>>> {
-    let Some(text) = text else { return Ok(None) };
-    let q = numbers(text)?;
-    model.check_q(&q).context("--seed")?;
-    Ok(Some(q))
+fn parse_seed(model: &Model, text: Option<&str>) -> Result<Option<Vec<f64>>, UsageError> {
+    text.map(|t| numbers_n("seed", t, model.nv())).transpose()
 }
 
 fn frame_of(model: &Model, name: Option<&str>) -> anyhow::Result<usize> {
@@ -95,7 +84,7 @@ fn frame_of(model: &Model, name: Option<&str>) -> anyhow::Result<usize> {
     }
 }
 
-/// Solves one target with an already built solver.
+/// Solves one target with an already built solver and returns its JSON answer.
 fn solve(
     solver: &mut IkSolver,
     model: &Model,
@@ -103,94 +92,59 @@ fn solve(
     seed: Option<&[f64]>,
     all: bool,
 ) -> anyhow::Result<Value> {
-    let name = solver.name();
-    match solver {
-        IkSolver::Ur(_) | IkSolver::SphericalWrist(_) => {
-            let seed6: Option<[f64; 6]> = seed.map(|s| {
-                let mut a = [0.0; 6];
-                a.copy_from_slice(s);
-                a
-            });
-            let mut out = Solutions::new();
-            let (result, bounds) = match solver {
-                IkSolver::Ur(s) => (
-                    s.solve(model, target, seed6.as_ref(), &mut out),
-                    *s.bounds(),
-                ),
-                IkSolver::SphericalWrist(s) => (
-                    s.solve(model, target, seed6.as_ref(), &mut out),
-                    *s.bounds(),
-                ),
-                _ => unreachable!("matched above"),
-            };
-            match result {
-                Ok(()) => {}
-                Err(IkError::Unreachable { nearest, residual }) => {
-                    return Ok(json!({
-                        "solver": name, "status": "unreachable", "solutions": [], "singular": [],
-                        "least_squares": nearest, "residual": residual,
-                    }))
-                }
-                Err(IkError::OutsideLimits { count }) => {
-                    return Ok(json!({
-                        "solver": name, "status": "outside_limits", "solutions": [],
-                        "singular": [], "outside_limits": count,
-                    }))
-                }
-                Err(e) => return Err(e.into()),
+    let query = IkQuery {
+        seed,
+        all_equivalents: all,
+        numeric_starts: 1,
+    };
+    let status = solver.solve(model, target, &query)?;
+    let mut v = json!({
+        "solver": solver.name(),
+        "status": status.name(),
+        "solutions": status.solutions(),
+    });
+    match &status {
+        IkStatus::Solved {
+            singular, numeric, ..
+        } => {
+            v["singular"] = json!(singular);
+            if let Some(report) = numeric {
+                v["numeric"] = numeric_json(report);
             }
-            if let Some(s) = &seed6 {
-                out.sort_nearest(s, &bounds, None);
-            }
-            let mut rows: Vec<([f64; 6], bool)> = Vec::new();
-            for (q, flags) in out.iter() {
-                if all {
-                    rows.extend(bounds.equivalents(q).map(|e| (e, flags.any())));
-                } else {
-                    rows.push((*q, flags.any()));
-                }
-            }
-            if let (true, Some(s)) = (all, &seed6) {
-                rows.sort_by(|a, b| {
-                    armkit::ik::weighted_distance(&a.0, s, None)
-                        .total_cmp(&armkit::ik::weighted_distance(&b.0, s, None))
-                });
-            }
-            Ok(json!({
-                "solver": name,
-                "status": "ok",
-                "solutions": rows.iter().map(|r| r.0.to_vec()).collect::<Vec<_>>(),
-                "singular": rows.iter().map(|r| r.1).collect::<Vec<_>>(),
-            }))
         }
-        IkSolver::Numeric(ik) => {
-            let mut q = vec![0.0; model.nv()];
-            let report = ik.solve(model, target, seed, &mut q)?;
-            let converged = report.status == NumericStatus::Converged;
-            let status = match report.status {
-                NumericStatus::Converged => "ok",
-                _ => "not_converged",
-            };
-            let mut v = json!({
-                "solver": name,
-                "status": status,
-                "solutions": if converged { vec![q.clone()] } else { vec![] },
-                "singular": if converged { vec![false] } else { vec![] },
-                "numeric": {
-                    "status": format!("{:?}", report.status),
-                    "iterations": report.iterations,
-                    "restarts": report.restarts,
-                    "position_error": report.position_error,
-                    "rotation_error": report.rotation_error,
-                },
-            });
-            if !converged {
-                v["least_squares"] = json!(q);
-            }
-            Ok(v)
+        IkStatus::Unreachable {
+            least_squares,
+            residual,
+        } => {
+            v["singular"] = json!([]);
+            v["least_squares"] = json!(least_squares);
+            v["residual"] = json!(residual);
         }
-        _ => bail!("unsupported solver"),
+        IkStatus::OutsideLimits { count } => {
+            v["singular"] = json!([]);
+            v["outside_limits"] = json!(count);
+        }
+        IkStatus::NotConverged {
+            least_squares,
+            report,
+        } => {
+            v["singular"] = json!([]);
+            v["least_squares"] = json!(least_squares);
+            v["numeric"] = numeric_json(report);
+        }
+        _ => bail!("unknown IK status"),
     }
+    Ok(v)
+}
+
+fn numeric_json(report: &NumericReport) -> Value {
+    json!({
+        "status": format!("{:?}", report.status),
+        "iterations": report.iterations,
+        "restarts": report.restarts,
+        "position_error": report.position_error,
+        "rotation_error": report.rotation_error,
+    })
 }
 
 fn case_target(case: &Value) -> anyhow::Result<Se3> {
@@ -261,14 +215,32 @@ pub fn run(model: &Model, args: &IkArgs) -> anyhow::Result<Value> {
                 args.all,
             )?);
         }
+        let unsolved = results.iter().filter(|r| r["status"] != "ok").count();
+        if unsolved > 0 {
+            return Err(NotDone {
+                reason: format!("{unsolved} of {} targets not solved", results.len()),
+                value: Value::Array(results),
+            }
+            .into());
+        }
         return Ok(Value::Array(results));
     }
     let target = match (&args.pose, &args.matrix) {
-        (Some(p), None) => pose_from_numbers(&numbers(p)?)?,
-        (None, Some(m)) => pose_from_matrix(&numbers(m)?)?,
-        _ => bail!("give exactly one of --pose, --matrix or --cases"),
+        (Some(p), None) => pose7("pose", p)?,
+        (None, Some(m)) => matrix16("matrix", m)?,
+        _ => {
+            return Err(UsageError("give exactly one of --pose, --matrix or --cases".into()).into())
+        }
     };
-    solve(&mut solver, model, &target, seed.as_deref(), args.all)
+    let value = solve(&mut solver, model, &target, seed.as_deref(), args.all)?;
+    if value["status"] != "ok" {
+        let reason = format!(
+            "no IK solution: {}",
+            value["status"].as_str().unwrap_or("?")
+        );
+        return Err(NotDone { value, reason }.into());
+    }
+    Ok(value)
 }
 
 /// `armkit bench ik`: times the model's solver in-process on targets from random

@@ -3,6 +3,8 @@
 use std::path::Path;
 
 use anyhow::Context;
+use armkit::spatial::{so3, Se3};
+use nalgebra::{Matrix4, Vector3};
 use serde_json::Value;
 
 /// A mistake in the command line itself (exit status 2).
@@ -10,13 +12,15 @@ use serde_json::Value;
 #[error("{0}")]
 pub struct UsageError(pub String);
 
-/// Parses a comma- or space-separated list of numbers.
+/// Parses a comma- or space-separated list of finite numbers (a leading minus is a sign: every
+/// number-list flag is declared with `allow_hyphen_values`).
 pub fn numbers(what: &str, text: &str) -> Result<Vec<f64>, UsageError> {
     text.split(|c: char| c == ',' || c.is_whitespace())
         .filter(|s| !s.is_empty())
-        .map(|s| {
-            s.parse::<f64>()
-                .map_err(|_| UsageError(format!("--{what}: '{s}' is not a number")))
+        .map(|s| match s.parse::<f64>() {
+            Ok(x) if x.is_finite() => Ok(x),
+            Ok(_) => Err(UsageError(format!("--{what}: '{s}' is not finite"))),
+            Err(_) => Err(UsageError(format!("--{what}: '{s}' is not a number"))),
         })
         .collect()
 }
@@ -31,6 +35,26 @@ pub fn numbers_n(what: &str, text: &str, n: usize) -> Result<Vec<f64>, UsageErro
         )));
     }
     Ok(v)
+}
+
+/// A pose from "x,y,z,qw,qx,qy,qz" \[m, unit quaternion w first\] (the quaternion is normalised;
+/// a zero quaternion is refused).
+pub fn pose7(what: &str, text: &str) -> Result<Se3, UsageError> {
+    let v = numbers_n(what, text, 7)?;
+    let q = so3::quaternion_from_wxyz([v[3], v[4], v[5], v[6]])
+        .map_err(|e| UsageError(format!("--{what}: {e}")))?;
+    Ok(Se3::new(
+        q.to_rotation_matrix().into_inner(),
+        Vector3::new(v[0], v[1], v[2]),
+    ))
+}
+
+/// A pose from the 16 numbers of a 4×4 homogeneous matrix, row-major \[m\] (rotation
+/// orthonormal to 1e-6).
+pub fn matrix16(what: &str, text: &str) -> Result<Se3, UsageError> {
+    let v = numbers_n(what, text, 16)?;
+    Se3::try_from_matrix(&Matrix4::from_row_slice(&v), 1e-6)
+        .map_err(|e| UsageError(format!("--{what}: {e}")))
 }
 
 /// Reads a JSON array of case objects.

@@ -6,7 +6,7 @@ use armkit::kinematics::{forward_kinematics, frame_jacobian, frame_placement, Re
 use armkit::{Data, Model};
 use serde_json::{json, Value};
 
-use crate::input::{case_string, case_vector, cases, numbers, UsageError};
+use crate::input::{case_string, case_vector, cases, numbers_n, UsageError};
 use crate::output::{pose, rows};
 use crate::robot::{frame, RobotArgs};
 
@@ -78,8 +78,8 @@ fn jacobian_one(
     }))
 }
 
-fn q_arg(q: &Option<String>) -> Result<Vec<f64>, UsageError> {
-    numbers("q", q.as_deref().unwrap_or_default())
+fn q_arg(model: &Model, q: &Option<String>) -> Result<Vec<f64>, UsageError> {
+    numbers_n("q", q.as_deref().unwrap_or_default(), model.nv())
 }
 
 /// Runs `armkit fk`.
@@ -87,7 +87,12 @@ pub fn fk(args: &FkArgs) -> anyhow::Result<Value> {
     let model = args.robot.load()?;
     let mut data = Data::new(&model);
     match &args.cases {
-        None => fk_one(&model, &mut data, &q_arg(&args.q)?, args.frame.as_deref()),
+        None => fk_one(
+            &model,
+            &mut data,
+            &q_arg(&model, &args.q)?,
+            args.frame.as_deref(),
+        ),
         Some(path) => per_case(path, |case| {
             let q = case_vector(case, "q")?.ok_or_else(|| anyhow::anyhow!("case without \"q\""))?;
             let f = case_string(case, "frame")?.or_else(|| args.frame.clone());
@@ -104,7 +109,7 @@ pub fn jacobian(args: &JacobianArgs) -> anyhow::Result<Value> {
         None => jacobian_one(
             &model,
             &mut data,
-            &q_arg(&args.q)?,
+            &q_arg(&model, &args.q)?,
             args.frame.as_deref(),
             args.reference,
         ),
@@ -127,10 +132,22 @@ pub fn per_case(
     mut f: impl FnMut(&Value) -> anyhow::Result<Value>,
 ) -> anyhow::Result<Value> {
     let items = cases(path)?;
-    Ok(Value::from(
-        items
-            .iter()
-            .map(|case| f(case).unwrap_or_else(|e| json!({"error": format!("{e:#}")})))
-            .collect::<Vec<_>>(),
-    ))
+    let mut failed = 0;
+    let answers: Vec<Value> = items
+        .iter()
+        .map(|case| {
+            f(case).unwrap_or_else(|e| {
+                failed += 1;
+                json!({"error": format!("{e:#}")})
+            })
+        })
+        .collect();
+    if failed > 0 {
+        return Err(crate::NotDone {
+            value: Value::from(answers),
+            reason: format!("{failed} of {} cases failed", items.len()),
+        }
+        .into());
+    }
+    Ok(Value::from(answers))
 }

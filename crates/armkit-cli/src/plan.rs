@@ -5,20 +5,22 @@ use std::path::{Path, PathBuf};
 use std::time::{Duration, Instant};
 
 use anyhow::Context;
+use armkit::ik::{IkQuery, IkSolver, IkStatus};
+use armkit::spatial::Se3;
 use armkit::Model;
 use armkit_collision::Scene;
 use armkit_planning::{
-    first_violation, path_length, plan_path, verify_and_shorten, verify_path, ArmGeometry,
-    DiscreteMotionValidator, GeometryChecker, Goal, InverseKinematics, JointSpace, PlanOptions,
-    PlannerKind, Simplifier, Solution, SphereChecker, StateValidityChecker, Termination,
-    VERIFY_RESOLUTION,
+    first_violation, path_length, verify_and_shorten, verify_path, ArmGeometry,
+    DiscreteMotionValidator, DiskCache, GeometryChecker, Goal, JointSpace, PlanOptions,
+    PlannerKind, PlanningRobot, Simplifier, Solution, SphereChecker, StateValidityChecker, Status,
+    TableCache, Termination, VERIFY_RESOLUTION,
 };
-use nalgebra::{Isometry3, Quaternion, Translation3, UnitQuaternion};
 use serde_json::{json, Map, Value};
 
-use crate::input::{numbers_n, UsageError};
+use crate::input::{numbers_n, pose7, UsageError};
 use crate::output::write_atomic;
-use crate::robot::RobotArgs;
+use crate::robot::{frame, RobotArgs};
+use crate::NotDone;
 
 /// Arguments of `armkit plan`.
 #[derive(clap::Args)]
@@ -43,14 +45,18 @@ pub struct PlanArgs {
         required_unless_present = "goal_pose"
     )]
     pub goal: Option<String>,
-    /// Goal tool pose "x,y,z,qw,qx,qy,qz" \[m\] in the base frame (goal configurations from IK).
+    /// Goal pose "x,y,z,qw,qx,qy,qz" \[m, unit quaternion w first\] of `--goal-frame` in the
+    /// base frame: every IK solution inside the limits and free of collision is a goal.
     #[arg(long, allow_hyphen_values = true)]
     pub goal_pose: Option<String>,
+    /// Frame placed by `--goal-pose` (default: the model's tip frame).
+    #[arg(long, requires = "goal_pose")]
+    pub goal_frame: Option<String>,
     /// Planner: rrt, rrtstar or rrtconnect.
     #[arg(long, default_value = "rrtconnect")]
     pub planner: String,
     /// Time budget \[s\].
-    #[arg(long, default_value_t = 1.0)]
+    #[arg(long, allow_negative_numbers = true, default_value_t = 1.0)]
     pub time_limit: f64,
     /// Seed of the sampler and the simplifier.
     #[arg(long, default_value_t = 0)]
@@ -91,6 +97,17 @@ fn load_arm(model: &Model, srdf: Option<&Path>) -> anyhow::Result<ArmGeometry> {
         .context("building the robot's collision geometry")
 }
 
+/// The robot prepared for planning, its self-collision tables from the user's cache
+/// ([`DiskCache::from_env`]); the cache's warnings go to stderr.
+fn prepare(model: &Model, arm: ArmGeometry) -> anyhow::Result<PlanningRobot> {
+    let cache = DiskCache::from_env();
+    let robot = PlanningRobot::new(model, arm, cache.as_ref().map(|c| c as &dyn TableCache))?;
+    for w in cache.iter().flat_map(DiskCache::warnings) {
+        eprintln!("warning: {w}");
+    }
+    Ok(robot)
+}
+
 fn load_scene(path: &Path) -> anyhow::Result<Scene> {
     let text = std::fs::read_to_string(path)
         .with_context(|| format!("cannot read scene {}", path.display()))?;
@@ -98,55 +115,85 @@ fn load_scene(path: &Path) -> anyhow::Result<Scene> {
     Scene::from_mbm_json(&text, dir).with_context(|| format!("scene {}", path.display()))
 }
 
-/// Pose from "x,y,z,qw,qx,qy,qz".
-fn pose(text: &str) -> Result<Isometry3<f64>, UsageError> {
-    let v = numbers_n("goal-pose", text, 7)?;
-    let q = Quaternion::new(v[3], v[4], v[5], v[6]);
-    let n = q.norm();
-    if !(n.is_finite() && n > 1e-9) || v.iter().any(|x| !x.is_finite()) {
-        return Err(UsageError(
-            "--goal-pose: non-finite values or a zero quaternion".into(),
-        ));
-    }
-    Ok(Isometry3::from_parts(
-        Translation3::new(v[0], v[1], v[2]),
-        UnitQuaternion::from_quaternion(q),
-    ))
+/// Starts of the numeric solver for a pose goal on a chain without a closed-form IK.
+const NUMERIC_GOAL_STARTS: usize = 16;
+
+/// The goal set of `--goal-pose`: every IK solution of the pose for `frame` inside the joint
+/// limits (every 2π-equivalent for the analytic solvers; the distinct solutions from
+/// [`NUMERIC_GOAL_STARTS`] starts for the numeric one). `Err` holds why there is none.
+fn pose_goal(
+    model: &Model,
+    frame: usize,
+    target: &Se3,
+    seed: &[f64],
+) -> anyhow::Result<Result<Vec<Vec<f64>>, String>> {
+    let mut solver = IkSolver::new(model, frame).context("inverse kinematics for --goal-pose")?;
+    let query = IkQuery {
+        seed: Some(seed),
+        all_equivalents: true,
+        numeric_starts: NUMERIC_GOAL_STARTS,
+    };
+    Ok(match solver.solve(model, target, &query)? {
+        IkStatus::Solved { solutions, .. } => Ok(solutions),
+        IkStatus::Unreachable { residual, .. } => Err(format!(
+            "the goal pose is unreachable (IK residual {residual:.3e})"
+        )),
+        IkStatus::OutsideLimits { count } => Err(format!(
+            "all {count} IK solutions of the goal pose lie outside the joint limits"
+        )),
+        IkStatus::NotConverged { report, .. } => Err(format!(
+            "numeric IK did not reach the goal pose from {NUMERIC_GOAL_STARTS} starts \
+             (best: {:.3e} m, {:.3e} rad)",
+            report.position_error, report.rotation_error
+        )),
+        _ => Err("unknown IK status".into()),
+    })
 }
 
-/// `armkit plan`; `--goal-pose` needs an IK solver, which this entry does not have yet (see
-/// [`run_with_ik`]).
+/// `armkit plan`. A path found is the job done; a timeout, an approximate path, an invalid
+/// start or goal (out of limits, in collision, an unreachable goal pose) is a result that is
+/// still printed, with exit status 1.
 pub fn run(args: &PlanArgs) -> anyhow::Result<Value> {
-    run_with_ik(args, None)
-}
-
-/// `armkit plan` with an inverse-kinematics solver for `--goal-pose`.
-pub fn run_with_ik(args: &PlanArgs, ik: Option<&dyn InverseKinematics>) -> anyhow::Result<Value> {
     let kind = planner(&args.planner)?;
     let budget = time_limit(args.time_limit)?;
     let model = args.robot.load()?;
     let n = model.nv();
     let start = numbers_n("start", &args.start, n)?;
-    let goal = match (&args.goal, &args.goal_pose) {
+    let goals = match (&args.goal, &args.goal_pose) {
         (Some(g), _) => {
             let goals = g
                 .split(';')
                 .filter(|s| !s.trim().is_empty())
                 .map(|s| numbers_n("goal", s, n))
                 .collect::<Result<Vec<_>, _>>()?;
-            Goal::any_of(goals).map_err(|e| UsageError(format!("--goal: {e}")))?
+            if goals.is_empty() {
+                return Err(UsageError("--goal: no configuration given".into()).into());
+            }
+            goals
         }
         (None, Some(p)) => {
-            let pose = pose(p)?;
-            let ik = ik.ok_or_else(|| {
-                UsageError("--goal-pose needs an inverse-kinematics solver, not wired into this build; give --goal".into())
-            })?;
-            Goal::from_pose(&pose, ik).context("goal pose")?
+            let target = pose7("goal-pose", p)?;
+            let frame = frame(&model, args.goal_frame.as_deref())?;
+            match pose_goal(&model, frame, &target, &start)? {
+                Ok(goals) => goals,
+                Err(reason) => {
+                    let value = json!({
+                        "status": Status::InvalidGoal.as_str(),
+                        "planner": kind.name(),
+                        "reason": reason,
+                        "path": [],
+                        "goals": 0,
+                    });
+                    write_output(args, &value)?;
+                    return Err(NotDone { value, reason }.into());
+                }
+            }
         }
         (None, None) => return Err(UsageError("give --goal or --goal-pose".into()).into()),
     };
-    let arm = load_arm(&model, args.srdf.as_deref())?;
+    let goal = Goal::any_of(goals.clone())?;
     let scene = load_scene(&args.scene)?;
+    let robot = prepare(&model, load_arm(&model, args.srdf.as_deref())?)?;
     let options = PlanOptions {
         planner: kind,
         termination: Termination::time(budget),
@@ -154,24 +201,57 @@ pub fn run_with_ik(args: &PlanArgs, ik: Option<&dyn InverseKinematics>) -> anyho
         simplify: args.simplify,
         ..PlanOptions::default()
     };
-    let planned = plan_path(&model, &arm, &scene, &start, &goal, &options)?;
+    let planned = robot.plan(&scene, &start, &goal, &options)?;
     let space = JointSpace::from_model(&model)?;
-    let value = json!({
-        "status": planned.solution.status.as_str(),
+    let status = planned.solution.status;
+    let mut value = json!({
+        "status": status.as_str(),
         "planner": kind.name(),
         "path": planned.path,
         "goal_index": planned.solution.goal_index,
+        "goal": planned.solution.goal_index.map(|i| &goals[i]),
+        "goals": goals.len(),
         "planning_time_us": planned.solution.planning_time.as_secs_f64() * 1e6,
         "simplify_time_us": planned.simplify_time.as_secs_f64() * 1e6,
+        "verify_time_us": planned.verify_time.as_secs_f64() * 1e6,
         "path_length": path_length(&space, &planned.path),
         "path_length_initial": path_length(&space, &planned.solution.path),
         "collision_checks": planned.collision_checks,
         "repaired_segments": planned.repaired_segments,
     });
-    if let Some(out) = &args.output {
-        write_atomic(out, serde_json::to_string_pretty(&value)?.as_bytes())?;
+    let reason = match status {
+        Status::Exact => None,
+        Status::InvalidStart => {
+            Some("the start is outside the joint limits or in collision".to_string())
+        }
+        Status::InvalidGoal if args.goal_pose.is_some() => Some(format!(
+            "every one of the {} IK solutions of the goal pose is in collision",
+            goals.len()
+        )),
+        Status::InvalidGoal => {
+            Some("every goal is outside the joint limits or in collision".into())
+        }
+        Status::Timeout => Some(format!(
+            "no path within the time limit ({} s)",
+            args.time_limit
+        )),
+        other => Some(format!("no exact path ({})", other.as_str())),
+    };
+    if let Some(r) = &reason {
+        value["reason"] = json!(r);
     }
-    Ok(value)
+    write_output(args, &value)?;
+    match reason {
+        None => Ok(value),
+        Some(reason) => Err(NotDone { value, reason }.into()),
+    }
+}
+
+fn write_output(args: &PlanArgs, value: &Value) -> anyhow::Result<()> {
+    if let Some(out) = &args.output {
+        write_atomic(out, serde_json::to_string_pretty(value)?.as_bytes())?;
+    }
+    Ok(())
 }
 
 /// `--batch-width`: 8 or 16.
@@ -201,7 +281,7 @@ pub struct BenchPlanArgs {
     #[arg(long)]
     pub simplify: bool,
     /// Time budget per problem \[s\].
-    #[arg(long, default_value_t = 10.0)]
+    #[arg(long, allow_negative_numbers = true, default_value_t = 10.0)]
     pub time_limit: f64,
     /// Seed.
     #[arg(long, default_value_t = 0)]
@@ -315,7 +395,17 @@ pub fn bench_plan(args: &BenchPlanArgs) -> anyhow::Result<Value> {
     let mut summary = Map::new();
     let mut all = SceneStats::default();
     // The robot's precomputation once; each problem only adds its scene.
-    let robot = SphereChecker::with_batch_width(&model, &arm, &Scene::new(), args.batch_width)?;
+    let cache = DiskCache::from_env();
+    let robot = SphereChecker::with_cache(
+        &model,
+        &arm,
+        &Scene::new(),
+        args.batch_width,
+        cache.as_ref().map(|c| c as &dyn TableCache),
+    )?;
+    for w in cache.iter().flat_map(DiskCache::warnings) {
+        eprintln!("warning: {w}");
+    }
     for (scene_name, list) in scenes {
         let mut stats = SceneStats::default();
         let mut planned = Vec::new();

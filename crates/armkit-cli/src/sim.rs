@@ -15,6 +15,7 @@ use armkit_sim::scenarios::{
 use armkit_sim::SimConfig;
 use serde_json::{json, Value};
 
+use crate::input::UsageError;
 use crate::output::write_atomic;
 use crate::robot::RobotArgs;
 
@@ -59,22 +60,22 @@ struct AdmittanceArgs {
     #[arg(long, value_enum, default_value = "step")]
     scenario: Scenario,
     /// Virtual mass of the linear axes \[kg\].
-    #[arg(long, default_value_t = 10.0)]
+    #[arg(long, allow_negative_numbers = true, default_value_t = 10.0)]
     mass: f64,
     /// Damping [N·s/m] (default: from --damping-ratio, or 100 for zero stiffness).
-    #[arg(long)]
+    #[arg(long, allow_negative_numbers = true)]
     damping: Option<f64>,
     /// Damping ratio ζ, used when --damping is not given.
-    #[arg(long, default_value_t = 0.7)]
+    #[arg(long, allow_negative_numbers = true, default_value_t = 0.7)]
     damping_ratio: f64,
     /// Stiffness [N/m] (step scenario; hand guiding uses 0).
-    #[arg(long, default_value_t = 1000.0)]
+    #[arg(long, allow_negative_numbers = true, default_value_t = 1000.0)]
     stiffness: f64,
     /// Force step \[N\].
-    #[arg(long, default_value_t = 10.0)]
+    #[arg(long, allow_negative_numbers = true, default_value_t = 10.0)]
     force: f64,
     /// Simulated time after the step \[s\].
-    #[arg(long, default_value_t = 2.0)]
+    #[arg(long, allow_negative_numbers = true, default_value_t = 2.0)]
     duration: f64,
     /// Write the trace as CSV.
     #[arg(short, long)]
@@ -89,16 +90,16 @@ struct HybridArgs {
     #[command(flatten)]
     robot: RobotArgs,
     /// Target normal force \[N\].
-    #[arg(long, default_value_t = 10.0)]
+    #[arg(long, allow_negative_numbers = true, default_value_t = 10.0)]
     force: f64,
     /// Surface stiffness [N/m].
-    #[arg(long, default_value_t = 1e4)]
+    #[arg(long, allow_negative_numbers = true, default_value_t = 1e4)]
     surface_stiffness: f64,
     /// Path followed on the position axes.
     #[arg(long, value_enum, default_value = "line")]
     path: PathArg,
     /// Time on the path at 2 cm/s \[s\] (path length = 0.02 m/s × duration).
-    #[arg(long, default_value_t = 5.0)]
+    #[arg(long, allow_negative_numbers = true, default_value_t = 5.0)]
     duration: f64,
     /// Write the trace as CSV.
     #[arg(short, long)]
@@ -116,9 +117,11 @@ pub fn run(args: &SimArgs) -> Result<Value> {
     }
 }
 
-fn check(name: &str, value: f64, min: f64) -> Result<()> {
+fn check(name: &str, value: f64, min: f64) -> Result<(), UsageError> {
     if !(value.is_finite() && value > min) {
-        bail!("--{name} must be a finite number above {min}, got {value}");
+        return Err(UsageError(format!(
+            "--{name} must be a finite number above {min}, got {value}"
+        )));
     }
     Ok(())
 }

@@ -43,19 +43,19 @@ pub struct TrajArgs {
     #[arg(long)]
     pub waypoints: PathBuf,
     /// Knot times \[s\], comma- or space-separated (overrides the file).
-    #[arg(long)]
+    #[arg(long, allow_hyphen_values = true)]
     pub times: Option<String>,
     /// Velocity limits [rad/s] per joint (overrides the file).
-    #[arg(long)]
+    #[arg(long, allow_hyphen_values = true)]
     pub vmax: Option<String>,
     /// Acceleration limits [rad/s²] per joint (overrides the file).
-    #[arg(long)]
+    #[arg(long, allow_hyphen_values = true)]
     pub amax: Option<String>,
     /// Jerk limits [rad/s³] per joint (overrides the file).
-    #[arg(long)]
+    #[arg(long, allow_hyphen_values = true)]
     pub jmax: Option<String>,
     /// Sampling rate \[Hz\].
-    #[arg(long, default_value_t = 1000.0)]
+    #[arg(long, allow_negative_numbers = true, default_value_t = 1000.0)]
     pub rate: f64,
     /// Write the samples here (.csv or .json).
     #[arg(short = 'o', long)]
@@ -77,16 +77,6 @@ struct WaypointsFile {
     a0: Option<Vec<f64>>,
     v1: Option<Vec<f64>>,
     a1: Option<Vec<f64>>,
-}
-
-fn parse_list(what: &str, s: &str) -> Result<Vec<f64>> {
-    s.split(|c: char| c == ',' || c.is_whitespace())
-        .filter(|t| !t.is_empty())
-        .map(|t| {
-            t.parse::<f64>()
-                .with_context(|| format!("--{what}: '{t}' is not a number"))
-        })
-        .collect()
 }
 
 /// Chord-length knot times: 1 s per radian of joint-space distance.
@@ -114,7 +104,7 @@ pub fn run(args: &TrajArgs) -> Result<Value> {
     let dof = wp.first().map_or(0, Vec::len);
     let zeros = vec![0.0; dof];
     let times = match &args.times {
-        Some(s) => Some(parse_list("times", s)?),
+        Some(s) => Some(crate::input::numbers_n("times", s, wp.len())?),
         None => file.times.clone(),
     };
     let pick = |cli: &Option<String>,
@@ -122,7 +112,7 @@ pub fn run(args: &TrajArgs) -> Result<Value> {
                 from_file: &Option<Vec<f64>>|
      -> Result<Option<Vec<f64>>> {
         match cli {
-            Some(s) => Ok(Some(parse_list(what, s)?)),
+            Some(s) => Ok(Some(crate::input::numbers_n(what, s, dof)?)),
             None => Ok(from_file.clone()),
         }
     };

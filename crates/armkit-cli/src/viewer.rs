@@ -186,7 +186,7 @@ pub struct ViewArgs {
     #[arg(long, default_value_t = 30)]
     pub frames_per_segment: usize,
     /// Playback rate [frames/s].
-    #[arg(long, default_value_t = 30.0)]
+    #[arg(long, allow_negative_numbers = true, default_value_t = 30.0)]
     pub fps: f64,
 }
 
@@ -308,8 +308,9 @@ pub fn load_path(path: &Path, frames_per_segment: usize, fps: f64) -> Result<Vec
     Ok(frames)
 }
 
+// The other fields of a MotionBenchMaker problem (start, goals, index) are ignored, as the
+// planner's scene reader ignores them.
 #[derive(Deserialize)]
-#[serde(deny_unknown_fields)]
 struct SceneFile {
     #[serde(default, rename = "box")]
     boxes: Vec<SceneBox>,

@@ -1,9 +1,6 @@
-//! `armkit ik` through `ik::run` (the module is compiled in here because the
-//! binary crate has no library target).
+//! `armkit ik` through `ik::run` of the CLI library.
 
-#[path = "../src/ik.rs"]
-#[allow(dead_code)]
-mod ik;
+use armkit_cli::ik;
 
 use armkit::kinematics::{forward_kinematics, frame_placement};
 use armkit::model::presets::preset;
@@ -21,7 +18,9 @@ fn run_case(model: &armkit::Model, case: &serde_json::Value) -> anyhow::Result<s
         cases: Some(path.clone()),
         ..Default::default()
     };
-    let out = ik::run(model, &args);
+    // A target that is not solved is a printed result with exit status 1 (`NotDone`).
+    let out =
+        ik::run(model, &args).or_else(|e| e.downcast::<armkit_cli::NotDone>().map(|n| n.value));
     std::fs::remove_file(&path).unwrap();
     Ok(out?[0].clone())
 }
@@ -87,8 +86,11 @@ fn matrix_cases_numeric_and_errors() {
     };
     let v = ik::run(&rm65, &args);
     std::fs::remove_file(&path).unwrap();
-    let v = v.unwrap();
-    assert_eq!(v.as_array().unwrap().len(), 2);
+    // One of the two targets is unreachable: both answers are kept, and the job is not done.
+    let not_done = v.unwrap_err().downcast::<armkit_cli::NotDone>().unwrap();
+    assert_eq!(not_done.value.as_array().unwrap().len(), 2);
+    assert_eq!(not_done.value[1]["status"], "unreachable");
+    assert!(not_done.reason.contains("1 of 2"), "{}", not_done.reason);
 }
 
 #[test]

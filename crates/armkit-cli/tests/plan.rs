@@ -10,8 +10,10 @@ fn fixtures() -> String {
 }
 
 fn armkit(args: &[&str]) -> (i32, String, String) {
+    let cache = std::env::temp_dir().join(format!("armkit-plan-cache-{}", std::process::id()));
     let out = Command::new(env!("CARGO_BIN_EXE_armkit"))
         .args(args)
+        .env("ARMKIT_CACHE_DIR", cache)
         .output()
         .unwrap();
     (
@@ -78,8 +80,8 @@ fn plan_writes_a_path_and_rejects_bad_input() {
     let again: Value = serde_json::from_str(&again).unwrap();
     assert_eq!(again["path"], v["path"]);
 
-    // Bad input: wrong length (usage, 2), NaN (1), unknown
-    // planner (2), empty scene file (1), goal pose without IK (2). Start or goal in collision
+    // Bad input: wrong length (usage, 2), NaN (2), unknown planner (2), empty scene file (1),
+    // a goal pose of three numbers (2). Start or goal in collision
     // give a status (the planning crate's conformance suite).
     let mut a = base.to_vec();
     a.extend(["--goal", "0,0,0"]);
@@ -87,13 +89,13 @@ fn plan_writes_a_path_and_rejects_bad_input() {
     let mut a = base.to_vec();
     a.extend(["--goal", "nan,0,0,0,0,0"]);
     let (code, _, stderr) = armkit(&a);
-    assert_eq!(code, 1);
+    assert_eq!(code, 2);
     assert!(stderr.contains("not finite"), "{stderr}");
     let mut a = base.to_vec();
     a.extend(["--goal", &goal, "--planner", "prm"]);
     assert_eq!(armkit(&a).0, 2);
     let mut a = base.to_vec();
-    a.extend(["--goal-pose", "0.5,0,0.5,1,0,0,0"]);
+    a.extend(["--goal-pose", "0.5,0,0.5"]);
     assert_eq!(armkit(&a).0, 2);
     let empty = dir.join("empty.json");
     std::fs::write(&empty, "").unwrap();
@@ -213,4 +215,164 @@ fn bench_collision_reports_both_checkers() {
     ]);
     assert_eq!(code, 1);
     assert!(err.contains("cannot read"), "{err}");
+}
+
+/// `x,y,z,qw,qx,qy,qz` of the tool frame at configuration `q` (comma-separated), from
+/// `armkit fk`.
+fn tool_pose(robot: &str, q: &str) -> (String, Vec<f64>) {
+    let (code, stdout, stderr) = armkit(&["fk", "--robot", robot, "--q", q]);
+    assert_eq!(code, 0, "{stderr}");
+    let v: Value = serde_json::from_str(&stdout).unwrap();
+    let mut pose: Vec<f64> = Vec::new();
+    for key in ["position", "quaternion_wxyz"] {
+        pose.extend(
+            v[key]
+                .as_array()
+                .unwrap()
+                .iter()
+                .map(|x| x.as_f64().unwrap()),
+        );
+    }
+    let text = pose
+        .iter()
+        .map(|x| x.to_string())
+        .collect::<Vec<_>>()
+        .join(",");
+    (text, pose)
+}
+
+/// Distance between two poses `[x, y, z, qw, qx, qy, qz]`: position \[m\] plus rotation angle
+/// \[rad\].
+fn pose_distance(a: &[f64], b: &[f64]) -> f64 {
+    let dp = (0..3).map(|i| (a[i] - b[i]).powi(2)).sum::<f64>().sqrt();
+    let dot = (3..7).map(|i| a[i] * b[i]).sum::<f64>().abs().min(1.0);
+    dp + 2.0 * dot.acos()
+}
+
+#[test]
+fn plan_to_a_goal_pose() {
+    let dir = std::env::temp_dir().join(format!("armkit-goal-pose-{}", std::process::id()));
+    std::fs::create_dir_all(&dir).unwrap();
+    let robot = format!("{}/ur5_spherized.urdf", fixtures());
+    let srdf = format!("{}/ur5.srdf", fixtures());
+    // MotionBenchMaker problems given as the tool pose of their goal configuration.
+    for (scene_name, index) in [
+        ("table_pick", 0),
+        ("box", 2),
+        ("bookshelf_small", 4),
+        ("table_under_pick", 1),
+    ] {
+        let (scene, start, goal) = problem(scene_name, index, &dir);
+        let (pose, target) = tool_pose(&robot, &goal);
+        let (code, stdout, stderr) = armkit(&[
+            "plan",
+            "--robot",
+            &robot,
+            "--srdf",
+            &srdf,
+            "--scene",
+            &scene,
+            "--start",
+            &start,
+            "--goal-pose",
+            &pose,
+            "--simplify",
+            "--goal-frame",
+            "tool0",
+        ]);
+        assert_eq!(code, 0, "{scene_name} {index}: {stderr}");
+        let v: Value = serde_json::from_str(&stdout).unwrap();
+        assert_eq!(v["status"], "exact", "{scene_name} {index}");
+        assert!(v["goals"].as_u64().unwrap() >= 1);
+        let path = v["path"].as_array().unwrap();
+        let last: Vec<String> = path
+            .last()
+            .unwrap()
+            .as_array()
+            .unwrap()
+            .iter()
+            .map(|x| x.to_string())
+            .collect();
+        assert_eq!(
+            path.last(),
+            Some(&v["goal"]),
+            "the path ends at the goal it names"
+        );
+        let (_, reached) = tool_pose(&robot, &last.join(","));
+        assert!(
+            pose_distance(&reached, &target) < 1e-6,
+            "{scene_name} {index}: {reached:?} vs {target:?}"
+        );
+        // The reached goal is collision-free under `armkit check`.
+        let (code, stdout, _) = armkit(&[
+            "check",
+            "--robot",
+            &robot,
+            "--srdf",
+            &srdf,
+            "--scene",
+            &scene,
+            "--q",
+            &last.join(","),
+        ]);
+        assert_eq!(code, 0);
+        assert_eq!(
+            serde_json::from_str::<Value>(&stdout).unwrap()["collision"],
+            false
+        );
+    }
+    // Unreachable: 3 m away.
+    let (scene, start, goal) = problem("table_pick", 0, &dir);
+    let (code, stdout, stderr) = armkit(&[
+        "plan",
+        "--robot",
+        &robot,
+        "--srdf",
+        &srdf,
+        "--scene",
+        &scene,
+        "--start",
+        &start,
+        "--goal-pose",
+        "3,0,0.9,1,0,0,0",
+    ]);
+    assert_eq!(code, 1, "{stderr}");
+    let v: Value = serde_json::from_str(&stdout).unwrap();
+    assert_eq!(v["status"], "invalid_goal");
+    assert!(v["reason"].as_str().unwrap().contains("unreachable"), "{v}");
+    // Reachable, but a box around the tool makes every IK solution collide.
+    let (pose, target) = tool_pose(&robot, &goal);
+    let boxed = dir.join("boxed.json");
+    std::fs::write(
+        &boxed,
+        serde_json::json!({"box": [{"name": "b", "half_extents": [0.05, 0.05, 0.05],
+            "position": [target[0], target[1], target[2]],
+            "orientation_quat_xyzw": [0.0, 0.0, 0.0, 1.0]}]})
+        .to_string(),
+    )
+    .unwrap();
+    let boxed = boxed.to_string_lossy().into_owned();
+    let (code, stdout, stderr) = armkit(&[
+        "plan",
+        "--robot",
+        &robot,
+        "--srdf",
+        &srdf,
+        "--scene",
+        &boxed,
+        "--start",
+        &start,
+        "--goal-pose",
+        &pose,
+    ]);
+    assert_eq!(code, 1, "{stderr}");
+    let v: Value = serde_json::from_str(&stdout).unwrap();
+    assert_eq!(v["status"], "invalid_goal");
+    let reason = v["reason"].as_str().unwrap();
+    assert!(
+        reason.contains("IK solutions") && reason.contains("collision"),
+        "{reason}"
+    );
+    assert!(v["goals"].as_u64().unwrap() >= 2, "{v}");
+    std::fs::remove_dir_all(&dir).ok();
 }

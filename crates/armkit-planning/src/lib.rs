@@ -19,6 +19,7 @@ pub mod rrt_star;
 pub mod simplify;
 pub mod solution;
 pub mod state_space;
+pub mod table_cache;
 pub mod termination;
 pub mod validity;
 
@@ -30,7 +31,7 @@ pub use motion::{
 };
 pub use planner::{
     plan_path, verify_and_shorten, verify_path, PlanOptions, PlannedPath, PlannerKind,
-    VERIFY_RESOLUTION,
+    PlanningRobot, VERIFY_RESOLUTION,
 };
 pub use rrt::Rrt;
 pub use rrt_connect::RrtConnect;
@@ -38,5 +39,6 @@ pub use rrt_star::RrtStar;
 pub use simplify::Simplifier;
 pub use solution::{CostSample, Solution, Status};
 pub use state_space::{JointSpace, Sampler};
+pub use table_cache::{DiskCache, TableCache};
 pub use termination::Termination;
 pub use validity::{ArmChecker, ArmGeometry, GeometryChecker, SphereChecker, StateValidityChecker};

@@ -13,8 +13,9 @@ use crate::motion::{DiscreteMotionValidator, MotionValidator, DEFAULT_RESOLUTION
 use crate::simplify::Simplifier;
 use crate::solution::Solution;
 use crate::state_space::JointSpace;
+use crate::table_cache::TableCache;
 use crate::termination::Termination;
-use crate::validity::{ArmChecker, ArmGeometry};
+use crate::validity::{ArmChecker, ArmGeometry, GeometryChecker, SphereChecker};
 use crate::{Rrt, RrtConnect, RrtStar};
 
 /// Which planner.
@@ -115,16 +116,138 @@ pub struct PlannedPath {
     pub solution: Solution,
     /// The path handed on: simplified when asked (and exact), else the planner's.
     pub path: Vec<Vec<f64>>,
-    /// Time spent simplifying (and verifying).
+    /// Time spent simplifying.
     pub simplify_time: Duration,
+    /// Time spent verifying the path at the verification resolution (and repairing it).
+    pub verify_time: Duration,
     /// Segments that failed verification and were re-planned.
     pub repaired_segments: usize,
-    /// Collision checks of planning and simplification.
+    /// Collision checks of planning, simplification and verification.
     pub collision_checks: u64,
 }
 
+/// A robot ready to plan in any scene: its model, its collision geometry and, when it is all
+/// spheres, the sphere checker with the robot's self-collision tables, built once (or read from
+/// a [`TableCache`]) and shared by every scene.
+#[derive(Clone, Debug)]
+pub struct PlanningRobot {
+    model: Model,
+    arm: ArmGeometry,
+    spheres: Option<SphereChecker>,
+}
+
+impl PlanningRobot {
+    /// Prepares `model` with geometry `arm`; the self-collision tables of a sphere robot come
+    /// from `cache` when it holds them.
+    pub fn new(model: &Model, arm: ArmGeometry, cache: Option<&dyn TableCache>) -> Result<Self> {
+        let spheres = if arm.is_spherized() {
+            Some(SphereChecker::with_cache(
+                model,
+                &arm,
+                &Scene::new(),
+                8,
+                cache,
+            )?)
+        } else {
+            None
+        };
+        Ok(Self {
+            model: model.clone(),
+            arm,
+            spheres,
+        })
+    }
+
+    /// The model.
+    pub fn model(&self) -> &Model {
+        &self.model
+    }
+
+    /// The collision geometry.
+    pub fn arm(&self) -> &ArmGeometry {
+        &self.arm
+    }
+
+    /// The fastest checker in `scene`: the sphere checker when the robot is all spheres and
+    /// the scene all primitives, else the general (parry) checker.
+    pub fn checker(&self, scene: &Scene) -> ArmChecker {
+        if let Some(Ok(c)) = self.spheres.as_ref().map(|s| s.with_scene(scene)) {
+            return ArmChecker::Spheres(Box::new(c));
+        }
+        ArmChecker::General(Box::new(GeometryChecker::new(
+            &self.model,
+            &self.arm,
+            scene,
+        )))
+    }
+
+    /// Plans from `start` to `goal` in `scene`, then simplifies an exact path and verifies it
+    /// (see [`PlanOptions`]).
+    pub fn plan(
+        &self,
+        scene: &Scene,
+        start: &[f64],
+        goal: &Goal,
+        options: &PlanOptions,
+    ) -> Result<PlannedPath> {
+        let space = JointSpace::from_model(&self.model)?;
+        let mut mv = DiscreteMotionValidator::new(space, self.checker(scene))
+            .with_resolution(options.resolution)?;
+        let solution =
+            options
+                .planner
+                .solve(options.seed, &mut mv, start, goal, &options.termination)?;
+        let t = Instant::now();
+        let mut path = if options.simplify && solution.is_exact() {
+            Simplifier::new(options.seed).simplify(&mut mv, &solution.path)
+        } else {
+            solution.path.clone()
+        };
+        let simplify_time = t.elapsed();
+        let t = Instant::now();
+        let mut repaired_segments = 0;
+        if let (Some(fine), true) = (options.verify_resolution, solution.is_exact()) {
+            mv.set_resolution(fine)?;
+            mv.set_swept(true);
+            let verified = if options.simplify {
+                verify_and_shorten(&mut mv, &path, options.seed, &options.termination)?
+            } else {
+                verify_path(&mut mv, &path, options.seed, &options.termination)?
+            };
+            match verified {
+                Some((verified, repaired)) => {
+                    path = verified;
+                    repaired_segments = repaired;
+                }
+                None => {
+                    let mut failed = solution.clone();
+                    failed.status = crate::Status::Timeout;
+                    failed.path.clear();
+                    return Ok(PlannedPath {
+                        simplify_time,
+                        verify_time: t.elapsed(),
+                        repaired_segments: 0,
+                        collision_checks: mv.collision_checks(),
+                        solution: failed,
+                        path: Vec::new(),
+                    });
+                }
+            }
+        }
+        Ok(PlannedPath {
+            simplify_time,
+            verify_time: t.elapsed(),
+            repaired_segments,
+            collision_checks: mv.collision_checks(),
+            solution,
+            path,
+        })
+    }
+}
+
 /// Plans from `start` to `goal` for `model` with geometry `arm` in `scene` (sphere checker when
-/// the robot is spherized, parry otherwise), then simplifies an exact path.
+/// the robot is spherized, parry otherwise), then simplifies an exact path. One call; a robot
+/// that plans in many scenes is prepared once with [`PlanningRobot`].
 pub fn plan_path(
     model: &Model,
     arm: &ArmGeometry,
@@ -133,55 +256,7 @@ pub fn plan_path(
     goal: &Goal,
     options: &PlanOptions,
 ) -> Result<PlannedPath> {
-    let space = JointSpace::from_model(model)?;
-    let checker = ArmChecker::new(model, arm, scene);
-    let mut mv =
-        DiscreteMotionValidator::new(space, checker).with_resolution(options.resolution)?;
-    let solution =
-        options
-            .planner
-            .solve(options.seed, &mut mv, start, goal, &options.termination)?;
-    let t = Instant::now();
-    let mut path = if options.simplify && solution.is_exact() {
-        Simplifier::new(options.seed).simplify(&mut mv, &solution.path)
-    } else {
-        solution.path.clone()
-    };
-    let mut repaired_segments = 0;
-    if let (Some(fine), true) = (options.verify_resolution, solution.is_exact()) {
-        mv.set_resolution(fine)?;
-        mv.set_swept(true);
-        let verified = if options.simplify {
-            verify_and_shorten(&mut mv, &path, options.seed, &options.termination)?
-        } else {
-            verify_path(&mut mv, &path, options.seed, &options.termination)?
-        };
-        match verified {
-            Some((verified, repaired)) => {
-                path = verified;
-                repaired_segments = repaired;
-            }
-            None => {
-                let mut failed = solution.clone();
-                failed.status = crate::Status::Timeout;
-                failed.path.clear();
-                return Ok(PlannedPath {
-                    simplify_time: t.elapsed(),
-                    repaired_segments: 0,
-                    collision_checks: mv.collision_checks(),
-                    solution: failed,
-                    path: Vec::new(),
-                });
-            }
-        }
-    }
-    Ok(PlannedPath {
-        simplify_time: t.elapsed(),
-        repaired_segments,
-        collision_checks: mv.collision_checks(),
-        solution,
-        path,
-    })
+    PlanningRobot::new(model, arm.clone(), None)?.plan(scene, start, goal, options)
 }
 
 /// Default verification resolution \[rad\].

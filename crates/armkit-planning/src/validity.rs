@@ -21,6 +21,7 @@ use nalgebra::{Isometry3, Vector3};
 use crate::error::{PlanningError, Result};
 use crate::lanes::{LaneBatch, LaneChain};
 use crate::state_space::{JointSpace, Sampler};
+use crate::table_cache::TableCache;
 
 /// Decides whether one configuration is collision-free. Joint limits are checked by the
 /// [`crate::MotionValidator`], not here.
@@ -248,6 +249,19 @@ impl SphereChecker {
         scene: &Scene,
         width: usize,
     ) -> Result<Self> {
+        Self::with_cache(model, arm, scene, width, None)
+    }
+
+    /// [`Self::with_batch_width`], reading the robot's self-collision tables from `cache`
+    /// when it holds them (and storing them there when built): the tables depend on the robot
+    /// alone and take most of the construction time.
+    pub fn with_cache(
+        model: &Model,
+        arm: &ArmGeometry,
+        scene: &Scene,
+        width: usize,
+        cache: Option<&dyn TableCache>,
+    ) -> Result<Self> {
         if width != 8 && width != 16 {
             return Err(PlanningError::InvalidParameter {
                 name: "batch width",
@@ -271,9 +285,9 @@ impl SphereChecker {
         let chain = LaneChain::new(model);
         let (geometry, link_joint) = (&arm.geometry, &arm.link_joint);
         let lanes = if width == 16 {
-            Lanes::Sixteen(LaneBatch::new(&chain, geometry, link_joint, scene)?)
+            Lanes::Sixteen(LaneBatch::new(&chain, geometry, link_joint, scene, cache)?)
         } else {
-            Lanes::Eight(LaneBatch::new(&chain, geometry, link_joint, scene)?)
+            Lanes::Eight(LaneBatch::new(&chain, geometry, link_joint, scene, cache)?)
         };
         Ok(Self {
             model: model.clone(),

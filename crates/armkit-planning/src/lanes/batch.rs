@@ -5,6 +5,7 @@ use armkit_collision::{RobotGeometry, Scene};
 
 use super::{LaneChain, LaneF32, LaneFrames, LaneSpheres, MAX_ANGLE};
 use crate::error::Result;
+use crate::table_cache::TableCache;
 
 /// The lane state of one width: joint values `q[j][l]` (joint `j`, lane `l`), the posed
 /// frames and the sphere robot with its scene.
@@ -61,18 +62,19 @@ enum Input<'a, const N: usize> {
 
 impl<const N: usize> LaneBatch<N> {
     /// The batch checker of `geometry` (links moving with `link_joint`) in `scene`; builds the
-    /// robot's self-collision tables.
+    /// robot's self-collision tables, or reads them from `cache`.
     pub fn new(
         chain: &LaneChain,
         geometry: &RobotGeometry,
         link_joint: &[Option<usize>],
         scene: &Scene,
+        cache: Option<&dyn TableCache>,
     ) -> Result<Self> {
         Ok(Self {
             kernel: Kernel::detect::<N>(),
             q: vec![[0.0; N]; chain.dof()],
             frames: chain.frames(),
-            spheres: LaneSpheres::new(chain, geometry, link_joint, scene)?,
+            spheres: LaneSpheres::new(chain, geometry, link_joint, scene, cache)?,
         })
     }
 

@@ -21,6 +21,7 @@
 
 use super::chain::{LaneChain, LaneFrame};
 use super::vector::{LaneF32, LaneMask};
+use crate::table_cache::Digest;
 
 /// Distance added to every cell's clearance bound \[m\]: far above the rounding of posing the
 /// cell centres in single precision (micrometres).
@@ -196,6 +197,139 @@ impl SelfTable {
     pub fn free_fraction(&self) -> f64 {
         let set: u32 = self.bits.iter().map(|w| w.count_ones()).sum();
         set as f64 / (1u64 << (self.shift * self.joints.len() as u32)) as f64
+    }
+}
+
+/// What the table search decided for one body pair.
+#[derive(Clone, Debug)]
+pub enum PairTable {
+    /// No table: the pair is tested sphere by sphere.
+    None,
+    /// Free in every cell: the pair never touches and is not tested.
+    Never,
+    /// A table of free cells.
+    Table(SelfTable),
+}
+
+/// First bytes of an encoded table set (format version 1).
+const MAGIC: &[u8; 8] = b"ARMKST01";
+
+/// A table set as bytes: [`MAGIC`], the digest of the inputs it was built from, a checksum of
+/// the payload, then per pair a tag (0 none, 1 never, 2 table) and, for a table, its joint
+/// count, joints and bit words (little-endian `u32`).
+pub fn encode(inputs: [u8; 16], pairs: &[PairTable]) -> Vec<u8> {
+    let mut payload = Vec::new();
+    payload.extend_from_slice(&(pairs.len() as u32).to_le_bytes());
+    for pair in pairs {
+        match pair {
+            PairTable::None => payload.push(0),
+            PairTable::Never => payload.push(1),
+            PairTable::Table(t) => {
+                payload.push(2);
+                payload.push(t.joints.len() as u8);
+                for &j in &t.joints {
+                    payload.extend_from_slice(&(j as u32).to_le_bytes());
+                }
+                payload.extend_from_slice(&(t.bits.len() as u32).to_le_bytes());
+                for w in &t.bits {
+                    payload.extend_from_slice(&w.to_le_bytes());
+                }
+            }
+        }
+    }
+    let mut sum = Digest::new();
+    sum.bytes(&payload);
+    let mut out = Vec::with_capacity(40 + payload.len());
+    out.extend_from_slice(MAGIC);
+    out.extend_from_slice(&inputs);
+    out.extend_from_slice(&sum.value());
+    out.extend_from_slice(&payload);
+    out
+}
+
+/// The table set of [`encode`], for `pair_count` body pairs of a chain of `dof` joints built
+/// from inputs with digest `inputs`; `Err` says why the bytes are unusable (another format,
+/// other inputs, a checksum mismatch, a malformed table).
+pub fn decode(
+    bytes: &[u8],
+    inputs: [u8; 16],
+    pair_count: usize,
+    dof: usize,
+) -> Result<Vec<PairTable>, String> {
+    if bytes.len() < 40 || &bytes[..8] != MAGIC {
+        return Err("not a table set of this format".into());
+    }
+    if bytes[8..24] != inputs {
+        return Err("built from another robot geometry".into());
+    }
+    let payload = &bytes[40..];
+    let mut sum = Digest::new();
+    sum.bytes(payload);
+    if bytes[24..40] != sum.value() {
+        return Err("checksum mismatch".into());
+    }
+    let mut r = Reader(payload);
+    let count = r.u32()? as usize;
+    if count != pair_count {
+        return Err(format!("{count} body pairs, expected {pair_count}"));
+    }
+    let mut pairs = Vec::with_capacity(count);
+    for _ in 0..count {
+        pairs.push(match r.u8()? {
+            0 => PairTable::None,
+            1 => PairTable::Never,
+            2 => {
+                let n = r.u8()? as usize;
+                if n == 0 || n > MAX_JOINTS {
+                    return Err(format!("a table over {n} joints"));
+                }
+                let joints = (0..n)
+                    .map(|_| r.u32().map(|j| j as usize))
+                    .collect::<Result<Vec<_>, _>>()?;
+                if joints.iter().any(|&j| j >= dof) {
+                    return Err("a table joint beyond the chain".into());
+                }
+                let shift = cells_log2(n);
+                let words = (1usize << (shift * n as u32)).div_ceil(32);
+                if r.u32()? as usize != words {
+                    return Err("a table of the wrong size".into());
+                }
+                let bits = (0..words).map(|_| r.u32()).collect::<Result<Vec<_>, _>>()?;
+                PairTable::Table(SelfTable {
+                    joints,
+                    shift,
+                    bits,
+                })
+            }
+            tag => return Err(format!("unknown pair tag {tag}")),
+        });
+    }
+    if !r.0.is_empty() {
+        return Err("trailing bytes".into());
+    }
+    Ok(pairs)
+}
+
+/// Little-endian reads off the front of a byte slice.
+struct Reader<'a>(&'a [u8]);
+
+impl Reader<'_> {
+    fn take(&mut self, n: usize) -> Result<&[u8], String> {
+        if self.0.len() < n {
+            return Err("truncated".into());
+        }
+        let (head, rest) = self.0.split_at(n);
+        self.0 = rest;
+        Ok(head)
+    }
+
+    fn u8(&mut self) -> Result<u8, String> {
+        Ok(self.take(1)?[0])
+    }
+
+    fn u32(&mut self) -> Result<u32, String> {
+        let b = self.take(4)?;
+        Ok(u32::from_le_bytes([b[0], b[1], b[2], b[3]]))
     }
 }
 

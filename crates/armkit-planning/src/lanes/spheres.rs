@@ -15,10 +15,13 @@ use nalgebra::Vector3;
 use std::sync::Arc;
 
 use super::chain::{LaneChain, LaneFrame, LaneFrames};
-use super::self_table::{cells_of, SelfTable, Sweep, TableSphere, MAX_JOINTS};
+use super::self_table::{
+    self as table_set, cells_of, PairTable, SelfTable, Sweep, TableSphere, MARGIN, MAX_JOINTS,
+};
 use super::vector::{LaneF32, LaneMask};
 use super::PADDING;
 use crate::error::{PlanningError, Result};
+use crate::table_cache::{Digest, TableCache};
 
 /// A scene primitive in single precision, world frame \[m\].
 #[derive(Clone, Copy, Debug)]
@@ -279,12 +282,14 @@ fn to_f32(v: &Vector3<f64>) -> [f32; 3] {
 
 impl<const N: usize> LaneSpheres<N> {
     /// From a robot whose elements are all spheres (`link_joint[link]`: the joint its frame
-    /// moves with) and a scene of spheres, boxes, cylinders and capsules.
+    /// moves with) and a scene of spheres, boxes, cylinders and capsules; the self-collision
+    /// tables are read from `cache` when it holds them for this robot, else built (and stored).
     pub fn new(
         chain: &LaneChain,
         robot: &RobotGeometry,
         link_joint: &[Option<usize>],
         scene: &Scene,
+        cache: Option<&dyn TableCache>,
     ) -> Result<Self> {
         let unsupported = |what: &str| PlanningError::Geometry {
             reason: format!("lane-wise sphere checking does not take {what}"),
@@ -363,16 +368,16 @@ impl<const N: usize> LaneSpheres<N> {
             .collect();
         pairs.sort_by_key(|&(a, b)| (links[a].body, links[b].body, a, b));
         let (mut body_pairs, pairs, merged) = group_pairs(&bodies, &mut links, &pairs);
-        let tables = self_tables(
+        let inputs = TableInputs {
             chain,
-            &bodies,
-            &links,
-            &mut body_pairs,
-            &pairs,
-            &centres,
-            &radii,
-            &lever,
-        );
+            bodies: &bodies,
+            links: &links,
+            link_pairs: &pairs,
+            centres: &centres,
+            radii: &radii,
+            lever: &lever,
+        };
+        let tables = self_tables(&inputs, &mut body_pairs, cache);
         body_pairs.retain(|p| !p.never);
         let mut table_joints: Vec<usize> =
             tables.iter().flat_map(|t| t.joints().to_vec()).collect();
@@ -1037,28 +1042,76 @@ fn reachable_obstacles(chain: &LaneChain, bodies: &[Body], scene: &Scene) -> Res
     Ok((reachable, body_obstacles))
 }
 
-/// Builds the self-collision tables of the body pairs whose relative pose depends on at most
-/// [`MAX_JOINTS`] revolute joints, or one more when the body at either end of the chain is
-/// swept about its joint (the second body a descendant of the first), and records each in its
-/// pair's `table`. On the spherized UR5 swept tables serve nine of the eleven tabled pairs,
-/// three of which (the upper arm against the gripper among them) span four joints and had
-/// none before; they take about a fifth off the self-collision test's time and 4–6 % off
-/// bookshelf_small's planning time (40 seeds, alternated).
-#[allow(clippy::too_many_arguments)] // the robot's tables, read where `new` built them
-fn self_tables(
-    chain: &LaneChain,
-    bodies: &[Body],
-    links: &[LaneLink],
-    body_pairs: &mut [BodyPair],
-    link_pairs: &[IndexPair],
-    centres: &[[f32; 3]],
-    radii: &[f32],
-    lever: &[f64],
-) -> Vec<SelfTable> {
-    let mut tables = Vec::new();
-    for pair in body_pairs.iter_mut() {
-        let (a_joint, Some(b_joint)) = (bodies[pair.a].joint, bodies[pair.b].joint) else {
-            continue;
+/// The inputs of [`self_tables`], borrowed from [`LaneSpheres::new`].
+struct TableInputs<'a> {
+    chain: &'a LaneChain,
+    bodies: &'a [Body],
+    links: &'a [LaneLink],
+    link_pairs: &'a [IndexPair],
+    centres: &'a [[f32; 3]],
+    radii: &'a [f32],
+    lever: &'a [f64],
+}
+
+impl TableInputs<'_> {
+    /// Digest of everything the tables are computed from: the chain (its structure and its
+    /// frames at probe configurations), the bodies, links, checked pairs and spheres, and the
+    /// constants of the table build.
+    fn digest(&self, body_pairs: &[BodyPair]) -> Digest {
+        const PROBE: usize = 4;
+        let mut d = Digest::new();
+        let dof = self.chain.dof();
+        d.u64(dof as u64);
+        for j in 0..dof {
+            d.u64(self.chain.parent(j).map_or(u64::MAX, |p| p as u64));
+            d.u64(self.chain.is_prismatic(j) as u64);
+        }
+        let q: Vec<[f64; PROBE]> = (0..dof)
+            .map(|j| std::array::from_fn(|l| 0.37 * (l + 1) as f64 - 0.11 * j as f64))
+            .collect();
+        let mut frames = self.chain.frames::<PROBE>();
+        self.chain.forward::<PROBE, false>(&q, &mut frames);
+        for j in 0..dof {
+            let f = frames.joint(j);
+            for v in f.r.iter().chain(&f.t) {
+                v.0.iter().for_each(|&x| d.f32(x));
+            }
+        }
+        for b in self.bodies {
+            d.u64(b.joint.map_or(u64::MAX, |j| j as u64));
+        }
+        for l in self.links {
+            d.u64(l.body as u64);
+            d.u64(l.first as u64);
+            d.u64(l.end as u64);
+        }
+        for p in body_pairs {
+            [p.a, p.b, p.first, p.end]
+                .iter()
+                .for_each(|&x| d.u64(x as u64));
+        }
+        for &(a, b) in self.link_pairs {
+            d.u64(a as u64);
+            d.u64(b as u64);
+        }
+        self.centres.iter().flatten().for_each(|&x| d.f32(x));
+        self.radii.iter().for_each(|&x| d.f32(x));
+        self.lever.iter().for_each(|&x| d.f64(x));
+        d.f32(MARGIN);
+        d.f64(MIN_FREE_FRACTION);
+        d.u64(MAX_JOINTS as u64);
+        d
+    }
+
+    /// What the table search decides for `pair`: the table over every joint between the
+    /// bodies, or those over all but the joint at either end with its body's spheres swept
+    /// about it; the one with the most free cells serves (one joint less: finer cells, or a
+    /// table at all).
+    fn decide(&self, pair: &BodyPair) -> PairTable {
+        let chain = self.chain;
+        let (a_joint, Some(b_joint)) = (self.bodies[pair.a].joint, self.bodies[pair.b].joint)
+        else {
+            return PairTable::None;
         };
         // The joints from the second body's up to (not including) the first body's.
         let mut joints = Vec::new();
@@ -1068,11 +1121,8 @@ fn self_tables(
             j = chain.parent(i);
         }
         if j != a_joint || joints.is_empty() || joints.iter().any(|&i| chain.is_prismatic(i)) {
-            continue;
+            return PairTable::None;
         }
-        // The table over every joint between the bodies, and those over all but the joint at
-        // either end, its body's spheres swept about it; the one with the most free cells
-        // serves (one joint less: finer cells, or a table at all).
         let n = joints.len();
         let full = (n <= MAX_JOINTS).then(|| (joints.clone(), Sweep::None));
         let (second, first) = if (2..=MAX_JOINTS + 1).contains(&n) {
@@ -1084,11 +1134,11 @@ fn self_tables(
             (None, None)
         };
         let spheres = PairSpheres {
-            links,
-            link_pairs: &link_pairs[pair.first..pair.end],
-            centres,
-            radii,
-            lever,
+            links: self.links,
+            link_pairs: &self.link_pairs[pair.first..pair.end],
+            centres: self.centres,
+            radii: self.radii,
+            lever: self.lever,
         };
         let Some((free, table)) = [full, second, first]
             .into_iter()
@@ -1099,15 +1149,62 @@ fn self_tables(
             })
             .max_by(|x, y| x.0.total_cmp(&y.0))
         else {
-            continue;
+            return PairTable::None;
         };
         // A pair free in every cell never touches: no test at all. A table that rarely
         // answers costs more lookups than it saves.
         if free == 1.0 {
-            pair.never = true;
+            PairTable::Never
         } else if free >= MIN_FREE_FRACTION {
-            pair.table = Some(tables.len());
-            tables.push(table);
+            PairTable::Table(table)
+        } else {
+            PairTable::None
+        }
+    }
+}
+
+/// Builds the self-collision tables of the body pairs whose relative pose depends on at most
+/// [`MAX_JOINTS`] revolute joints, or one more when the body at either end of the chain is
+/// swept about its joint (the second body a descendant of the first), and records each in its
+/// pair's `table` (or marks the pair `never`). With a `cache`, the decisions are read from the
+/// entry of the inputs' digest when it decodes, and stored there when built.
+fn self_tables(
+    inputs: &TableInputs<'_>,
+    body_pairs: &mut [BodyPair],
+    cache: Option<&dyn TableCache>,
+) -> Vec<SelfTable> {
+    let digest = inputs.digest(body_pairs);
+    let key = digest.hex();
+    let dof = inputs.chain.dof();
+    let cached = cache.and_then(|c| {
+        let bytes = c.load(&key)?;
+        match table_set::decode(&bytes, digest.value(), body_pairs.len(), dof) {
+            Ok(decided) => Some(decided),
+            Err(reason) => {
+                c.rejected(&key, &reason);
+                None
+            }
+        }
+    });
+    let decided = match cached {
+        Some(decided) => decided,
+        None => {
+            let decided: Vec<PairTable> = body_pairs.iter().map(|p| inputs.decide(p)).collect();
+            if let Some(c) = cache {
+                c.store(&key, &table_set::encode(digest.value(), &decided));
+            }
+            decided
+        }
+    };
+    let mut tables = Vec::new();
+    for (pair, decision) in body_pairs.iter_mut().zip(decided) {
+        match decision {
+            PairTable::None => {}
+            PairTable::Never => pair.never = true,
+            PairTable::Table(table) => {
+                pair.table = Some(tables.len());
+                tables.push(table);
+            }
         }
     }
     tables

@@ -9,6 +9,8 @@
 //! - [`NumericIk`] ([`numeric`]): damped least squares / Levenberg–Marquardt with joint limits,
 //!   random restarts within a time budget and a null-space term for redundant arms.
 //!
+//! [`IkSolver::solve`] answers any family with an [`IkStatus`].
+//!
 //! [`detect`] decides the family from the model's actual joint axes at `q = 0`, so the same
 //! solver serves DH, modified-DH and URDF models; [`IkSolver::new`] picks it. The analytic
 //! solvers work on an IK-Geo kinematic description (unit axes `h` and offsets `p` between
@@ -22,13 +24,15 @@ mod frames;
 pub mod limits;
 pub mod numeric;
 mod poe;
+mod solve;
 pub mod spherical_wrist;
 mod subproblem;
 pub mod ur;
 
 pub use detect::{detect, Family};
-pub use limits::{count_distinct, weighted_distance, JointBounds};
+pub use limits::{count_distinct, same_modulo_tau, weighted_distance, JointBounds};
 pub use numeric::{NumericIk, NumericOptions, NumericReport, NumericStatus};
+pub use solve::{IkQuery, IkStatus};
 pub use spherical_wrist::SphericalWristSolver;
 pub use ur::UrSolver;
 
