@@ -262,31 +262,13 @@ mod tests {
     use crate::Data;
 
     /// The turned chain is taken for the axis-aligned presets, and its mass matrix equals the
-    /// world-frame CRBA of the same model with the turned chain switched off. Presets without
-    /// published inertias get made-up ones, off-axis and not diagonal.
+    /// world-frame CRBA of the same model with the turned chain switched off (the presets'
+    /// published inertias have off-axis centres of mass and off-diagonal tensors).
     #[test]
     fn turned_chain_matches_world_crba() {
         for name in ["ur5e", "rm65", "panda"] {
-            let mut model = presets::preset(name).unwrap();
-            if !model.has_inertias {
-                for (i, inertia) in model.inertias.iter_mut().enumerate() {
-                    let k = i as f64;
-                    let rot = Matrix3::new(
-                        0.05 + 0.01 * k,
-                        0.004,
-                        -0.003,
-                        0.004,
-                        0.06,
-                        0.002 * k,
-                        -0.003,
-                        0.002 * k,
-                        0.07,
-                    );
-                    let com = Vector3::new(0.02 * k, -0.05, 0.1 - 0.01 * k);
-                    *inertia = crate::spatial::Inertia::new(1.0 + k, com, rot);
-                }
-                model.has_inertias = true;
-            }
+            let model = presets::preset(name).unwrap();
+            assert!(model.has_inertias, "{name}");
             let mut turned = Data::new(&model);
             assert!(turned.axis_chain.is_some(), "{name}");
             let mut world = Data::new(&model);
