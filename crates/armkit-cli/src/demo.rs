@@ -1,5 +1,6 @@
 //! `armkit demo`: the whole job on the built-in default — a UR5e on a table next to two shelf
-//! poses with a box between them and a flat work surface. In order: IK for the pick and place
+//! poses with a box between them and a flat work surface (laid out for the UR5e and scaled by
+//! reach for other presets with inertias). In order: IK for the pick and place
 //! poses, RRT-Connect (and RRT* for comparison) around the box, time-optimal timing to the joint
 //! limits, execution in the simulator under computed torque, a hybrid force/position wipe on the
 //! surface, admittance hand-guiding, and hand-eye calibration on synthetic camera data.
@@ -9,7 +10,7 @@ use std::time::{Duration, Instant};
 
 use anyhow::{bail, Context};
 use armkit::calibration::{calibrate_hand_eye, HandEyeOptions};
-use armkit::ik::{IkSolver, Solutions};
+use armkit::ik::{IkSolver, NumericStatus, Solutions};
 use armkit::kinematics::{forward_kinematics, frame_placement};
 use armkit::model::presets;
 use armkit::spatial::{so3, Se3};
@@ -36,7 +37,8 @@ use crate::viewer::{resample, scene_items, ViewerData};
 /// Arguments of `armkit demo`.
 #[derive(clap::Args)]
 pub struct DemoArgs {
-    /// Robot preset to run on (a 6-DOF arm with an analytic IK and published inertias).
+    /// Robot preset to run on (one with inertias: ur5e, rm65, panda; analytic IK where the arm
+    /// has one, numeric otherwise).
     #[arg(long, default_value = "ur5e")]
     robot: String,
     /// Seed of the planners and of the synthetic calibration noise.
@@ -53,8 +55,9 @@ pub struct DemoArgs {
     report: Option<PathBuf>,
 }
 
-/// The built-in scene (MotionBenchMaker format, world = robot base frame): a table under the
-/// robot, a box between the two shelf poses, and a flat work surface in front.
+/// The built-in scene (MotionBenchMaker format, world = robot base frame) as laid out for the
+/// UR5e: a table under the robot, a box between the two shelf poses, and a flat work surface in
+/// front. [`Layout`] scales it for other arms.
 const SCENE: &str = r#"{
   "box": [
     {"name": "table", "half_extents": [0.8, 0.8, 0.02], "position": [-0.2, 0.0, -0.1],
@@ -72,12 +75,87 @@ const SCENE: &str = r#"{
 
 /// Tool pointing down (`RotX(π)`), `[w, x, y, z]`.
 const DOWN: [f64; 4] = [0.0, 1.0, 0.0, 0.0];
-/// Pick pose above the left shelf and place pose above the right one \[m\] (the UR base frame's
-/// −x axis points towards them).
+/// Pick pose above the left shelf and place pose above the right one \[m\] for the UR5e (the UR
+/// base frame's −x axis points towards them).
 const PICK: [f64; 3] = [-0.45, 0.4, 0.2];
 const PLACE: [f64; 3] = [-0.45, -0.4, 0.2];
-/// Joint seed preferring the elbow-up, wrist-down branch facing −x \[rad\].
-const REST: [f64; 6] = [0.0, -1.57, 1.57, -1.57, -1.57, 0.0];
+/// Joint seed of UR arms preferring the elbow-up, wrist-down branch facing −x \[rad\].
+const UR_REST: [f64; 6] = [0.0, -1.57, 1.57, -1.57, -1.57, 0.0];
+
+/// Where the demo puts things for a model. The scene, the pick and place poses and the start
+/// pose of the force-control stages are the UR5e's, with every position and size scaled by the
+/// model's reach over the UR5e's, so that the same task fits an arm of any size.
+struct Layout {
+    /// Reach of the model over the UR5e's \[1\] (reach: the summed distances between consecutive
+    /// joint origins from the second joint to the tool, the farthest the tool gets from the
+    /// shoulder).
+    scale: f64,
+    /// The scene, scaled (MotionBenchMaker JSON).
+    scene: String,
+    /// IK seed and centre of the calibration poses \[rad\]: UR arms the elbow-up, wrist-down
+    /// branch, other arms the middle of their joint ranges.
+    rest: Vec<f64>,
+    /// Start pose of the force-control stages \[rad\]: the IK solution nearest `rest` of the
+    /// UR5e's [`home_pose`] tool pose (tool down), position scaled.
+    home: Vec<f64>,
+}
+
+/// Reach of `model` from its second joint to the tip frame \[m\].
+fn reach(model: &Model) -> anyhow::Result<f64> {
+    let mut data = Data::new(model);
+    forward_kinematics(model, &mut data, &vec![0.0; model.nv()])?;
+    let mut points: Vec<Vector3<f64>> = data
+        .joint_placements
+        .iter()
+        .skip(1)
+        .map(|t| t.translation)
+        .collect();
+    points.push(frame_placement(model, &data, model.tip_frame).translation);
+    Ok(points.windows(2).map(|w| (w[1] - w[0]).norm()).sum())
+}
+
+impl Layout {
+    fn new(model: &Model) -> anyhow::Result<Self> {
+        let reference = presets::preset("ur5e")?;
+        let scale = reach(model)? / reach(&reference)?;
+        let mut scene: Value = serde_json::from_str(SCENE)?;
+        for item in scene["box"].as_array_mut().into_iter().flatten() {
+            for key in ["half_extents", "position"] {
+                for v in item[key].as_array_mut().into_iter().flatten() {
+                    *v = json!(v.as_f64().unwrap_or(0.0) * scale);
+                }
+            }
+        }
+        let solver = IkSolver::new(model, model.tip_frame)?;
+        let rest = if matches!(solver, IkSolver::Ur(_)) {
+            UR_REST.to_vec()
+        } else {
+            model
+                .joints
+                .iter()
+                .map(|j| 0.5 * (j.limits.lower + j.limits.upper))
+                .collect()
+        };
+        let mut data = Data::new(&reference);
+        forward_kinematics(&reference, &mut data, &home_pose())?;
+        let ur_home = frame_placement(&reference, &data, reference.tip_frame);
+        let target = Se3::new(ur_home.rotation, ur_home.translation * scale);
+        let Some(home) = solve_ik(model, &target, &rest)?.into_iter().next() else {
+            bail!("no IK solution for the home pose of the force-control stages");
+        };
+        Ok(Self {
+            scale,
+            scene: serde_json::to_string(&scene)?,
+            rest,
+            home,
+        })
+    }
+
+    /// A UR5e position \[m\] scaled to the model.
+    fn place(&self, p: [f64; 3]) -> [f64; 3] {
+        p.map(|x| x * self.scale)
+    }
+}
 
 struct Stage {
     row: StageRow,
@@ -125,22 +203,57 @@ fn pose(position: [f64; 3], wxyz: [f64; 4]) -> anyhow::Result<Se3> {
     ))
 }
 
-/// All analytic IK solutions of `target` for the tip frame, nearest `seed` first.
-fn solve_ik(model: &Model, target: &Se3, seed: &[f64; 6]) -> anyhow::Result<Solutions> {
+/// IK solutions of `target` for the tip frame, nearest `seed` first: every analytic solution
+/// (UR and spherical-wrist arms), or the distinct converged numeric solutions from `seed` and
+/// from eight seeds scattered ±1 rad around it (other arms, e.g. the 7-DOF Panda).
+fn solve_ik(model: &Model, target: &Se3, seed: &[f64]) -> anyhow::Result<Vec<Vec<f64>>> {
     let solver = IkSolver::new(model, model.tip_frame)?;
-    let mut out = Solutions::new();
-    match &solver {
+    let analytic = |out: Solutions| out.as_slice().iter().map(|q| q.to_vec()).collect();
+    match solver {
         IkSolver::Ur(s) => {
-            s.solve(model, target, Some(seed), &mut out)?;
-            out.sort_nearest(seed, s.bounds(), None);
+            let seed: [f64; 6] = seed.try_into()?;
+            let mut out = Solutions::new();
+            s.solve(model, target, Some(&seed), &mut out)?;
+            out.sort_nearest(&seed, s.bounds(), None);
+            Ok(analytic(out))
         }
         IkSolver::SphericalWrist(s) => {
-            s.solve(model, target, Some(seed), &mut out)?;
-            out.sort_nearest(seed, s.bounds(), None);
+            let seed: [f64; 6] = seed.try_into()?;
+            let mut out = Solutions::new();
+            s.solve(model, target, Some(&seed), &mut out)?;
+            out.sort_nearest(&seed, s.bounds(), None);
+            Ok(analytic(out))
         }
-        _ => bail!("the demo needs an arm with an analytic IK (UR or spherical wrist)"),
+        IkSolver::Numeric(mut s) => {
+            let mut rng = SplitMix(0x5eed);
+            let mut found: Vec<Vec<f64>> = Vec::new();
+            let mut q = vec![0.0; seed.len()];
+            for k in 0..9 {
+                let start: Vec<f64> = if k == 0 {
+                    seed.to_vec()
+                } else {
+                    seed.iter().map(|x| x + rng.symmetric()).collect()
+                };
+                let report = s.solve(model, target, Some(&start), &mut q)?;
+                let distinct = found.iter().all(|f| distance(f, &q) > 1e-3);
+                if report.status == NumericStatus::Converged && distinct {
+                    found.push(q.clone());
+                }
+            }
+            found.sort_by(|a, b| distance(a, seed).total_cmp(&distance(b, seed)));
+            Ok(found)
+        }
+        other => bail!("the demo has no IK for the {} family", other.name()),
     }
-    Ok(out)
+}
+
+/// Euclidean joint distance \[rad\].
+fn distance(a: &[f64], b: &[f64]) -> f64 {
+    a.iter()
+        .zip(b)
+        .map(|(x, y)| (x - y).powi(2))
+        .sum::<f64>()
+        .sqrt()
 }
 
 fn ms(d: Duration) -> String {
@@ -154,12 +267,14 @@ pub fn run(args: &DemoArgs) -> anyhow::Result<Value> {
         quiet: args.quiet || args.json,
     };
     let model = presets::preset(&args.robot)?;
-    if model.nv() != 6 || !model.has_inertias {
+    if !model.has_inertias {
         bail!(
-            "the demo drives a 6-DOF preset with inertial data (ur5e); '{}' is not one",
+            "the demo drives a preset with inertial data (ur5e, rm65, panda); '{}' has none",
             args.robot
         );
     }
+    let n = model.nv();
+    let layout = Layout::new(&model)?;
     if !printer.quiet {
         println!(
             "armkit demo: {} ({} DOF) in the built-in scene, seed {}",
@@ -173,23 +288,19 @@ pub fn run(args: &DemoArgs) -> anyhow::Result<Value> {
         title: format!("armkit demo — {}", model.name),
         ..Default::default()
     };
-    let scene = Scene::from_mbm_json(SCENE, std::path::Path::new("."))?;
+    let scene = Scene::from_mbm_json(&layout.scene, std::path::Path::new("."))?;
     let arm = ArmGeometry::from_model(&model, None)?;
 
     // 1. IK for the pick and place poses.
     let (pick_solutions, place_solutions, ik_time) = printer.stage("ik", || {
         let t = Instant::now();
-        let pick = solve_ik(&model, &pose(PICK, DOWN)?, &REST)?;
-        let place = solve_ik(&model, &pose(PLACE, DOWN)?, &REST)?;
+        let pick = solve_ik(&model, &pose(layout.place(PICK), DOWN)?, &layout.rest)?;
+        let place = solve_ik(&model, &pose(layout.place(PLACE), DOWN)?, &layout.rest)?;
         Ok((pick, place, t.elapsed()))
     })?;
     let mut checker = ArmChecker::new(&model, &arm, &scene);
-    let free = |checker: &mut ArmChecker, s: &Solutions| -> Vec<Vec<f64>> {
-        s.as_slice()
-            .iter()
-            .map(|q| q.to_vec())
-            .filter(|q| checker.is_valid(q))
-            .collect()
+    let free = |checker: &mut ArmChecker, s: &[Vec<f64>]| -> Vec<Vec<f64>> {
+        s.iter().filter(|q| checker.is_valid(q)).cloned().collect()
     };
     let pick_free = free(&mut checker, &pick_solutions);
     let place_free = free(&mut checker, &place_solutions);
@@ -208,8 +319,8 @@ pub fn run(args: &DemoArgs) -> anyhow::Result<Value> {
             .figure("time", ms(ik_time)),
         json: json!({
             "stage": "ik",
-            "pick_solutions": pick_solutions.as_slice(),
-            "place_solutions": place_solutions.as_slice(),
+            "pick_solutions": pick_solutions,
+            "place_solutions": place_solutions,
             "pick": q_pick,
             "place": q_place,
             "time_us": ik_time.as_secs_f64() * 1e6,
@@ -287,14 +398,14 @@ pub fn run(args: &DemoArgs) -> anyhow::Result<Value> {
     // 3. Time-optimal timing to the joint limits (TOPP-RA along a spline through the waypoints;
     // S-curve moves along the exact segments if the spline leaves free space).
     let v_max: Vec<f64> = model.joints.iter().map(|j| j.limits.velocity).collect();
-    let a_max = vec![4.0; 6];
-    let limits = JointLimits::new(v_max.clone(), a_max.clone())?.with_jerk(vec![40.0; 6])?;
+    let a_max = vec![4.0; n];
+    let limits = JointLimits::new(v_max.clone(), a_max.clone())?.with_jerk(vec![40.0; n])?;
     let (trajectory, timing_method): (Box<dyn Trajectory>, &str) =
         printer.stage("timing", || {
             let spline = geometric_path(&connect.path, KnotSpacing::ChordLength)?;
             let topp = time_optimal(&spline, &limits, &ToppOptions::with_grid_points(1000))?;
             let sampled = sample_fixed_rate(&topp, 200.0)?;
-            let spline_free = sampled.position.chunks(6).all(|q| checker.is_valid(q));
+            let spline_free = sampled.position.chunks(n).all(|q| checker.is_valid(q));
             Ok(if spline_free {
                 (Box::new(topp) as Box<dyn Trajectory>, "topp-ra")
             } else {
@@ -305,13 +416,13 @@ pub fn run(args: &DemoArgs) -> anyhow::Result<Value> {
     let samples = sample_fixed_rate(trajectory.as_ref(), 1000.0)?;
     let ratio = |values: &[f64], limit: &[f64]| {
         values
-            .chunks(6)
+            .chunks(n)
             .flat_map(|row| row.iter().zip(limit).map(|(v, l)| v.abs() / l))
             .fold(0.0f64, f64::max)
     };
     let v_ratio = ratio(&samples.velocity, &v_max);
     let a_ratio = ratio(&samples.acceleration, &a_max);
-    let timed_free = samples.position.chunks(6).all(|q| checker.is_valid(q));
+    let timed_free = samples.position.chunks(n).all(|q| checker.is_valid(q));
     let stage = Stage {
         row: StageRow::new(
             "timing",
@@ -339,7 +450,7 @@ pub fn run(args: &DemoArgs) -> anyhow::Result<Value> {
             &model,
             trajectory.as_ref(),
             40.0,
-            SimConfig::new(home_pose()),
+            SimConfig::new(layout.home.clone()),
         )?)
     })?;
     let stage = Stage {
@@ -364,10 +475,9 @@ pub fn run(args: &DemoArgs) -> anyhow::Result<Value> {
 
     // 5. Approach, contact and a hybrid force/position wipe along a line at 10 N.
     let wipe = printer.stage("wipe", || {
-        Ok(hybrid_wipe(
-            &model,
-            &HybridWipeConfig::new(10.0, 1e4, PathShape::Line),
-        )?)
+        let mut config = HybridWipeConfig::new(10.0, 1e4, PathShape::Line);
+        config.sim = SimConfig::new(layout.home.clone());
+        Ok(hybrid_wipe(&model, &config)?)
     })?;
     let stage = Stage {
         row: StageRow::new(
@@ -400,7 +510,7 @@ pub fn run(args: &DemoArgs) -> anyhow::Result<Value> {
             10.0,
             100.0,
             3.0,
-            SimConfig::new(home_pose()),
+            SimConfig::new(layout.home.clone()),
         )?)
     })?;
     let moved = Vector3::from(guide.displacement).norm();
@@ -424,7 +534,7 @@ pub fn run(args: &DemoArgs) -> anyhow::Result<Value> {
     stages.push(stage);
 
     // 7. Hand-eye calibration on synthetic camera data.
-    let (calib, truth) = printer.stage("hand-eye", || hand_eye(&model, args.seed))?;
+    let (calib, truth) = printer.stage("hand-eye", || hand_eye(&model, &layout.rest, args.seed))?;
     let rot_err = (calib.x.rotation.inverse() * truth.rotation)
         .angle()
         .to_degrees();
@@ -455,11 +565,11 @@ pub fn run(args: &DemoArgs) -> anyhow::Result<Value> {
     if let Some(dir) = &args.report {
         printer.stage("report", || {
             report.stages = stages.iter().map(|s| s.row.clone()).collect();
-            report.plots = plots(&samples, &track, &wipe, &guide);
+            report.plots = plots(n, &samples, &track, &wipe, &guide);
             let times: Vec<f64> = track.trace.iter().map(|(t, _, _)| *t).collect();
             let qs: Vec<Vec<f64>> = track.trace.iter().map(|(_, q, _)| q.clone()).collect();
             let mut viewer = ViewerData::new(&model, &resample(&times, &qs, 30.0)?, 1.0 / 30.0)?;
-            viewer.scene = scene_items(SCENE, std::path::Path::new("."))?;
+            viewer.scene = scene_items(&layout.scene, std::path::Path::new("."))?;
             report.viewer = Some(viewer);
             write_report(dir, &report)
         })?;
@@ -473,7 +583,14 @@ pub fn run(args: &DemoArgs) -> anyhow::Result<Value> {
         return Ok(json!({
             "robot": model.name,
             "seed": args.seed,
-            "stages": stages.iter().map(|s| s.json.clone()).collect::<Vec<_>>(),
+            "stages": stages
+                .iter()
+                .map(|s| {
+                    let mut j = s.json.clone();
+                    j["ok"] = json!(s.row.ok);
+                    j
+                })
+                .collect::<Vec<_>>(),
             "summary": summary,
         }));
     }
@@ -510,11 +627,13 @@ pub fn run(args: &DemoArgs) -> anyhow::Result<Value> {
     Ok(Value::Null)
 }
 
-/// Synthetic eye-in-hand data: 15 robot poses around a target, a camera 8 cm off the flange,
+/// Synthetic eye-in-hand data: 15 robot poses (joints within ±0.5 rad of `rest`) around a
+/// target, a camera 8 cm off the flange,
 /// noise of 0.05° and 0.5 mm per axis on both pose lists; returns the calibration and the true
 /// camera-to-gripper transform.
 fn hand_eye(
     model: &Model,
+    rest: &[f64],
     seed: u64,
 ) -> anyhow::Result<(armkit::calibration::HandEyeCalibration, Isometry3<f64>)> {
     let truth = Isometry3::from_parts(
@@ -529,7 +648,7 @@ fn hand_eye(
     let mut data = Data::new(model);
     let (mut robot, mut camera) = (Vec::new(), Vec::new());
     while robot.len() < 15 {
-        let q: Vec<f64> = REST.iter().map(|r| r + 0.5 * rng.symmetric()).collect();
+        let q: Vec<f64> = rest.iter().map(|r| r + 0.5 * rng.symmetric()).collect();
         forward_kinematics(model, &mut data, &q)?;
         let g2b = frame_placement(model, &data, model.tip_frame).to_isometry();
         let t2c = (g2b * truth).inverse() * target2base;
@@ -564,12 +683,13 @@ impl SplitMix {
 }
 
 fn plots(
+    n: usize,
     samples: &armkit::trajectory::SampledTrajectory,
     track: &armkit_sim::scenarios::TrackReport,
     wipe: &armkit_sim::scenarios::HybridWipeReport,
     guide: &armkit_sim::scenarios::HandguideReport,
 ) -> Vec<Plot> {
-    let rows = |flat: &[f64]| flat.chunks(6).map(<[f64]>::to_vec).collect::<Vec<_>>();
+    let rows = |flat: &[f64]| flat.chunks(n).map(<[f64]>::to_vec).collect::<Vec<_>>();
     let t_track: Vec<f64> = track.trace.iter().map(|(t, _, _)| *t).collect();
     let err_mm: Vec<f64> = track.trace.iter().map(|(_, _, e)| e * 1e3).collect();
     let t_wipe: Vec<f64> = wipe.trace.iter().map(|r| r[0]).collect();

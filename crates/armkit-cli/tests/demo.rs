@@ -95,3 +95,47 @@ fn new_user_paths_give_clear_answers() {
     assert_eq!(short_q.status.code(), Some(1));
     assert!(String::from_utf8_lossy(&short_q.stderr).contains("expected 6"));
 }
+
+/// The RM65 (spherical wrist, analytic IK) and the 7-DOF Panda (numeric IK) run the whole demo
+/// with the inertias of their vendors' URDFs, in the scene scaled to their reach.
+#[test]
+fn demo_runs_on_rm65_and_panda() {
+    for robot in ["rm65", "panda"] {
+        let out = armkit(&["demo", "--robot", robot, "--json", "--quiet"]);
+        assert!(
+            out.status.success(),
+            "{robot}: {}",
+            String::from_utf8_lossy(&out.stderr)
+        );
+        let doc: Value = serde_json::from_slice(&out.stdout).unwrap();
+        assert_eq!(doc["robot"], robot);
+        assert_eq!(doc["summary"]["all_ok"], true, "{robot}");
+        let stages = doc["stages"].as_array().unwrap();
+        let names: Vec<&str> = stages
+            .iter()
+            .map(|s| s["stage"].as_str().unwrap())
+            .collect();
+        assert_eq!(
+            names,
+            [
+                "ik",
+                "plan",
+                "timing",
+                "execute",
+                "wipe",
+                "handguide",
+                "hand-eye"
+            ],
+            "{robot}"
+        );
+        for s in stages {
+            assert_eq!(s["ok"], true, "{robot}: stage {}", s["stage"]);
+        }
+        let ik = stage(&doc, "ik");
+        assert!(!ik["pick_solutions"].as_array().unwrap().is_empty());
+        assert_eq!(stage(&doc, "plan")["collision_free"], true, "{robot}");
+        assert!(stage(&doc, "execute")["max_tool_error"].as_f64().unwrap() < 5e-3);
+        assert!(stage(&doc, "wipe")["force_rms_error"].as_f64().unwrap() <= 0.2);
+        assert!(stage(&doc, "handguide")["max_deviation"].as_f64().unwrap() < 2e-3);
+    }
+}

@@ -78,8 +78,12 @@ fn worst(preset: &Model, urdf: &Model, seed: u64) -> (f64, f64) {
             .iter()
             .map(|j| rng.random_range(j.limits.lower..j.limits.upper))
             .collect();
-        let v: Vec<f64> = (0..preset.nv()).map(|_| rng.random_range(-2.0..2.0)).collect();
-        let a: Vec<f64> = (0..preset.nv()).map(|_| rng.random_range(-2.0..2.0)).collect();
+        let v: Vec<f64> = (0..preset.nv())
+            .map(|_| rng.random_range(-2.0..2.0))
+            .collect();
+        let a: Vec<f64> = (0..preset.nv())
+            .map(|_| rng.random_range(-2.0..2.0))
+            .collect();
         let tau: DVector<f64> = rnea(preset, &mut dp, &q, &v, &a).unwrap().clone();
         let tau_urdf = rnea(urdf, &mut du, &q, &v, &a).unwrap();
         w_tau = w_tau.max(rel(tau.as_slice(), tau_urdf.as_slice()));
@@ -105,8 +109,12 @@ fn link_frames_agree(preset: &Model, urdf: &Model, urdf_links: &[&str], seed: u6
         forward_kinematics(preset, &mut dp, &q).unwrap();
         forward_kinematics(urdf, &mut du, &q).unwrap();
         for (i, name) in urdf_links.iter().enumerate() {
-            let a = frame_placement(preset, &dp, preset.frame_id(&format!("link{}", i + 1)).unwrap())
-                .to_rows();
+            let a = frame_placement(
+                preset,
+                &dp,
+                preset.frame_id(&format!("link{}", i + 1)).unwrap(),
+            )
+            .to_rows();
             let b = frame_placement(urdf, &du, urdf.frame_id(name).unwrap()).to_rows();
             for (ra, rb) in a.iter().zip(&b) {
                 for (x, y) in ra.iter().zip(rb) {
