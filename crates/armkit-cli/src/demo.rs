@@ -100,6 +100,12 @@ struct Layout {
     home: Vec<f64>,
 }
 
+/// The start pose of the force-control stages for `model` \[rad\] (see [`Layout`]), which
+/// `armkit sim` starts from too.
+pub(crate) fn force_home(model: &Model) -> anyhow::Result<Vec<f64>> {
+    Ok(Layout::new(model)?.home)
+}
+
 /// Reach of `model` from its second joint to the tip frame \[m\].
 fn reach(model: &Model) -> anyhow::Result<f64> {
     let mut data = Data::new(model);

@@ -9,7 +9,7 @@ use std::path::{Path, PathBuf};
 
 use anyhow::{bail, Result};
 use armkit_sim::scenarios::{
-    admittance_step, handguide, home_pose, hybrid_wipe, AdmittanceStepConfig, HybridWipeConfig,
+    admittance_step, handguide, hybrid_wipe, AdmittanceStepConfig, HybridWipeConfig,
     PathShape,
 };
 use armkit_sim::SimConfig;
@@ -141,6 +141,7 @@ fn admittance(a: &AdmittanceArgs) -> Result<Value> {
         Scenario::Step => {
             let mut config = AdmittanceStepConfig::new(a.mass, damping, a.stiffness, a.duration);
             config.force = a.force;
+            config.sim = SimConfig::new(crate::demo::force_home(&model)?);
             let r = admittance_step(&model, &config)?;
             let rows: Vec<Vec<f64>> = r
                 .trace
@@ -166,7 +167,7 @@ fn admittance(a: &AdmittanceArgs) -> Result<Value> {
                 a.mass,
                 damping,
                 a.duration,
-                SimConfig::new(home_pose()),
+                SimConfig::new(crate::demo::force_home(&model)?),
             )?;
             let rows: Vec<Vec<f64>> = r.trace.iter().map(|s| s[..7].to_vec()).collect();
             outputs(
@@ -192,6 +193,7 @@ fn hybrid(h: &HybridArgs) -> Result<Value> {
         PathArg::Hold => PathShape::Hold,
     };
     let mut config = HybridWipeConfig::new(h.force, h.surface_stiffness, path);
+    config.sim = SimConfig::new(crate::demo::force_home(&model)?);
     config.length = config.speed * h.duration;
     let r = hybrid_wipe(&model, &config)?;
     let rows: Vec<Vec<f64>> = r.trace.iter().map(|s| s.to_vec()).collect();
