@@ -18,7 +18,9 @@ pub fn ur5() -> Model {
         tip: Some("tool0".into()),
         ..Default::default()
     };
-    load_urdf(&dir.join("ur_description/urdf/ur5_robot.urdf"), &options).expect("UR5 URDF")
+    load_urdf(&dir.join("ur_description/urdf/ur5_robot.urdf"), &options)
+        .expect("UR5 URDF")
+        .model
 }
 
 /// The Panda URDF with both finger joints locked (7 DOF, tip frame `panda_hand_tcp`).
@@ -29,8 +31,9 @@ pub fn panda() -> Model {
         lock: vec!["panda_finger_joint1".into(), "panda_finger_joint2".into()],
         ..Default::default()
     };
-    let mut model =
-        load_urdf(&dir.join("panda_description/urdf/panda.urdf"), &options).expect("Panda URDF");
+    let mut model = load_urdf(&dir.join("panda_description/urdf/panda.urdf"), &options)
+        .expect("Panda URDF")
+        .model;
     model.tip_frame = model.frame_id("panda_hand_tcp").expect("panda_hand_tcp");
     model
 }

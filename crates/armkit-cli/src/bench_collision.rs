@@ -34,7 +34,7 @@ pub struct BenchCollisionArgs {
 
 /// Runs `armkit bench collision`.
 pub fn run(args: &BenchCollisionArgs) -> anyhow::Result<Value> {
-    let model = args.robot.load()?;
+    let model = args.robot.load_with_collision_meshes()?;
     let srdf = args
         .srdf
         .as_ref()

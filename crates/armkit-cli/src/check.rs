@@ -32,7 +32,7 @@ pub struct CheckArgs {
 
 /// Runs `armkit check`.
 pub fn run(args: &CheckArgs) -> anyhow::Result<Value> {
-    let model = args.robot.load()?;
+    let model = args.robot.load_with_collision_meshes()?;
     let q = numbers("q", &args.q)?;
     let srdf = args
         .srdf

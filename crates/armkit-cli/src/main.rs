@@ -11,6 +11,7 @@ mod dynamics;
 mod ik;
 mod input;
 mod kinematics;
+mod model;
 mod output;
 mod plan;
 mod report;
@@ -35,6 +36,8 @@ struct Cli {
 enum Command {
     /// List the built-in robots.
     Robots,
+    /// What armkit made of a robot: joints, frames, inertias, IK family, loader warnings.
+    Model(model::ModelArgs),
     /// Forward kinematics: the pose of a frame.
     Fk(kinematics::FkArgs),
     /// The Jacobian of a frame.
@@ -80,6 +83,7 @@ enum Calibrate {
 fn run(cli: Cli) -> anyhow::Result<serde_json::Value> {
     match cli.command {
         Command::Robots => Ok(robot::list()),
+        Command::Model(args) => model::run(&args),
         Command::Fk(args) => kinematics::fk(&args),
         Command::Jacobian(args) => kinematics::jacobian(&args),
         Command::Check(args) => check::run(&args),

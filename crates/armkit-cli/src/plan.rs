@@ -124,7 +124,7 @@ pub fn run(args: &PlanArgs) -> anyhow::Result<Value> {
 pub fn run_with_ik(args: &PlanArgs, ik: Option<&dyn InverseKinematics>) -> anyhow::Result<Value> {
     let kind = planner(&args.planner)?;
     let budget = time_limit(args.time_limit)?;
-    let model = args.robot.load()?;
+    let model = args.robot.load_with_collision_meshes()?;
     let n = model.nv();
     let start = numbers_n("start", &args.start, n)?;
     let goal = match (&args.goal, &args.goal_pose) {
@@ -294,7 +294,7 @@ struct Planned {
 pub fn bench_plan(args: &BenchPlanArgs) -> anyhow::Result<Value> {
     let kind = planner(&args.planner)?;
     let budget = time_limit(args.time_limit)?;
-    let model = args.robot.load()?;
+    let model = args.robot.load_with_collision_meshes()?;
     let arm = load_arm(&model, args.srdf.as_deref())?;
     let space = JointSpace::from_model(&model)?;
     let text = std::fs::read_to_string(&args.problems)

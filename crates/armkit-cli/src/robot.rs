@@ -5,7 +5,7 @@ use std::path::PathBuf;
 use anyhow::Context;
 use armkit::model::presets;
 use armkit::Model;
-use armkit_urdf::{load_robot, UrdfOptions};
+use armkit_urdf::{load_robot, LoadedModel, UrdfOptions};
 use serde_json::{json, Value};
 
 /// Which robot to load.
@@ -26,14 +26,28 @@ pub struct RobotArgs {
 }
 
 impl RobotArgs {
-    /// Loads the robot.
-    pub fn load(&self) -> anyhow::Result<Model> {
+    /// Loads the robot with the loader's warnings.
+    pub fn load_with_warnings(&self) -> anyhow::Result<LoadedModel> {
         let options = UrdfOptions {
             tip: self.tip.clone(),
             lock: self.lock.clone(),
             package_dir: self.package_dir.clone(),
         };
         load_robot(&self.robot, &options).with_context(|| format!("loading robot '{}'", self.robot))
+    }
+
+    /// Loads the robot for kinematics and dynamics (meshes that are not found do not matter).
+    pub fn load(&self) -> anyhow::Result<Model> {
+        Ok(self.load_with_warnings()?.model)
+    }
+
+    /// Loads the robot for collision checking: every collision mesh must be found.
+    pub fn load_with_collision_meshes(&self) -> anyhow::Result<Model> {
+        let loaded = self.load_with_warnings()?;
+        loaded
+            .require_collision_meshes()
+            .with_context(|| format!("loading robot '{}'", self.robot))?;
+        Ok(loaded.model)
     }
 }
 

@@ -803,7 +803,7 @@ pub(crate) mod tests {
             package_dir: Some(root.clone()),
             ..Default::default()
         };
-        let model = armkit_urdf::load_urdf(&urdf, &options).unwrap();
+        let model = armkit_urdf::load_urdf(&urdf, &options).unwrap().model;
         let data = ViewerData::new(&model, &[vec![0.0; model.nv()]], 0.1).unwrap();
         assert_eq!(data.geometry, "collision", "notes: {:?}", data.notes);
         assert_eq!(

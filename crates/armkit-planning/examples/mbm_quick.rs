@@ -10,8 +10,9 @@ use armkit_planning::*;
 
 fn main() {
     let dir = PathBuf::from(env!("CARGO_MANIFEST_DIR")).join("../../tests/fixtures/mbm");
-    let model =
-        armkit_urdf::load_urdf(&dir.join("ur5_spherized.urdf"), &Default::default()).unwrap();
+    let model = armkit_urdf::load_urdf(&dir.join("ur5_spherized.urdf"), &Default::default())
+        .unwrap()
+        .model;
     println!(
         "joints {:?}",
         model

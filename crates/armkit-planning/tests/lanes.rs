@@ -87,8 +87,9 @@ fn lanes_agree_with_f64_checker_on_every_mbm_scene() {
 #[test]
 fn lanes_reject_bad_batches() {
     let dir = mbm_dir();
-    let model =
-        armkit_urdf::load_urdf(&dir.join("ur5_spherized.urdf"), &Default::default()).unwrap();
+    let model = armkit_urdf::load_urdf(&dir.join("ur5_spherized.urdf"), &Default::default())
+        .unwrap()
+        .model;
     let srdf = std::fs::read_to_string(dir.join("ur5.srdf")).unwrap();
     let arm = ArmGeometry::from_model(&model, Some(&srdf)).unwrap();
     let mut checker = SphereChecker::new(&model, &arm, &Scene::new()).unwrap();

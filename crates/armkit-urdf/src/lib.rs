@@ -4,24 +4,27 @@
 
 mod dh_file;
 mod error;
+mod loaded;
 mod urdf;
 
 pub use dh_file::{load_dh_toml, parse_dh_toml};
 pub use error::LoadError;
+pub use loaded::{LoadWarning, LoadedModel};
 pub use urdf::{load_urdf, parse_urdf, UrdfOptions};
 
 use std::path::Path;
 
-use armkit::Model;
-
-/// Loads a robot from a preset name, a `.urdf` file or a `.toml` DH file.
-pub fn load_robot(spec: &str, options: &UrdfOptions) -> Result<Model, LoadError> {
+/// Loads a robot from a preset name, a `.urdf` file or a `.toml` DH file (a `.xacro` file is
+/// refused with [`LoadError::Xacro`]).
+pub fn load_robot(spec: &str, options: &UrdfOptions) -> Result<LoadedModel, LoadError> {
     let lower = spec.to_ascii_lowercase();
-    if lower.ends_with(".urdf") || lower.ends_with(".xml") {
+    if lower.ends_with(".urdf") || lower.ends_with(".xml") || lower.ends_with(".xacro") {
         load_urdf(Path::new(spec), options)
     } else if lower.ends_with(".toml") {
-        load_dh_toml(Path::new(spec))
+        load_dh_toml(Path::new(spec)).map(LoadedModel::new)
     } else {
-        armkit::model::presets::preset(spec).map_err(LoadError::Model)
+        armkit::model::presets::preset(spec)
+            .map(LoadedModel::new)
+            .map_err(LoadError::Model)
     }
 }

@@ -5,7 +5,7 @@ use std::path::Path;
 use armkit_urdf::{parse_dh_toml, parse_urdf, LoadError, UrdfOptions};
 
 fn load(xml: &str) -> Result<armkit::Model, LoadError> {
-    parse_urdf(xml, Path::new("."), &UrdfOptions::default())
+    parse_urdf(xml, Path::new("."), &UrdfOptions::default()).map(|l| l.model)
 }
 
 const GOOD: &str = r#"<robot name="r">
@@ -84,12 +84,24 @@ fn lock_and_tip_options() {
         lock: vec!["j2".into()],
         ..Default::default()
     };
-    assert_eq!(parse_urdf(GOOD, Path::new("."), &options).unwrap().nv(), 1);
+    assert_eq!(
+        parse_urdf(GOOD, Path::new("."), &options)
+            .unwrap()
+            .model
+            .nv(),
+        1
+    );
     let options = UrdfOptions {
         tip: Some("l1".into()),
         ..Default::default()
     };
-    assert_eq!(parse_urdf(GOOD, Path::new("."), &options).unwrap().nv(), 1);
+    assert_eq!(
+        parse_urdf(GOOD, Path::new("."), &options)
+            .unwrap()
+            .model
+            .nv(),
+        1
+    );
     let options = UrdfOptions {
         lock: vec!["nope".into()],
         ..Default::default()

@@ -24,6 +24,7 @@ fn ur5_urdf() -> Model {
         &options,
     )
     .unwrap()
+    .model
 }
 
 fn tool0(model: &Model) -> usize {

@@ -81,7 +81,10 @@ fn ur5_urdf_dynamics_match_pinocchio() {
         package_dir: Some(fixtures().join("robots/ur5")),
         ..Default::default()
     };
-    check(&load_urdf(&path, &options).unwrap(), "dynamics_ur5.json");
+    check(
+        &load_urdf(&path, &options).unwrap().model,
+        "dynamics_ur5.json",
+    );
 }
 
 #[test]
@@ -92,7 +95,10 @@ fn panda_urdf_dynamics_match_pinocchio() {
         lock: vec!["panda_finger_joint1".into(), "panda_finger_joint2".into()],
         ..Default::default()
     };
-    check(&load_urdf(&path, &options).unwrap(), "dynamics_panda.json");
+    check(
+        &load_urdf(&path, &options).unwrap().model,
+        "dynamics_panda.json",
+    );
 }
 
 #[test]

@@ -84,7 +84,7 @@ fn ur5_urdf_matches_pinocchio() {
         ..Default::default()
     };
     let path = fixtures().join("robots/ur5/ur_description/urdf/ur5_robot.urdf");
-    let model = load_urdf(&path, &options).unwrap();
+    let model = load_urdf(&path, &options).unwrap().model;
     assert_eq!(model.nv(), 6);
     check(&model, "kinematics_ur5.json");
 }
@@ -97,7 +97,7 @@ fn panda_urdf_with_locked_fingers_matches_pinocchio() {
         ..Default::default()
     };
     let path = fixtures().join("robots/panda/panda_description/urdf/panda.urdf");
-    let model = load_urdf(&path, &options).unwrap();
+    let model = load_urdf(&path, &options).unwrap().model;
     assert_eq!(model.nv(), 7);
     check(&model, "kinematics_panda.json");
 }
@@ -110,7 +110,7 @@ fn panda_urdf_cut_at_tip_matches_pinocchio() {
         ..Default::default()
     };
     let path = fixtures().join("robots/panda/panda_description/urdf/panda.urdf");
-    let model = load_urdf(&path, &options).unwrap();
+    let model = load_urdf(&path, &options).unwrap().model;
     assert_eq!(model.nv(), 7);
     assert_eq!(model.frames[model.tip_frame].name, "panda_hand_tcp");
     check(&model, "kinematics_panda.json");

@@ -22,8 +22,9 @@ pub struct Mbm {
 /// Loads the fixture and checks that the problems' joints are the model's, in order.
 pub fn mbm() -> Mbm {
     let dir = mbm_dir();
-    let model =
-        armkit_urdf::load_urdf(&dir.join("ur5_spherized.urdf"), &Default::default()).unwrap();
+    let model = armkit_urdf::load_urdf(&dir.join("ur5_spherized.urdf"), &Default::default())
+        .unwrap()
+        .model;
     let srdf = std::fs::read_to_string(dir.join("ur5.srdf")).unwrap();
     let arm = ArmGeometry::from_model(&model, Some(&srdf)).unwrap();
     let problems: Value =
