@@ -13,6 +13,7 @@ pub mod dynamics;
 pub mod ik;
 pub mod input;
 pub mod kinematics;
+pub mod model;
 pub mod output;
 pub mod plan;
 pub mod report;
@@ -35,6 +36,8 @@ pub struct Cli {
 pub enum Command {
     /// List the built-in robots.
     Robots,
+    /// What armkit made of a robot: joints, frames, inertias, IK family, loader warnings.
+    Model(model::ModelArgs),
     /// Forward kinematics: the pose of a frame.
     Fk(kinematics::FkArgs),
     /// The Jacobian of a frame.
@@ -81,6 +84,7 @@ pub enum Calibrate {
 pub fn run(cli: Cli) -> anyhow::Result<serde_json::Value> {
     match cli.command {
         Command::Robots => Ok(robot::list()),
+        Command::Model(args) => model::run(&args),
         Command::Fk(args) => kinematics::fk(&args),
         Command::Jacobian(args) => kinematics::jacobian(&args),
         Command::Check(args) => check::run(&args),
