@@ -10,10 +10,10 @@ use armkit::spatial::Se3;
 use armkit::Model;
 use armkit_collision::Scene;
 use armkit_planning::{
-    first_violation, path_length, verify_and_shorten, verify_path, ArmGeometry,
+    first_violation, path_length, snap_problem, verify_and_shorten, verify_path, ArmGeometry,
     DiscreteMotionValidator, DiskCache, GeometryChecker, Goal, JointSpace, PlanOptions,
     PlannerKind, PlanningRobot, Simplifier, Solution, SphereChecker, StateValidityChecker, Status,
-    TableCache, Termination, VERIFY_RESOLUTION,
+    TableCache, Termination, LIMIT_TOLERANCE, VERIFY_RESOLUTION,
 };
 use serde_json::{json, Map, Value};
 
@@ -219,7 +219,20 @@ pub fn run(args: &PlanArgs) -> anyhow::Result<Value> {
         "collision_checks": planned.collision_checks,
         "repaired_segments": planned.repaired_segments,
     });
+    let limits = planned.limit_violation.map(|v| {
+        format!(
+            "{} lies outside the joint limits by more than {}: {} ({v})",
+            if status == Status::InvalidStart {
+                "the start"
+            } else {
+                "every goal"
+            },
+            options.limit_tolerance,
+            model.joints[v.joint].name,
+        )
+    });
     let reason = match status {
+        _ if limits.is_some() => limits,
         Status::Exact => None,
         Status::InvalidStart => {
             Some("the start is outside the joint limits or in collision".to_string())
@@ -429,6 +442,22 @@ pub fn bench_plan(args: &BenchPlanArgs) -> anyhow::Result<Value> {
                 .map(|g| config(g, "goal"))
                 .collect::<anyhow::Result<Vec<_>>>()?;
             let goal = Goal::any_of(goals)?;
+            let (start, goal) = match snap_problem(&space, &start, &goal, LIMIT_TOLERANCE)? {
+                Ok(snapped) => snapped,
+                Err((status, violation)) => {
+                    // Outside the limits beyond the tolerance: counted as unsolved, not timed.
+                    stats.total += 1;
+                    all.total += 1;
+                    if args.json {
+                        println!(
+                            "{}",
+                            json!({"scene": scene_name, "index": index, "solved": false,
+                                   "status": status.as_str(), "reason": violation.to_string()})
+                        );
+                    }
+                    continue;
+                }
+            };
             let checker = robot.with_scene(&scene)?;
             let fresh = DiscreteMotionValidator::new(space.clone(), checker);
             let mut times = Vec::with_capacity(args.repeat as usize);

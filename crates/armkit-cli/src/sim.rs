@@ -9,8 +9,7 @@ use std::path::{Path, PathBuf};
 
 use anyhow::{bail, Result};
 use armkit_sim::scenarios::{
-    admittance_step, handguide, hybrid_wipe, AdmittanceStepConfig, HybridWipeConfig,
-    PathShape,
+    admittance_step, handguide, hybrid_wipe, AdmittanceStepConfig, HybridWipeConfig, PathShape,
 };
 use armkit_sim::SimConfig;
 use serde_json::{json, Value};

@@ -91,8 +91,9 @@ fn new_user_paths_give_clear_answers() {
     assert!(String::from_utf8_lossy(&wrong.stderr).contains("--no-such-flag"));
     let bad_q = armkit(&["fk", "--robot", "ur5e", "--q", "1,2,x"]);
     assert_eq!(bad_q.status.code(), Some(2));
+    // A vector of the wrong length is a usage error too.
     let short_q = armkit(&["fk", "--robot", "ur5e", "--q", "1,2"]);
-    assert_eq!(short_q.status.code(), Some(1));
+    assert_eq!(short_q.status.code(), Some(2));
     assert!(String::from_utf8_lossy(&short_q.stderr).contains("expected 6"));
 }
 

@@ -6,6 +6,7 @@ use nalgebra::Isometry3;
 use crate::error::{PlanningError, Result};
 use crate::motion::MotionValidator;
 use crate::solution::Status;
+use crate::state_space::{JointSpace, LimitViolation};
 
 /// An inverse-kinematics solver: every joint configuration that places the tool at a pose.
 /// Closures `Fn(&Isometry3<f64>) -> Vec<Vec<f64>>` implement it, so armkit's analytic IK plugs
@@ -64,6 +65,40 @@ impl Goal {
     /// The goal configurations.
     pub fn configurations(&self) -> &[Vec<f64>] {
         &self.configurations
+    }
+}
+
+/// A problem whose start or goals lie slightly outside the joint limits, moved onto them
+/// ([`JointSpace::snap_to_limits`] with `tolerance`). A start farther out gives
+/// [`Status::InvalidStart`] and the violation. A goal farther out is kept as it is (so goal
+/// indices do not change; the planner finds it invalid), and when every goal is,
+/// [`Status::InvalidGoal`] and the first goal's violation.
+pub fn snap_problem(
+    space: &JointSpace,
+    start: &[f64],
+    goal: &Goal,
+    tolerance: f64,
+) -> Result<std::result::Result<(Vec<f64>, Goal), (Status, LimitViolation)>> {
+    space.check("start", start)?;
+    let mut snapped_start = start.to_vec();
+    if let Err(v) = space.snap_to_limits(&mut snapped_start, tolerance) {
+        return Ok(Err((Status::InvalidStart, v)));
+    }
+    let mut goals = goal.configurations.clone();
+    let mut first = None;
+    let mut inside = 0;
+    for g in &mut goals {
+        space.check("goal", g)?;
+        match space.snap_to_limits(g, tolerance) {
+            Ok(_) => inside += 1,
+            Err(v) => {
+                first.get_or_insert(v);
+            }
+        }
+    }
+    match (inside, first) {
+        (0, Some(v)) => Ok(Err((Status::InvalidGoal, v))),
+        _ => Ok(Ok((snapped_start, Goal::any_of(goals)?))),
     }
 }
 

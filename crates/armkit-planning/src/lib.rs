@@ -24,7 +24,7 @@ pub mod termination;
 pub mod validity;
 
 pub use error::{PlanningError, Result};
-pub use goal::{Goal, InverseKinematics};
+pub use goal::{snap_problem, Goal, InverseKinematics};
 pub use motion::{
     first_violation, path_length, DiscreteMotionValidator, MotionValidator, PathViolation,
     DEFAULT_RESOLUTION,
@@ -38,7 +38,7 @@ pub use rrt_connect::RrtConnect;
 pub use rrt_star::RrtStar;
 pub use simplify::Simplifier;
 pub use solution::{CostSample, Solution, Status};
-pub use state_space::{JointSpace, Sampler};
+pub use state_space::{JointSpace, LimitViolation, Sampler, LIMIT_TOLERANCE};
 pub use table_cache::{DiskCache, TableCache};
 pub use termination::Termination;
 pub use validity::{ArmChecker, ArmGeometry, GeometryChecker, SphereChecker, StateValidityChecker};

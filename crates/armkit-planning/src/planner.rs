@@ -8,11 +8,11 @@ use armkit::Model;
 use armkit_collision::Scene;
 
 use crate::error::{PlanningError, Result};
-use crate::goal::Goal;
+use crate::goal::{snap_problem, Goal};
 use crate::motion::{DiscreteMotionValidator, MotionValidator, DEFAULT_RESOLUTION};
 use crate::simplify::Simplifier;
 use crate::solution::Solution;
-use crate::state_space::JointSpace;
+use crate::state_space::{JointSpace, LimitViolation, LIMIT_TOLERANCE};
 use crate::table_cache::TableCache;
 use crate::termination::Termination;
 use crate::validity::{ArmChecker, ArmGeometry, GeometryChecker, SphereChecker};
@@ -93,10 +93,13 @@ pub struct PlanOptions {
     /// checker does; otherwise the same sample points as [`crate::first_violation`] at that
     /// resolution) and re-plans failing segments.
     pub verify_resolution: Option<f64>,
+    /// A start or goal outside the joint limits by at most this much [rad or m] is moved onto
+    /// them ([`snap_problem`]); farther out it is invalid.
+    pub limit_tolerance: f64,
 }
 
 impl Default for PlanOptions {
-    /// RRT-Connect, 1 s, seed 0, simplified, 1/32 rad.
+    /// RRT-Connect, 1 s, seed 0, simplified, 1/32 rad, limit tolerance 1e-4.
     fn default() -> Self {
         Self {
             planner: PlannerKind::RrtConnect,
@@ -105,6 +108,7 @@ impl Default for PlanOptions {
             simplify: true,
             resolution: DEFAULT_RESOLUTION,
             verify_resolution: Some(VERIFY_RESOLUTION),
+            limit_tolerance: LIMIT_TOLERANCE,
         }
     }
 }
@@ -124,6 +128,9 @@ pub struct PlannedPath {
     pub repaired_segments: usize,
     /// Collision checks of planning, simplification and verification.
     pub collision_checks: u64,
+    /// For [`crate::Status::InvalidStart`] and [`crate::Status::InvalidGoal`] from the limits:
+    /// the joint beyond [`PlanOptions::limit_tolerance`].
+    pub limit_violation: Option<LimitViolation>,
 }
 
 /// A robot ready to plan in any scene: its model, its collision geometry and, when it is all
@@ -191,6 +198,21 @@ impl PlanningRobot {
         options: &PlanOptions,
     ) -> Result<PlannedPath> {
         let space = JointSpace::from_model(&self.model)?;
+        let (start, goal) = match snap_problem(&space, start, goal, options.limit_tolerance)? {
+            Ok(snapped) => snapped,
+            Err((status, violation)) => {
+                return Ok(PlannedPath {
+                    solution: Solution::failed(status),
+                    path: Vec::new(),
+                    simplify_time: Duration::ZERO,
+                    verify_time: Duration::ZERO,
+                    repaired_segments: 0,
+                    collision_checks: 0,
+                    limit_violation: Some(violation),
+                })
+            }
+        };
+        let (start, goal) = (start.as_slice(), &goal);
         let mut mv = DiscreteMotionValidator::new(space, self.checker(scene))
             .with_resolution(options.resolution)?;
         let solution =
@@ -230,6 +252,7 @@ impl PlanningRobot {
                         collision_checks: mv.collision_checks(),
                         solution: failed,
                         path: Vec::new(),
+                        limit_violation: None,
                     });
                 }
             }
@@ -241,6 +264,7 @@ impl PlanningRobot {
             collision_checks: mv.collision_checks(),
             solution,
             path,
+            limit_violation: None,
         })
     }
 }

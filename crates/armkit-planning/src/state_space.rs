@@ -208,6 +208,41 @@ impl JointSpace {
             })
     }
 
+    /// Moves every joint of `q` that lies outside its limits by at most `tolerance` [rad or m]
+    /// onto the limit (as MoveIt fixes a start state "slightly outside bounds"); continuous
+    /// joints are left alone. Returns how many joints moved, or the first joint farther out
+    /// (then `q` is unchanged). `q` must have the space's length.
+    pub fn snap_to_limits(
+        &self,
+        q: &mut [f64],
+        tolerance: f64,
+    ) -> std::result::Result<usize, LimitViolation> {
+        let mut moved = 0;
+        for (i, &v) in q.iter().enumerate() {
+            if self.continuous[i] || (v >= self.lower[i] && v <= self.upper[i]) {
+                continue;
+            }
+            // NaN fails both comparisons: it is outside by more than any tolerance.
+            if !(v >= self.lower[i] - tolerance && v <= self.upper[i] + tolerance) {
+                return Err(LimitViolation {
+                    joint: i,
+                    value: v,
+                    lower: self.lower[i],
+                    upper: self.upper[i],
+                });
+            }
+            moved += 1;
+        }
+        if moved > 0 {
+            for (i, v) in q.iter_mut().enumerate() {
+                if !self.continuous[i] {
+                    *v = v.clamp(self.lower[i], self.upper[i]);
+                }
+            }
+        }
+        Ok(moved)
+    }
+
     /// Checks length and finiteness (errors), not the limits (see [`JointSpace::contains`]).
     pub fn check(&self, what: &'static str, q: &[f64]) -> Result<()> {
         check_vector(what, q, self.dim())
@@ -218,6 +253,34 @@ impl JointSpace {
         (0..self.dim())
             .map(|i| (self.upper[i] - self.lower[i]) * self.weights[i].sqrt())
             .product()
+    }
+}
+
+/// How far outside its limits a start or goal may lie and still be planned from the limit
+/// \[rad or m\] (MoveIt's default for a start "slightly outside bounds" is of this order;
+/// MotionBenchMaker's Fetch problems put roll joints at ±π against limits written ±3.14159).
+pub const LIMIT_TOLERANCE: f64 = 1e-4;
+
+/// A joint value outside its limits by more than the tolerance.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct LimitViolation {
+    /// Joint index.
+    pub joint: usize,
+    /// The value [rad or m].
+    pub value: f64,
+    /// Lower limit [rad or m].
+    pub lower: f64,
+    /// Upper limit [rad or m].
+    pub upper: f64,
+}
+
+impl std::fmt::Display for LimitViolation {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        write!(
+            f,
+            "joint {} at {} lies outside its limits [{}, {}]",
+            self.joint, self.value, self.lower, self.upper
+        )
     }
 }
 

@@ -148,7 +148,9 @@ fn another_geometry_gets_another_key() {
     std::fs::create_dir_all(&dir).unwrap();
     let path = dir.join("grown.urdf");
     std::fs::write(&path, grown).unwrap();
-    let model = armkit_urdf::load_urdf(&path, &Default::default()).unwrap();
+    let model = armkit_urdf::load_urdf(&path, &Default::default())
+        .unwrap()
+        .model;
     let srdf = std::fs::read_to_string(mbm_dir().join("ur5.srdf")).unwrap();
     let arm = ArmGeometry::from_model(&model, Some(&srdf)).unwrap();
     SphereChecker::with_cache(&model, &arm, &scene, 8, Some(&cache)).unwrap();

@@ -31,7 +31,9 @@ fn rm65_urdf_path() -> PathBuf {
 
 /// RealMan's URDF as published (joint rotations of 1.5708 rad).
 fn rm65_vendor() -> Model {
-    load_urdf(&rm65_urdf_path(), &UrdfOptions::default()).unwrap()
+    load_urdf(&rm65_urdf_path(), &UrdfOptions::default())
+        .unwrap()
+        .model
 }
 
 /// RealMan's URDF with its `1.5708` literals read as π/2.
@@ -39,7 +41,9 @@ fn rm65_snapped() -> Model {
     let xml = std::fs::read_to_string(rm65_urdf_path()).unwrap();
     assert_eq!(xml.matches("1.5708").count(), 6);
     let exact = xml.replace("1.5708", &format!("{FRAC_PI_2:?}"));
-    parse_urdf(&exact, Path::new("."), &UrdfOptions::default()).unwrap()
+    parse_urdf(&exact, Path::new("."), &UrdfOptions::default())
+        .unwrap()
+        .model
 }
 
 /// example-robot-data's Panda up to the flange, `panda_link8`.
@@ -49,7 +53,7 @@ fn panda_arm() -> Model {
         tip: Some("panda_link8".into()),
         ..Default::default()
     };
-    load_urdf(&path, &options).unwrap()
+    load_urdf(&path, &options).unwrap().model
 }
 
 /// ‖got − expected‖∞ / ‖expected‖∞.

@@ -489,3 +489,79 @@ fn numeric_ik_rejects_bad_input() {
     let r = ik.solve(&model, &far, None, &mut q).unwrap();
     assert_ne!(r.status, NumericStatus::Converged);
 }
+
+/// `IkSolver::solve`, the one entry for every family: every solution it returns reaches the
+/// target; analytic families list every 2π-equivalent inside the limits on request; the
+/// numeric solver returns distinct solutions from several starts; failures are statuses.
+#[test]
+fn solve_answers_every_family_with_a_status() {
+    use armkit::ik::{IkQuery, IkStatus};
+    let mut rng = ChaCha8Rng::seed_from_u64(29);
+    for name in ["ur5e", "rm65", "panda"] {
+        let model = preset(name).unwrap();
+        let mut data = Data::new(&model);
+        let mut solver = IkSolver::new(&model, model.tip_frame).unwrap();
+        for _ in 0..5 {
+            let q = random_q(&model, &mut rng);
+            let target = fk(&model, &mut data, &q);
+            let query = IkQuery {
+                seed: Some(&q),
+                all_equivalents: true,
+                numeric_starts: 8,
+            };
+            let status = solver.solve(&model, &target, &query).unwrap();
+            let IkStatus::Solved {
+                solutions,
+                singular,
+                ..
+            } = &status
+            else {
+                panic!("{name}: {status:?}");
+            };
+            assert_eq!(solutions.len(), singular.len());
+            assert!(!solutions.is_empty());
+            for s in solutions {
+                let (dp, dr) = pose_error(&fk(&model, &mut data, s), &target);
+                assert!(dp < 1e-5 && dr < 1e-5, "{name}: {dp} {dr}");
+                for (v, j) in s.iter().zip(&model.joints) {
+                    assert!(*v >= j.limits.lower - 1e-9 && *v <= j.limits.upper + 1e-9);
+                }
+            }
+            for (i, a) in solutions.iter().enumerate() {
+                assert!(
+                    solutions[..i].iter().all(|b| a != b),
+                    "{name}: duplicate solution"
+                );
+            }
+            if name == "panda" {
+                // Distinct modulo 2π, from several starts.
+                for (i, a) in solutions.iter().enumerate() {
+                    assert!(solutions[..i].iter().all(|b| !same_modulo_tau(a, b, 1e-4)));
+                }
+            } else {
+                // The seed's own configuration is among the equivalents, nearest first.
+                assert!(same_modulo_tau(&solutions[0], &q, 1e-6) || solutions[0] == q);
+            }
+        }
+        let far = Se3::new(
+            nalgebra::Matrix3::identity(),
+            nalgebra::Vector3::new(5.0, 0.0, 0.0),
+        );
+        let status = solver.solve(&model, &far, &IkQuery::default()).unwrap();
+        assert!(status.solutions().is_empty());
+        let expected = if name == "panda" {
+            "not_converged"
+        } else {
+            "unreachable"
+        };
+        assert_eq!(status.name(), expected, "{name}");
+        let bad = IkQuery {
+            seed: Some(&[0.0, 1.0]),
+            ..IkQuery::default()
+        };
+        assert!(
+            solver.solve(&model, &far, &bad).is_err(),
+            "{name}: a seed of two values"
+        );
+    }
+}
