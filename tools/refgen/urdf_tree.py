@@ -6,7 +6,8 @@ Run: ~/.cache/armkit-pinbench/venv/bin/python tools/refgen/urdf_tree.py
 Copies example-robot-data's solo_description/robots/solo.urdf unmodified to
 tests/fixtures/robots/solo/solo.urdf (no meshes: the URDF still names them under package://), and
 writes tests/fixtures/urdf_tree_solo.json:
-  joints:  joint names in q order (pinocchio's: depth first from the root, children in file order)
+  joints:  joint names in q order (pinocchio's: depth first from the root, a link's children in
+           the order of their joints' names, as urdfdom sorts them; for Solo also file order)
   links:   names of every link (pinocchio BODY frame), file order
   cases:   10 configurations (seed 23, uniform in [-pi, pi]), each with q and, per link,
            world_T_link as a row-major 4x4.

@@ -14,7 +14,7 @@ fn fixtures() -> PathBuf {
 pub fn ur5() -> Model {
     let dir = fixtures().join("ur5");
     let options = UrdfOptions {
-        package_dir: Some(dir.clone()),
+        package_dirs: vec![dir.clone()],
         tip: Some("tool0".into()),
         ..Default::default()
     };
@@ -27,7 +27,7 @@ pub fn ur5() -> Model {
 pub fn panda() -> Model {
     let dir = fixtures().join("panda");
     let options = UrdfOptions {
-        package_dir: Some(dir.clone()),
+        package_dirs: vec![dir.clone()],
         lock: vec!["panda_finger_joint1".into(), "panda_finger_joint2".into()],
         ..Default::default()
     };

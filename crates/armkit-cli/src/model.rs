@@ -2,7 +2,7 @@
 //!
 //! Output: `joints` in q order (`name`, `type`, `axis` in the joint frame, `limits` {`lower`,
 //! `upper` [rad or m], `velocity` [rad/s or m/s], `effort` [N·m or N]} with unbounded limits as
-//! `null`, `mimic`: always `null` (mimic joints are refused or loaded as independent joints));
+//! `null`, `mimic`: always `null`, mimic joints being loaded as independent joints with a warning);
 //! `frames` (`name`, `kind`: `body` / `joint` / `fixed_joint` / `user`, `parent_joint`: the moving
 //! joint the frame moves with, `null` on the base); `total_mass` \[kg\] of the moving bodies
 //! (links fixed to the base are not part of the model's dynamics); `inertials`, one per moving

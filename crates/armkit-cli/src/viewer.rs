@@ -800,7 +800,7 @@ pub(crate) mod tests {
             .find(|p| p.extension().is_some_and(|e| e == "urdf"))
             .unwrap();
         let options = armkit_urdf::UrdfOptions {
-            package_dir: Some(root.clone()),
+            package_dirs: vec![root.clone()],
             ..Default::default()
         };
         let model = armkit_urdf::load_urdf(&urdf, &options).unwrap().model;
@@ -831,7 +831,7 @@ pub(crate) mod tests {
             robot: crate::robot::RobotArgs {
                 robot: "ur5e".into(),
                 tip: None,
-                package_dir: None,
+                package_dir: Vec::new(),
                 lock: Vec::new(),
             },
             path: Some(dir.join("traj.json")),

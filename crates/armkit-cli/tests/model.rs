@@ -12,6 +12,7 @@ fn fixtures() -> String {
 fn armkit(args: &[&str]) -> (i32, String, String) {
     let out = Command::new(env!("CARGO_BIN_EXE_armkit"))
         .args(args)
+        .env_remove("ROS_PACKAGE_PATH")
         .output()
         .unwrap();
     (
@@ -180,6 +181,97 @@ fn missing_collision_mesh_fails_check_but_not_model() {
             "mesh 'package://pkg/l1.stl' not found (tried {pkgs}/pkg/l1.stl, {pkgs}/l1.stl)"
         )),
         "{err}"
+    );
+    std::fs::remove_dir_all(&dir).unwrap();
+}
+
+/// A link and a joint called `gripper` (as z1.urdf's `gripperStator`, so100.urdf's `gripper`):
+/// the link sits 0.1 m above the arm's joint, the joint `gripper` leads from it 0.2 m further.
+const SHARED_NAME: &str = r#"<robot name="r">
+  <link name="base"/><link name="arm"/><link name="gripper"/><link name="tip_link"/>
+  <joint name="j1" type="revolute"><parent link="base"/><child link="arm"/>
+    <axis xyz="0 0 1"/><limit lower="-1" upper="1" effort="1" velocity="1"/></joint>
+  <joint name="mount" type="fixed"><parent link="arm"/><child link="gripper"/>
+    <origin xyz="0 0 0.1"/></joint>
+  <joint name="gripper" type="fixed"><parent link="gripper"/><child link="tip_link"/>
+    <origin xyz="0 0 0.2"/></joint>
+</robot>"#;
+
+#[test]
+fn a_link_and_a_joint_sharing_a_name_keep_both_frames() {
+    let dir = std::env::temp_dir().join(format!("armkit-shared-name-{}", std::process::id()));
+    std::fs::create_dir_all(&dir).unwrap();
+    let urdf = dir.join("r.urdf");
+    std::fs::write(&urdf, SHARED_NAME).unwrap();
+    let urdf = urdf.to_str().unwrap();
+
+    let (code, out, err) = armkit(&["model", "--robot", urdf]);
+    assert_eq!(code, 0, "{err}");
+    let v: Value = serde_json::from_str(&out).unwrap();
+    let kinds: Vec<&str> = v["frames"]
+        .as_array()
+        .unwrap()
+        .iter()
+        .filter(|f| f["name"] == "gripper")
+        .map(|f| f["kind"].as_str().unwrap())
+        .collect();
+    assert_eq!(kinds, ["body", "fixed_joint"]);
+
+    let z = |frame: &str| {
+        let (code, out, err) = armkit(&["fk", "--robot", urdf, "--q", "0", "--frame", frame]);
+        assert_eq!(code, 0, "{err}");
+        let v: Value = serde_json::from_str(&out).unwrap();
+        assert_eq!(v["frame"], "gripper");
+        v["position"][2].as_f64().unwrap()
+    };
+    assert!((z("gripper") - 0.1).abs() < 1e-12, "the link");
+    assert!((z("joint:gripper") - 0.3).abs() < 1e-12, "the joint");
+    let (code, _, err) = armkit(&["fk", "--robot", urdf, "--q", "0", "--frame", "joint:arm"]);
+    assert_eq!(code, 1);
+    assert!(err.contains("'arm'"), "{err}");
+    std::fs::remove_dir_all(&dir).unwrap();
+}
+
+#[test]
+fn package_uris_resolve_through_every_package_dir_then_ros_package_path() {
+    let dir = std::env::temp_dir().join(format!("armkit-pkg-test-{}", std::process::id()));
+    let found = dir.join("ws/src");
+    std::fs::create_dir_all(found.join("pkg/meshes")).unwrap();
+    std::fs::write(found.join("pkg/meshes/l1.stl"), b"").unwrap();
+    let urdf = dir.join("r.urdf");
+    std::fs::write(
+        &urdf,
+        r#"<robot name="r"><link name="base"/>
+  <link name="l1"><collision><geometry><mesh filename="package://pkg/meshes/l1.stl"/></geometry></collision></link>
+  <joint name="j1" type="continuous"><parent link="base"/><child link="l1"/></joint></robot>"#,
+    )
+    .unwrap();
+    let (urdf, found) = (urdf.to_str().unwrap(), found.to_str().unwrap());
+    let empty = dir.join("empty");
+    let empty = empty.to_str().unwrap();
+    let warnings = |args: &[&str], ros: Option<String>| {
+        let mut cmd = Command::new(env!("CARGO_BIN_EXE_armkit"));
+        cmd.args(["model", "--robot", urdf]).args(args);
+        match ros {
+            Some(v) => cmd.env("ROS_PACKAGE_PATH", v),
+            None => cmd.env_remove("ROS_PACKAGE_PATH"),
+        };
+        let out = cmd.output().unwrap();
+        assert!(out.status.success());
+        let v: Value = serde_json::from_slice(&out.stdout).unwrap();
+        v["warnings"].as_array().unwrap().len()
+    };
+    assert_eq!(warnings(&["--package-dir", empty], None), 1);
+    assert_eq!(
+        warnings(&["--package-dir", empty, "--package-dir", found], None),
+        0
+    );
+    assert_eq!(
+        warnings(
+            &["--package-dir", empty],
+            Some(format!("/nonexistent:{found}"))
+        ),
+        0
     );
     std::fs::remove_dir_all(&dir).unwrap();
 }

@@ -24,10 +24,10 @@ pub enum LoadError {
         robot: String,
     },
     /// The file is a xacro macro file, not a URDF.
-    #[error("{} is a xacro file, not a URDF: expand it first with `xacro {} > {}`", .path.display(), .path.display(), expanded_name(.path))]
+    #[error("{}", xacro_message(.path.as_deref()))]
     Xacro {
-        /// The file.
-        path: PathBuf,
+        /// The file (`None` for URDF text given directly).
+        path: Option<PathBuf>,
     },
     /// A mesh that collision geometry needs was found under none of the paths its URI resolves
     /// to.
@@ -51,13 +51,17 @@ pub enum LoadError {
         /// Its type.
         kind: String,
     },
-    /// A `<mimic>` joint is left in the model.
-    #[error("joint '{joint}' mimics '{mimicked}': mimic joints are not supported; drop it with --tip or fix it with --lock {joint}")]
-    Mimic {
-        /// The mimic joint.
+    /// The joints to lock name a joint the URDF does not have.
+    #[error("the joints to lock name unknown joint '{joint}'")]
+    UnknownLockedJoint {
+        /// The joint.
         joint: String,
-        /// The joint it follows.
-        mimicked: String,
+    },
+    /// The tip names a link the URDF does not have.
+    #[error("the tip names unknown link '{link}'")]
+    UnknownTipLink {
+        /// The link.
+        link: String,
     },
     /// The TOML DH file is malformed.
     #[error("malformed DH file: {0}")]
@@ -65,6 +69,20 @@ pub enum LoadError {
     /// The model built from the file is invalid.
     #[error(transparent)]
     Model(#[from] armkit::Error),
+}
+
+fn xacro_message(path: Option<&Path>) -> String {
+    match path {
+        Some(p) => format!(
+            "{} is a xacro file, not a URDF: expand it first with `xacro {} > {}`",
+            p.display(),
+            p.display(),
+            expanded_name(p)
+        ),
+        None => "the text is a xacro file, not a URDF: expand it first with \
+                 `xacro robot.urdf.xacro > robot.urdf`"
+            .into(),
+    }
 }
 
 /// `robot.urdf.xacro` → `robot.urdf`, `robot.xacro` → `robot.urdf`.

@@ -6,11 +6,12 @@ mod dh_file;
 mod error;
 mod loaded;
 mod urdf;
+mod xml;
 
 pub use dh_file::{load_dh_toml, parse_dh_toml};
 pub use error::LoadError;
 pub use loaded::{LoadWarning, LoadedModel};
-pub use urdf::{load_urdf, parse_urdf, UrdfOptions};
+pub use urdf::{load_urdf, parse_urdf, ros_package_path, UrdfOptions};
 
 use std::path::Path;
 

@@ -63,6 +63,22 @@ pub enum LoadWarning {
         /// Whether it is collision geometry (else visual).
         collision: bool,
     },
+    /// A link's inertia is not physically consistent (not positive semi-definite, or its
+    /// principal moments violate the triangle inequality); it is kept as given, as pinocchio
+    /// keeps it.
+    NonPhysicalInertia {
+        /// The link.
+        link: String,
+        /// What is wrong.
+        reason: String,
+    },
+    /// A `<mimic>` joint, loaded as an independent joint (pinocchio's default).
+    MimicIndependent {
+        /// The mimic joint.
+        joint: String,
+        /// The joint it follows in the URDF.
+        mimicked: String,
+    },
 }
 
 impl fmt::Display for LoadWarning {
@@ -80,6 +96,15 @@ impl fmt::Display for LoadWarning {
                     "link '{link}': {} mesh '{filename}' not found (tried {})",
                     if *collision { "collision" } else { "visual" },
                     tried.join(", ")
+                )
+            }
+            LoadWarning::NonPhysicalInertia { link, reason } => {
+                write!(f, "link '{link}': {reason} (kept as given)")
+            }
+            LoadWarning::MimicIndependent { joint, mimicked } => {
+                write!(
+                    f,
+                    "mimic joint {joint} follows {mimicked} (loaded as independent)"
                 )
             }
         }

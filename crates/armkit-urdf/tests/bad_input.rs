@@ -2,7 +2,7 @@
 
 use std::path::Path;
 
-use armkit_urdf::{parse_dh_toml, parse_urdf, LoadError, UrdfOptions};
+use armkit_urdf::{parse_dh_toml, parse_urdf, LoadError, LoadWarning, UrdfOptions};
 
 fn load(xml: &str) -> Result<armkit::Model, LoadError> {
     parse_urdf(xml, Path::new("."), &UrdfOptions::default()).map(|l| l.model)
@@ -66,16 +66,41 @@ fn not_xml() {
 }
 
 #[test]
-fn non_positive_definite_inertia() {
-    let xml = GOOD.replace(
-        r#"<link name="l1"/>"#,
-        r#"<link name="l1"><inertial><mass value="1"/><inertia ixx="1" iyy="-1" izz="1" ixy="0" ixz="0" iyz="0"/></inertial></link>"#,
-    );
-    let err = load(&xml).unwrap_err();
-    assert!(
-        err.to_string().contains("l1") && err.to_string().contains("inertia"),
-        "{err}"
-    );
+fn inconsistent_inertia_is_a_warning_nan_or_negative_mass_an_error() {
+    let with = |inertial: &str| {
+        GOOD.replace(
+            r#"<link name="l1"/>"#,
+            &format!(r#"<link name="l1"><inertial>{inertial}</inertial></link>"#),
+        )
+    };
+    // Not positive semi-definite: kept, as pinocchio keeps it.
+    let xml =
+        with(r#"<mass value="1"/><inertia ixx="1" iyy="-1" izz="1" ixy="0" ixz="0" iyz="0"/>"#);
+    let loaded = parse_urdf(&xml, Path::new("."), &UrdfOptions::default()).unwrap();
+    assert_eq!(loaded.model.inertias[0].mass, 1.0);
+    assert!(matches!(
+        &loaded.warnings[..],
+        [LoadWarning::NonPhysicalInertia { link, .. }] if link == "l1"
+    ));
+    assert!(loaded.warnings[0]
+        .to_string()
+        .contains("not positive semi-definite"));
+    // Triangle inequality violated: kept.
+    let xml =
+        with(r#"<mass value="1"/><inertia ixx="1" iyy="1" izz="3" ixy="0" ixz="0" iyz="0"/>"#);
+    let loaded = parse_urdf(&xml, Path::new("."), &UrdfOptions::default()).unwrap();
+    assert!(loaded.warnings[0].to_string().contains("triangle"));
+    // Negative or NaN mass: refused, naming the link.
+    for mass in ["-1", "NaN"] {
+        let xml = with(&format!(
+            r#"<mass value="{mass}"/><inertia ixx="1" iyy="1" izz="1" ixy="0" ixz="0" iyz="0"/>"#
+        ));
+        let err = load(&xml).unwrap_err();
+        assert!(
+            matches!(&err, LoadError::Model(armkit::Error::InvalidInertia { link, .. }) if link == "l1"),
+            "{err}"
+        );
+    }
 }
 
 #[test]

@@ -16,7 +16,7 @@ use rand_chacha::ChaCha8Rng;
 fn ur5_urdf() -> Model {
     let fixtures = PathBuf::from(env!("CARGO_MANIFEST_DIR")).join("../../tests/fixtures");
     let options = UrdfOptions {
-        package_dir: Some(fixtures.join("robots/ur5")),
+        package_dirs: vec![fixtures.join("robots/ur5")],
         ..Default::default()
     };
     load_urdf(

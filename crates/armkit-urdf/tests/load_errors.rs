@@ -41,7 +41,7 @@ fn xacro_file_says_to_expand_it() {
     .unwrap();
     let err = load_robot(xacro.to_str().unwrap(), &UrdfOptions::default()).unwrap_err();
     assert!(
-        matches!(&err, LoadError::Xacro { path } if *path == xacro),
+        matches!(&err, LoadError::Xacro { path } if path.as_deref() == Some(xacro.as_path())),
         "{err:?}"
     );
     let text = err.to_string();
@@ -57,7 +57,7 @@ fn xacro_file_says_to_expand_it() {
     std::fs::copy(&xacro, &urdf).unwrap();
     let err = load_urdf(&urdf, &UrdfOptions::default()).unwrap_err();
     assert!(
-        matches!(&err, LoadError::Xacro { path } if *path == urdf),
+        matches!(&err, LoadError::Xacro { path } if path.as_deref() == Some(urdf.as_path())),
         "{err:?}"
     );
     std::fs::remove_dir_all(&dir).unwrap();
@@ -76,7 +76,7 @@ const MESH_URDF: &str = r#"<robot name="r">
 fn missing_collision_mesh_names_every_path_tried() {
     let root = Path::new("/nonexistent/pkgs");
     let options = UrdfOptions {
-        package_dir: Some(root.into()),
+        package_dirs: vec![root.into()],
         ..Default::default()
     };
     // Kinematics loads; the missing meshes are warnings.
@@ -118,7 +118,7 @@ fn found_collision_mesh_is_not_an_error() {
     std::fs::create_dir_all(dir.join("meshes")).unwrap();
     std::fs::write(dir.join("meshes/l1.stl"), b"").unwrap();
     let options = UrdfOptions {
-        package_dir: Some(dir.clone()),
+        package_dirs: vec![dir.clone()],
         ..Default::default()
     };
     let loaded = parse_urdf(MESH_URDF, Path::new("."), &options).unwrap();

@@ -78,7 +78,7 @@ fn check(model: &Model, fixture: &str) {
 fn ur5_urdf_dynamics_match_pinocchio() {
     let path = fixtures().join("robots/ur5/ur_description/urdf/ur5_robot.urdf");
     let options = UrdfOptions {
-        package_dir: Some(fixtures().join("robots/ur5")),
+        package_dirs: vec![fixtures().join("robots/ur5")],
         ..Default::default()
     };
     check(
@@ -91,7 +91,7 @@ fn ur5_urdf_dynamics_match_pinocchio() {
 fn panda_urdf_dynamics_match_pinocchio() {
     let path = fixtures().join("robots/panda/panda_description/urdf/panda.urdf");
     let options = UrdfOptions {
-        package_dir: Some(fixtures().join("robots/panda")),
+        package_dirs: vec![fixtures().join("robots/panda")],
         lock: vec!["panda_finger_joint1".into(), "panda_finger_joint2".into()],
         ..Default::default()
     };

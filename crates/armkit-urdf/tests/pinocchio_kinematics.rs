@@ -5,7 +5,7 @@ use std::path::PathBuf;
 
 use armkit::kinematics::{forward_kinematics, frame_jacobian, frame_placement, ReferenceFrame};
 use armkit::{Data, Model};
-use armkit_urdf::{load_urdf, UrdfOptions};
+use armkit_urdf::{load_urdf, LoadWarning, UrdfOptions};
 use serde_json::Value;
 
 fn fixtures() -> PathBuf {
@@ -80,7 +80,7 @@ fn check(model: &Model, fixture: &str) {
 #[test]
 fn ur5_urdf_matches_pinocchio() {
     let options = UrdfOptions {
-        package_dir: Some(fixtures().join("robots/ur5")),
+        package_dirs: vec![fixtures().join("robots/ur5")],
         ..Default::default()
     };
     let path = fixtures().join("robots/ur5/ur_description/urdf/ur5_robot.urdf");
@@ -92,7 +92,7 @@ fn ur5_urdf_matches_pinocchio() {
 #[test]
 fn panda_urdf_with_locked_fingers_matches_pinocchio() {
     let options = UrdfOptions {
-        package_dir: Some(fixtures().join("robots/panda")),
+        package_dirs: vec![fixtures().join("robots/panda")],
         lock: vec!["panda_finger_joint1".into(), "panda_finger_joint2".into()],
         ..Default::default()
     };
@@ -105,7 +105,7 @@ fn panda_urdf_with_locked_fingers_matches_pinocchio() {
 #[test]
 fn panda_urdf_cut_at_tip_matches_pinocchio() {
     let options = UrdfOptions {
-        package_dir: Some(fixtures().join("robots/panda")),
+        package_dirs: vec![fixtures().join("robots/panda")],
         tip: Some("panda_hand_tcp".into()),
         ..Default::default()
     };
@@ -117,8 +117,18 @@ fn panda_urdf_cut_at_tip_matches_pinocchio() {
 }
 
 #[test]
-fn panda_urdf_with_mimic_finger_is_refused() {
+fn panda_urdf_mimic_finger_loads_as_an_independent_joint() {
     let path = fixtures().join("robots/panda/panda_description/urdf/panda.urdf");
-    let err = load_urdf(&path, &UrdfOptions::default()).unwrap_err();
-    assert!(err.to_string().contains("mimic"), "{err}");
+    let loaded = load_urdf(&path, &UrdfOptions::default()).unwrap();
+    assert_eq!(loaded.model.nv(), 9);
+    let mimic: Vec<String> = loaded
+        .warnings
+        .iter()
+        .filter(|w| matches!(w, LoadWarning::MimicIndependent { .. }))
+        .map(ToString::to_string)
+        .collect();
+    assert_eq!(
+        mimic,
+        ["mimic joint panda_finger_joint2 follows panda_finger_joint1 (loaded as independent)"]
+    );
 }

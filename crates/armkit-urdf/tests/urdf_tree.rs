@@ -35,7 +35,7 @@ fn solo_joint_order_and_link_poses_match_pinocchio() {
 
     let joints: Vec<&str> = model.joints.iter().map(|j| j.name.as_str()).collect();
     assert_eq!(joints, strings(&fx["joints"]));
-    // Depth first: each leg's knee follows its hip.
+    // Depth first: each leg's knee follows its hip (file order and name order agree here).
     assert_eq!(&joints[..4], ["FL_HFE", "FL_KFE", "FR_HFE", "FR_KFE"]);
 
     let links = strings(&fx["links"]);
@@ -70,4 +70,25 @@ fn solo_joint_order_and_link_poses_match_pinocchio() {
         }
     }
     assert!(worst < 1e-9, "worst deviation {worst:e}");
+}
+
+/// urdfdom keeps joints in a map sorted by name and pinocchio visits a link's children in that
+/// order (checked against pinocchio on example-robot-data by `tests/urdf_corpus.rs`): here the
+/// `b_*` leg comes first in the file, the `a_*` leg first in q.
+#[test]
+fn children_are_visited_in_joint_name_order() {
+    let xml = r#"<robot name="r"><link name="base"/>
+      <link name="b1"/><link name="b2"/><link name="a1"/><link name="a2"/>
+      <joint name="b_hip" type="continuous"><parent link="base"/><child link="b1"/></joint>
+      <joint name="b_knee" type="continuous"><parent link="b1"/><child link="b2"/></joint>
+      <joint name="a_hip" type="continuous"><parent link="base"/><child link="a1"/></joint>
+      <joint name="a_knee" type="continuous"><parent link="a1"/><child link="a2"/></joint>
+    </robot>"#;
+    let model = armkit_urdf::parse_urdf(xml, std::path::Path::new("."), &UrdfOptions::default())
+        .unwrap()
+        .model;
+    let joints: Vec<&str> = model.joints.iter().map(|j| j.name.as_str()).collect();
+    assert_eq!(joints, ["a_hip", "a_knee", "b_hip", "b_knee"]);
+    assert_eq!(model.joints[1].parent, Some(0));
+    assert_eq!(model.joints[3].parent, Some(2));
 }

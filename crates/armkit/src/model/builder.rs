@@ -97,7 +97,9 @@ impl ModelBuilder {
         Ok(id)
     }
 
-    /// Adds a named frame attached to `parent` (`None` = base) at `joint_t_frame`.
+    /// Adds a named frame attached to `parent` (`None` = base) at `joint_t_frame`. Names are
+    /// unique among body frames and among joint frames (moving and fixed); a body and a joint
+    /// frame may share one (a URDF link named like a joint).
     pub fn add_frame(
         &mut self,
         name: &str,
@@ -106,7 +108,17 @@ impl ModelBuilder {
         kind: FrameKind,
     ) -> Result<usize, Error> {
         check_se3(&format!("frame '{name}'"), &placement)?;
-        if self.model.frames.iter().any(|f| f.name == name) {
+        let group = |k: FrameKind| match k {
+            FrameKind::Joint | FrameKind::Fixed => 0,
+            FrameKind::Link => 1,
+            FrameKind::Operational => 2,
+        };
+        if self
+            .model
+            .frames
+            .iter()
+            .any(|f| f.name == name && group(f.kind) == group(kind))
+        {
             return Err(Error::InvalidModel {
                 reason: format!("duplicate frame name '{name}'"),
             });
@@ -121,7 +133,8 @@ impl ModelBuilder {
     }
 
     /// Adds a body's inertia, given in the frame `joint_t_body` of joint `parent`, to that joint's
-    /// body (bodies on the base are ignored: they never move). `link` names it in errors.
+    /// body (bodies on the base are ignored: they never move). `link` names it in errors; an
+    /// inertia that is not physically consistent ([`Inertia::check`]) is refused.
     pub fn add_inertia(
         &mut self,
         link: &str,
@@ -133,12 +146,37 @@ impl ModelBuilder {
             link: link.into(),
             reason,
         })?;
+        self.merge_inertia(parent, joint_t_body, inertia);
+        Ok(())
+    }
+
+    /// [`ModelBuilder::add_inertia`] that refuses only non-finite values and negative masses
+    /// ([`Inertia::check_finite`]), as pinocchio does: an inertia that is otherwise not
+    /// physically consistent is added, and the violation returned.
+    pub fn add_inertia_lenient(
+        &mut self,
+        link: &str,
+        parent: Option<usize>,
+        joint_t_body: &Se3,
+        inertia: Inertia,
+    ) -> Result<Option<String>, Error> {
+        inertia
+            .check_finite()
+            .map_err(|reason| Error::InvalidInertia {
+                link: link.into(),
+                reason,
+            })?;
+        let violation = inertia.check().err();
+        self.merge_inertia(parent, joint_t_body, inertia);
+        Ok(violation)
+    }
+
+    fn merge_inertia(&mut self, parent: Option<usize>, joint_t_body: &Se3, inertia: Inertia) {
         if let Some(j) = parent {
             let merged = self.model.inertias[j] + inertia.transformed(joint_t_body);
             self.model.inertias[j] = merged;
             self.model.has_inertias = true;
         }
-        Ok(())
     }
 
     /// Adds a collision element.
@@ -161,11 +199,12 @@ impl ModelBuilder {
         self.tip = Some(frame.into());
     }
 
-    /// Finishes the model.
+    /// Finishes the model. A model without moving joints (every link fixed to the base) is
+    /// valid, as in pinocchio; it needs at least one frame.
     pub fn build(mut self) -> Result<Model, Error> {
-        if self.model.joints.is_empty() {
+        if self.model.frames.is_empty() {
             return Err(Error::InvalidModel {
-                reason: "the model has no moving joint".into(),
+                reason: "the model has no frame".into(),
             });
         }
         self.model.translation_only = self

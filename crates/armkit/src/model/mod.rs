@@ -232,11 +232,21 @@ impl Model {
         self.joints.len()
     }
 
-    /// Index of the frame called `name`.
+    /// Index of the frame called `name`; where a body frame and a joint frame share the name
+    /// (a URDF link named like a joint), the body frame.
     pub fn frame_id(&self, name: &str) -> Result<usize, Error> {
         self.frames
             .iter()
-            .position(|f| f.name == name)
+            .position(|f| f.name == name && f.kind == FrameKind::Link)
+            .or_else(|| self.frames.iter().position(|f| f.name == name))
+            .ok_or_else(|| Error::UnknownFrame { name: name.into() })
+    }
+
+    /// Index of the joint frame (of a moving or a fixed joint) called `name`.
+    pub fn joint_frame_id(&self, name: &str) -> Result<usize, Error> {
+        self.frames
+            .iter()
+            .position(|f| f.name == name && matches!(f.kind, FrameKind::Joint | FrameKind::Fixed))
             .ok_or_else(|| Error::UnknownFrame { name: name.into() })
     }
 

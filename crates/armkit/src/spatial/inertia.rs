@@ -41,10 +41,9 @@ impl Inertia {
         Self::new(0.0, Vector3::zeros(), Matrix3::zeros())
     }
 
-    /// Checks that the inertia is physically consistent: finite, non-negative mass, symmetric
-    /// rotational inertia whose eigenvalues are non-negative and satisfy the triangle inequality.
-    /// Returns a description of the first violation.
-    pub fn check(&self) -> Result<(), String> {
+    /// Checks that the inertia is usable at all: finite mass, centre of mass and inertia, and
+    /// a non-negative mass. Returns a description of the violation.
+    pub fn check_finite(&self) -> Result<(), String> {
         if !self.mass.is_finite()
             || self.com.iter().any(|v| !v.is_finite())
             || self.inertia_com.iter().any(|v| !v.is_finite())
@@ -54,6 +53,14 @@ impl Inertia {
         if self.mass < 0.0 {
             return Err(format!("negative mass {}", self.mass));
         }
+        Ok(())
+    }
+
+    /// Checks that the inertia is physically consistent: [`Inertia::check_finite`], and a
+    /// symmetric rotational inertia whose eigenvalues are non-negative and satisfy the triangle
+    /// inequality. Returns a description of the first violation.
+    pub fn check(&self) -> Result<(), String> {
+        self.check_finite()?;
         let i = &self.inertia_com;
         let asym = (i - i.transpose()).amax();
         if asym > 1e-9 * i.amax().max(1.0) {
