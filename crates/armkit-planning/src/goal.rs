@@ -68,6 +68,10 @@ impl Goal {
     }
 }
 
+/// A problem moved onto the joint limits (start, goals), or why it cannot be planned (the
+/// status and the joint beyond the tolerance).
+pub type Snapped = std::result::Result<(Vec<f64>, Goal), (Status, LimitViolation)>;
+
 /// A problem whose start or goals lie slightly outside the joint limits, moved onto them
 /// ([`JointSpace::snap_to_limits`] with `tolerance`). A start farther out gives
 /// [`Status::InvalidStart`] and the violation. A goal farther out is kept as it is (so goal
@@ -78,7 +82,7 @@ pub fn snap_problem(
     start: &[f64],
     goal: &Goal,
     tolerance: f64,
-) -> Result<std::result::Result<(Vec<f64>, Goal), (Status, LimitViolation)>> {
+) -> Result<Snapped> {
     space.check("start", start)?;
     let mut snapped_start = start.to_vec();
     if let Err(v) = space.snap_to_limits(&mut snapped_start, tolerance) {

@@ -24,7 +24,7 @@ pub mod termination;
 pub mod validity;
 
 pub use error::{PlanningError, Result};
-pub use goal::{snap_problem, Goal, InverseKinematics};
+pub use goal::{snap_problem, Goal, InverseKinematics, Snapped};
 pub use motion::{
     first_violation, path_length, DiscreteMotionValidator, MotionValidator, PathViolation,
     DEFAULT_RESOLUTION,

@@ -20,7 +20,10 @@ fn snapping_moves_values_within_the_tolerance_onto_the_limit() {
     assert_eq!(space.snap_to_limits(&mut inside, LIMIT_TOLERANCE), Ok(0));
     let mut far = vec![0.0, 2.0 + 1e-2];
     let v = space.snap_to_limits(&mut far, LIMIT_TOLERANCE).unwrap_err();
-    assert_eq!((v.joint, v.value, v.lower, v.upper), (1, 2.0 + 1e-2, -2.0, 2.0));
+    assert_eq!(
+        (v.joint, v.value, v.lower, v.upper),
+        (1, 2.0 + 1e-2, -2.0, 2.0)
+    );
     assert_eq!(far, vec![0.0, 2.0 + 1e-2], "unchanged when refused");
     assert!(v.to_string().contains("joint 1"));
     let mut nan = vec![f64::NAN, 0.0];
@@ -37,7 +40,10 @@ fn snapping_moves_values_within_the_tolerance_onto_the_limit() {
         .unwrap()
         .unwrap_err();
     assert_eq!((status, v.joint), (Status::InvalidGoal, 0));
-    assert!(snap_problem(&space, &[0.0], &none, LIMIT_TOLERANCE).is_err(), "wrong length");
+    assert!(
+        snap_problem(&space, &[0.0], &none, LIMIT_TOLERANCE).is_err(),
+        "wrong length"
+    );
 }
 
 #[test]
@@ -45,7 +51,11 @@ fn a_start_just_outside_a_limit_is_planned_from_the_limit() {
     let m = mbm();
     let p = &m.problems["problems"]["table_pick"][0];
     let q = |v: &serde_json::Value| -> Vec<f64> {
-        v.as_array().unwrap().iter().map(|x| x.as_f64().unwrap()).collect()
+        v.as_array()
+            .unwrap()
+            .iter()
+            .map(|x| x.as_f64().unwrap())
+            .collect()
     };
     let scene = Scene::from_mbm_value(p, &common::mbm_dir()).unwrap();
     let robot = PlanningRobot::new(&m.model, m.arm.clone(), None).unwrap();
