@@ -226,7 +226,11 @@ impl AdmittanceStack {
             w = Vector6::new(f.x, f.y, f.z, t.x, t.y, t.z);
         }
         let goal = *self.admittance.step(&w)?;
+        let previous = self.common.previous_goal;
         self.common.map(goal)?;
+        // Anti-windup: the controller continues from the rate-limited goal.
+        self.admittance
+            .follow_commanded(&previous, &self.common.previous_goal)?;
         Ok(None)
     }
 

@@ -299,6 +299,57 @@ impl AdmittanceController {
         Ok(&self.world_t_goal)
     }
 
+    /// Anti-windup: the goal the arm was actually commanded after this cycle's step,
+    /// `world_t_commanded` (rate-limited downstream), reached from `world_t_previous` (last
+    /// cycle's command) in one period. When it falls short of the controller's goal, the goal
+    /// moves back to it, the shortfall leaves the displacement, and the velocity becomes the
+    /// commanded one, so the controller's state cannot run ahead of the arm and the arm stops
+    /// within the damped response of the commanded velocity once the push ends (not at a goal
+    /// that kept integrating while the command was clamped).
+    pub fn follow_commanded(
+        &mut self,
+        world_t_previous: &Se3,
+        world_t_commanded: &Se3,
+    ) -> Result<(), ControlError> {
+        check_finite(
+            "world_t_commanded",
+            world_t_commanded
+                .rotation
+                .iter()
+                .chain(world_t_commanded.translation.iter()),
+        )?;
+        let goal = &self.world_t_goal;
+        let linear: Vector3<f64> = goal.translation - world_t_commanded.translation;
+        let angular = so3::log(&(goal.rotation * world_t_commanded.rotation.transpose()));
+        if linear.norm_squared() + angular.norm_squared() == 0.0 {
+            return Ok(());
+        }
+        let h = self.period;
+        let v_linear = (world_t_commanded.translation - world_t_previous.translation) / h;
+        let v_angular =
+            so3::log(&(world_t_commanded.rotation * world_t_previous.rotation.transpose())) / h;
+        // Base-frame quantities into the control frame.
+        let (linear, angular, v_linear, v_angular) = match self.params.frame {
+            ControlFrame::Base => (linear, angular, v_linear, v_angular),
+            ControlFrame::Tool => {
+                let r = world_t_commanded.rotation.transpose();
+                (r * linear, r * angular, r * v_linear, r * v_angular)
+            }
+        };
+        for k in 0..3 {
+            if self.params.selected[k] {
+                self.displacement[k] -= linear[k];
+                self.velocity[k] = v_linear[k];
+            }
+            if self.params.selected[3 + k] {
+                self.displacement[3 + k] -= angular[k];
+                self.velocity[3 + k] = v_angular[k];
+            }
+        }
+        self.world_t_goal = *world_t_commanded;
+        Ok(())
+    }
+
     /// The goal pose of the tool, `world_t_goal`.
     pub fn world_t_goal(&self) -> &Se3 {
         &self.world_t_goal
