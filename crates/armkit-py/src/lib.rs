@@ -10,6 +10,7 @@ mod batch;
 mod errors;
 mod ik;
 mod model;
+mod motion;
 mod planning;
 
 use pyo3::prelude::*;
@@ -35,5 +36,10 @@ fn _armkit(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add_function(wrap_pyfunction!(ik::ik, m)?)?;
     m.add_function(wrap_pyfunction!(planning::plan, m)?)?;
     m.add_function(wrap_pyfunction!(planning::plan_many, m)?)?;
+    m.add_class::<motion::PyTrajectory>()?;
+    m.add_class::<motion::PyHandEyeResult>()?;
+    m.add_function(wrap_pyfunction!(motion::time_optimal, m)?)?;
+    m.add_function(wrap_pyfunction!(motion::cubic_spline, m)?)?;
+    m.add_function(wrap_pyfunction!(motion::calibrate_hand_eye, m)?)?;
     Ok(())
 }
