@@ -2,33 +2,12 @@
 //! done (with the JSON result still on stdout where the command got that far), 2 a usage
 //! error (nothing on stdout).
 
+mod common;
+
 use std::path::{Path, PathBuf};
-use std::process::Command;
 
+use common::{armkit, path};
 use serde_json::Value;
-
-fn repo() -> PathBuf {
-    PathBuf::from(env!("CARGO_MANIFEST_DIR")).join("../..")
-}
-
-fn path(rel: &str) -> String {
-    repo().join(rel).to_string_lossy().into_owned()
-}
-
-/// Runs `armkit args`; exit status, stdout, stderr.
-fn armkit(args: &[&str]) -> (i32, String, String) {
-    let cache = std::env::temp_dir().join(format!("armkit-exit-cache-{}", std::process::id()));
-    let out = Command::new(env!("CARGO_BIN_EXE_armkit"))
-        .args(args)
-        .env("ARMKIT_CACHE_DIR", cache)
-        .output()
-        .unwrap();
-    (
-        out.status.code().unwrap_or(-1),
-        String::from_utf8_lossy(&out.stdout).into_owned(),
-        String::from_utf8_lossy(&out.stderr).into_owned(),
-    )
-}
 
 /// Asserts the status; for 0 and for a 1 with `json_on_failure`, that stdout is JSON (returned);
 /// for 2 that stdout is empty and stderr says something.

@@ -1,26 +1,13 @@
 //! `armkit plan` and `armkit bench plan` end to end on a MotionBenchMaker UR5 problem, and their
 //! bad-input exits.
 
-use std::process::Command;
+mod common;
 
+use common::armkit;
 use serde_json::Value;
 
 fn fixtures() -> String {
     format!("{}/../../tests/fixtures/mbm", env!("CARGO_MANIFEST_DIR"))
-}
-
-fn armkit(args: &[&str]) -> (i32, String, String) {
-    let cache = std::env::temp_dir().join(format!("armkit-plan-cache-{}", std::process::id()));
-    let out = Command::new(env!("CARGO_BIN_EXE_armkit"))
-        .args(args)
-        .env("ARMKIT_CACHE_DIR", cache)
-        .output()
-        .unwrap();
-    (
-        out.status.code().unwrap_or(-1),
-        String::from_utf8_lossy(&out.stdout).into_owned(),
-        String::from_utf8_lossy(&out.stderr).into_owned(),
-    )
 }
 
 /// Writes problem `index` of `scene` as a scene file; returns its path, start and first goal.
