@@ -82,9 +82,10 @@ fn path_text(path: &Bound<'_, PyAny>) -> PyResult<PathBuf> {
 
 #[pymethods]
 impl PyModel {
-    /// Loads a URDF. `package_dirs`: at most one directory against which `package://` URIs
-    /// resolve (a str or a list of one); `tip`: keep the chain from the root to this link;
-    /// `lock`: joints fixed at zero.
+    /// Loads a URDF. `package_dirs`: directories against which `package://NAME/REST` URIs
+    /// resolve (a path or a list; each tried as `DIR/NAME/REST`, then `DIR/REST`, then
+    /// `$ROS_PACKAGE_PATH`); `tip`: keep the chain from the root to this link; `lock`: joints
+    /// fixed at zero.
     #[staticmethod]
     #[pyo3(signature = (path, package_dirs=None, tip=None, lock=None))]
     fn from_urdf(
@@ -94,28 +95,17 @@ impl PyModel {
         lock: Option<Vec<String>>,
     ) -> PyResult<Self> {
         let path = path_text(path)?;
-        let package_dir = match package_dirs {
-            None => None,
-            Some(p) => {
-                if let Ok(one) = p.extract::<PathBuf>() {
-                    Some(one)
-                } else {
-                    let dirs: Vec<PathBuf> = p.extract()?;
-                    if dirs.len() > 1 {
-                        return Err(Failure::input(
-                            "armkit resolves package:// URIs against one directory; \
-                             package_dirs has several",
-                        )
-                        .into());
-                    }
-                    dirs.into_iter().next()
-                }
-            }
+        let package_dirs: Vec<PathBuf> = match package_dirs {
+            None => Vec::new(),
+            Some(p) => match p.extract::<PathBuf>() {
+                Ok(one) => vec![one],
+                Err(_) => p.extract()?,
+            },
         };
         let options = UrdfOptions {
             tip,
             lock: lock.unwrap_or_default(),
-            package_dir,
+            package_dirs,
         };
         let loaded = armkit_urdf::load_urdf(&path, &options).map_err(Failure::from)?;
         Ok(Self::from_loaded(loaded))

@@ -39,8 +39,9 @@ class Model:
     @staticmethod
     def from_urdf(path: Path, package_dirs: Union[None, Path, Sequence[Path]] = None,
                   tip: Optional[str] = None, lock: Optional[Sequence[str]] = None) -> Model:
-        """URDF; package:// URIs resolve against the (one) package dir; `tip` cuts the chain
-        at that link; `lock` fixes joints at zero."""
+        """URDF; package:// URIs resolve against the package dirs (each tried as DIR/NAME/REST,
+        then DIR/REST), then $ROS_PACKAGE_PATH; `tip` cuts the chain at that link; `lock` fixes
+        joints at zero."""
     @staticmethod
     def preset(name: str) -> Model: ...
     @staticmethod
