@@ -11,6 +11,7 @@
 mod aba;
 mod axis_chain;
 mod body;
+mod center_of_mass;
 mod coriolis;
 mod crba;
 mod energy;
@@ -23,6 +24,7 @@ pub(crate) use aba::AbaJoint;
 pub use aba::{aba, aba_with_forces};
 pub(crate) use axis_chain::{axis_chain, AxisLink, Inertia6};
 pub(crate) use body::BodyInertia;
+pub use center_of_mass::{center_of_mass, center_of_mass_velocity, jacobian_center_of_mass};
 pub use coriolis::coriolis_matrix;
 pub use crba::crba;
 pub(crate) use crba::ColumnPair;

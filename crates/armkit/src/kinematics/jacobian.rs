@@ -60,7 +60,7 @@ pub(crate) fn world_axis(r: &nalgebra::Matrix3<f64>, axis: &Axis) -> Vector3<f64
     }
 }
 
-fn check_frame(model: &Model, frame: usize) -> Result<(), Error> {
+pub(crate) fn check_frame(model: &Model, frame: usize) -> Result<(), Error> {
     if frame >= model.frames.len() {
         return Err(Error::UnknownFrame {
             name: format!("#{frame}"),

@@ -1,6 +1,6 @@
 //! The preallocated workspace of the algorithms.
 
-use nalgebra::{DMatrix, DVector, Matrix6xX};
+use nalgebra::{DMatrix, DVector, Matrix3xX, Matrix6xX, Vector3};
 
 use super::Model;
 use crate::dynamics::{axis_chain, AbaJoint, AxisLink, BodyInertia, ColumnPair, Inertia6};
@@ -19,8 +19,9 @@ pub struct Data {
     /// Spatial velocity of each joint frame, in that frame [m/s, rad/s] (after
     /// [`crate::kinematics::forward_kinematics_velocity`]; otherwise scratch of the recursions).
     pub velocities: Vec<Motion>,
-    /// Spatial acceleration of each joint frame, in that frame [m/s², rad/s²]: scratch of the
-    /// recursions, not an output (RNEA on an axis-aligned chain works in turned frames instead).
+    /// Spatial acceleration of each joint frame, in that frame [m/s², rad/s²] (after
+    /// [`crate::kinematics::forward_kinematics_acceleration`]; otherwise scratch of the
+    /// recursions: RNEA on an axis-aligned chain works in turned frames and leaves it stale).
     pub accelerations: Vec<Motion>,
     /// Spatial force transmitted to each body through its joint, in the joint frame [N, N·m]:
     /// scratch of the recursions, not an output.
@@ -47,6 +48,15 @@ pub struct Data {
     pub jacobian: Matrix6xX<f64>,
     /// Time derivative of the frame Jacobian, 6 × nv.
     pub jacobian_dot: Matrix6xX<f64>,
+    /// Centre of mass of the moving bodies in world coordinates [m] (after
+    /// [`crate::dynamics::center_of_mass`] and the other centre-of-mass functions).
+    pub com: Vector3<f64>,
+    /// Velocity of the centre of mass in world coordinates [m/s] (after
+    /// [`crate::dynamics::center_of_mass_velocity`]).
+    pub com_velocity: Vector3<f64>,
+    /// Jacobian of the centre of mass, 3 × nv, world axes (after
+    /// [`crate::dynamics::jacobian_center_of_mass`]).
+    pub com_jacobian: Matrix3xX<f64>,
     /// Joint torques [N·m or N] (RNEA output).
     pub tau: DVector<f64>,
     /// Joint accelerations [rad/s² or m/s²] (ABA output).
@@ -79,6 +89,10 @@ pub(crate) struct Scratch {
     pub world_subspace_dot: Vec<nalgebra::Vector6<f64>>,
     pub coriolis_b: Vec<nalgebra::Matrix6<f64>>,
     pub cholesky: DMatrix<f64>,
+    /// Mass of each joint's subtree [kg] (centre-of-mass Jacobian).
+    pub subtree_mass: Vec<f64>,
+    /// First moment `Σ m·c` of each joint's subtree, world coordinates [kg·m].
+    pub subtree_moment: Vec<Vector3<f64>>,
 }
 
 impl Data {
@@ -115,6 +129,9 @@ impl Data {
             subspaces,
             jacobian: Matrix6xX::zeros(n),
             jacobian_dot: Matrix6xX::zeros(n),
+            com: Vector3::zeros(),
+            com_velocity: Vector3::zeros(),
+            com_jacobian: Matrix3xX::zeros(n),
             tau: DVector::zeros(n),
             ddq: DVector::zeros(n),
             mass_matrix: DMatrix::zeros(n, n),
@@ -134,6 +151,8 @@ impl Data {
                 world_subspace_dot: vec![nalgebra::Vector6::zeros(); n],
                 coriolis_b: vec![nalgebra::Matrix6::zeros(); n],
                 cholesky: DMatrix::zeros(n, n),
+                subtree_mass: vec![0.0; n],
+                subtree_moment: vec![Vector3::zeros(); n],
             },
         }
     }
