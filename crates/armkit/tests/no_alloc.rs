@@ -1,14 +1,17 @@
-//! The hot paths allocate nothing after `Data::new`: FK, Jacobians, RNEA, CRBA, ABA, gravity,
+//! The hot paths allocate nothing after `Data::new`: FK (to second order), frame velocities and
+//! accelerations, Jacobians, the centre of mass and its Jacobian, RNEA, CRBA, ABA, gravity,
 //! nonlinear effects, Coriolis, M⁻¹ and Newton–Euler, checked with a counting global allocator.
 //! Each thread counts its own allocations, so the harness's threads do not disturb the count.
 
 use armkit::alloc_count::{allocations_during, CountingAllocator};
 use armkit::dynamics::{
-    aba, coriolis_matrix, crba, gravity, mass_matrix_inverse, newton_euler, nonlinear_effects, rnea,
+    aba, center_of_mass, center_of_mass_velocity, coriolis_matrix, crba, gravity,
+    jacobian_center_of_mass, mass_matrix_inverse, newton_euler, nonlinear_effects, rnea,
 };
 use armkit::kinematics::{
-    forward_kinematics, frame_jacobian, frame_jacobian_time_variation, update_frame_placements,
-    ReferenceFrame,
+    forward_kinematics, forward_kinematics_acceleration, frame_acceleration,
+    frame_classical_acceleration, frame_jacobian, frame_jacobian_time_variation, frame_velocity,
+    update_frame_placements, ReferenceFrame,
 };
 use armkit::model::presets;
 use armkit::Data;
@@ -54,14 +57,21 @@ fn hot_paths_of(model: &armkit::Model) {
         for _ in 0..10 {
             forward_kinematics(&model, &mut data, &q).unwrap();
             update_frame_placements(&model, &mut data);
+            forward_kinematics_acceleration(&model, &mut data, &q, &v, &a).unwrap();
             for r in [
                 ReferenceFrame::World,
                 ReferenceFrame::Local,
                 ReferenceFrame::LocalWorldAligned,
             ] {
                 frame_jacobian(&model, &mut data, &q, tip, r).unwrap();
+                std::hint::black_box(frame_velocity(&model, &data, tip, r).unwrap());
+                std::hint::black_box(frame_acceleration(&model, &data, tip, r).unwrap());
+                std::hint::black_box(frame_classical_acceleration(&model, &data, tip, r).unwrap());
                 frame_jacobian_time_variation(&model, &mut data, &q, &v, tip, r).unwrap();
             }
+            center_of_mass(&model, &mut data, &q).unwrap();
+            center_of_mass_velocity(&model, &mut data, &q, &v).unwrap();
+            jacobian_center_of_mass(&model, &mut data, &q).unwrap();
             rnea(&model, &mut data, &q, &v, &a).unwrap();
             crba(&model, &mut data, &q).unwrap();
             aba(&model, &mut data, &q, &v, &a).unwrap();
