@@ -13,7 +13,7 @@ use crate::kinematics::{forward_kinematics, forward_kinematics_velocity, world_a
 use crate::model::JointKind;
 use crate::{Data, Error, Model};
 
-/// The total mass of the moving bodies [kg], refused when not positive.
+/// The total mass of the moving bodies \[kg\], refused when not positive.
 fn total_mass(model: &Model, data: &Data) -> Result<f64, Error> {
     let mass: f64 = data.bodies.iter().map(|b| b.mass).sum();
     if mass > 0.0 {
@@ -37,7 +37,7 @@ fn world_first_moment(data: &Data) -> Vector3<f64> {
         .sum()
 }
 
-/// Computes forward kinematics and the centre of mass [m] in world coordinates into
+/// Computes forward kinematics and the centre of mass \[m\] in world coordinates into
 /// `data.com`. Allocation-free.
 pub fn center_of_mass(model: &Model, data: &mut Data, q: &[f64]) -> Result<Vector3<f64>, Error> {
     check_inputs(model, &[("q", q)])?;
@@ -47,7 +47,7 @@ pub fn center_of_mass(model: &Model, data: &mut Data, q: &[f64]) -> Result<Vecto
     Ok(data.com)
 }
 
-/// Computes forward kinematics with velocities, the centre of mass [m] into `data.com` and its
+/// Computes forward kinematics with velocities, the centre of mass \[m\] into `data.com` and its
 /// velocity [m/s] (world coordinates) into `data.com_velocity`, which it returns:
 /// `Σ m_i·(v_i + ω_i × c_i) / m` over the bodies. Allocation-free.
 pub fn center_of_mass_velocity(

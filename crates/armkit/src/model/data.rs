@@ -17,7 +17,8 @@ pub struct Data {
     /// `world_t_frame` (after [`crate::kinematics::update_frame_placements`]).
     pub frame_placements: Vec<Se3>,
     /// Spatial velocity of each joint frame, in that frame [m/s, rad/s] (after
-    /// [`crate::kinematics::forward_kinematics_velocity`]; otherwise scratch of the recursions).
+    /// [`crate::kinematics::forward_kinematics_velocity`] or
+    /// [`crate::kinematics::forward_kinematics_acceleration`]; otherwise scratch of the recursions).
     pub velocities: Vec<Motion>,
     /// Spatial acceleration of each joint frame, in that frame [m/s², rad/s²] (after
     /// [`crate::kinematics::forward_kinematics_acceleration`]; otherwise scratch of the
@@ -48,7 +49,7 @@ pub struct Data {
     pub jacobian: Matrix6xX<f64>,
     /// Time derivative of the frame Jacobian, 6 × nv.
     pub jacobian_dot: Matrix6xX<f64>,
-    /// Centre of mass of the moving bodies in world coordinates [m] (after
+    /// Centre of mass of the moving bodies in world coordinates \[m\] (after
     /// [`crate::dynamics::center_of_mass`] and the other centre-of-mass functions).
     pub com: Vector3<f64>,
     /// Velocity of the centre of mass in world coordinates [m/s] (after
@@ -89,7 +90,7 @@ pub(crate) struct Scratch {
     pub world_subspace_dot: Vec<nalgebra::Vector6<f64>>,
     pub coriolis_b: Vec<nalgebra::Matrix6<f64>>,
     pub cholesky: DMatrix<f64>,
-    /// Mass of each joint's subtree [kg] (centre-of-mass Jacobian).
+    /// Mass of each joint's subtree \[kg\] (centre-of-mass Jacobian).
     pub subtree_mass: Vec<f64>,
     /// First moment `Σ m·c` of each joint's subtree, world coordinates [kg·m].
     pub subtree_moment: Vec<Vector3<f64>>,
