@@ -174,7 +174,7 @@ fn check_collide_and_plan_take_negative_configurations_and_poses() {
         &mesh,
         "--b",
         &mesh,
-        "--pose-b",
+        "--pose-a",
         "-1,0,0,-0.01, 0,-1,0,0, 0,0,1,0, 0,0,0,1",
     ]);
     assert_eq!(near["collision"], true);
@@ -195,6 +195,26 @@ fn check_collide_and_plan_take_negative_configurations_and_poses() {
     ]);
     assert_eq!(p["status"], "exact");
     assert_eq!(numbers(&p["path"][0])[0], -1.57);
+    // A goal pose whose first number is negative (x of the tool with the base turned by 2.5).
+    let tool = answer(&["fk", "--robot", &robot, "--q", "2.5,-1.2,0.3,-1.57,-1.57,0"]);
+    let mut pose = numbers(&tool["position"]);
+    pose.extend(numbers(&tool["quaternion_wxyz"]));
+    assert!(pose[0] < 0.0, "{pose:?}");
+    let pose: Vec<String> = pose.iter().map(|x| x.to_string()).collect();
+    let g = answer(&[
+        "plan",
+        "--robot",
+        &robot,
+        "--srdf",
+        &srdf,
+        "--scene",
+        &scene,
+        "--start",
+        "-1.57,-1.57,0,-1.57,-1.57,0",
+        "--goal-pose",
+        &pose.join(","),
+    ]);
+    assert_eq!(g["status"], "exact", "{g}");
     // A negative time limit is a number (refused by the command, not by the parser).
     let e = usage_error(&[
         "plan",
@@ -244,6 +264,23 @@ fn traj_and_sim_take_negative_numbers() {
     ]);
     assert_eq!(status, 1, "{e}");
     assert!(e.contains("must be positive"), "{e}");
+    for (amax, jmax) in [("-1,1", "1,1"), ("1,1", "-1,1")] {
+        let (status, e) = error(&[
+            "traj",
+            "--method",
+            "scurve",
+            "--waypoints",
+            &wp,
+            "--vmax",
+            "1,1",
+            "--amax",
+            amax,
+            "--jmax",
+            jmax,
+        ]);
+        assert_eq!(status, 1, "{amax} {jmax}: {e}");
+        assert!(e.contains("must be positive"), "{amax} {jmax}: {e}");
+    }
     let e = usage_error(&[
         "traj",
         "--method",
