@@ -19,6 +19,7 @@ pub mod plan;
 pub mod report;
 pub mod robot;
 pub mod sim;
+pub mod srdf;
 pub mod traj;
 pub mod viewer;
 
@@ -70,6 +71,8 @@ pub enum Command {
     Sim(sim::SimArgs),
     /// Run the whole job on the built-in default robot and scene.
     Demo(demo::DemoArgs),
+    /// Find the link pairs whose self-collision checks can be disabled; write them as an SRDF.
+    Srdf(srdf::SrdfArgs),
     /// Write an offline 3D viewer (one HTML file) of a robot moving along a joint path.
     View(viewer::ViewArgs),
 }
@@ -100,6 +103,7 @@ pub fn run(cli: Cli) -> anyhow::Result<serde_json::Value> {
         Command::Demo(args) => demo::run(&args),
         Command::View(args) => viewer::run(&args),
         Command::Sim(args) => sim::run(&args),
+        Command::Srdf(args) => srdf::run(&args),
     }
 }
 

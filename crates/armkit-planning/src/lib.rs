@@ -18,6 +18,7 @@ pub mod rrt_connect;
 pub mod rrt_star;
 pub mod simplify;
 pub mod solution;
+pub mod srdf;
 pub mod state_space;
 pub mod table_cache;
 pub mod termination;
@@ -38,6 +39,10 @@ pub use rrt_connect::RrtConnect;
 pub use rrt_star::RrtStar;
 pub use simplify::Simplifier;
 pub use solution::{CostSample, Solution, Status};
+pub use srdf::{
+    compute_disabled_collisions, count_pair_collisions, CollisionMatrix, DisableReason,
+    DisabledCollision,
+};
 pub use state_space::{JointSpace, LimitViolation, Sampler, LIMIT_TOLERANCE};
 pub use table_cache::{DiskCache, TableCache};
 pub use termination::Termination;

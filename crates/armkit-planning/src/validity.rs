@@ -89,6 +89,49 @@ pub struct ArmGeometry {
 impl ArmGeometry {
     /// Builds the geometry of `model.collisions`; `srdf` is the text of an SRDF file.
     pub fn from_model(model: &Model, srdf: Option<&str>) -> Result<Self> {
+        let Self {
+            mut geometry,
+            link_joint,
+        } = Self::without_exclusions(model)?;
+        for a in 0..link_joint.len() {
+            for b in a + 1..link_joint.len() {
+                if link_joint[a] == link_joint[b] {
+                    geometry.exclude_pair(a, b)?;
+                }
+            }
+        }
+        if let Some(srdf) = srdf {
+            geometry.exclude_srdf(srdf)?;
+        }
+        let space = JointSpace::from_model(model)?;
+        let mut data = Data::new(model);
+        let mut sampler = Sampler::new(0x5eed);
+        let mut q = vec![0.0; space.dim()];
+        let mut fk_error = None;
+        geometry.exclude_always_colliding(ALWAYS_COLLIDING_SAMPLES, |_, poses| {
+            sampler.sample(&space, &mut q);
+            match forward_kinematics(model, &mut data, &q) {
+                Ok(placements) => {
+                    for (pose, joint) in poses.iter_mut().zip(&link_joint) {
+                        *pose =
+                            joint.map_or(Isometry3::identity(), |j| placements[j].to_isometry());
+                    }
+                }
+                Err(e) => fk_error = Some(e),
+            }
+        })?;
+        if let Some(e) = fk_error {
+            return Err(e.into());
+        }
+        Ok(Self {
+            geometry,
+            link_joint,
+        })
+    }
+
+    /// The geometry of `model.collisions` with no pair excluded (only each link against
+    /// itself): the input of [`crate::srdf::compute_disabled_collisions`].
+    pub(crate) fn without_exclusions(model: &Model) -> Result<Self> {
         let links: Vec<&armkit::model::Frame> = model
             .frames
             .iter()
@@ -137,41 +180,18 @@ impl ArmGeometry {
                 geometry,
             });
         }
-        let mut geometry = RobotGeometry::from_elements(names, &elements)?;
-        for a in 0..link_joint.len() {
-            for b in a + 1..link_joint.len() {
-                if link_joint[a] == link_joint[b] {
-                    geometry.exclude_pair(a, b)?;
-                }
-            }
-        }
-        if let Some(srdf) = srdf {
-            geometry.exclude_srdf(srdf)?;
-        }
-        let space = JointSpace::from_model(model)?;
-        let mut data = Data::new(model);
-        let mut sampler = Sampler::new(0x5eed);
-        let mut q = vec![0.0; space.dim()];
-        let mut fk_error = None;
-        geometry.exclude_always_colliding(ALWAYS_COLLIDING_SAMPLES, |_, poses| {
-            sampler.sample(&space, &mut q);
-            match forward_kinematics(model, &mut data, &q) {
-                Ok(placements) => {
-                    for (pose, joint) in poses.iter_mut().zip(&link_joint) {
-                        *pose =
-                            joint.map_or(Isometry3::identity(), |j| placements[j].to_isometry());
-                    }
-                }
-                Err(e) => fk_error = Some(e),
-            }
-        })?;
-        if let Some(e) = fk_error {
-            return Err(e.into());
-        }
         Ok(Self {
-            geometry,
+            geometry: RobotGeometry::from_elements(names, &elements)?,
             link_joint,
         })
+    }
+
+    /// Writes the link world poses (`poses[i]`: geometry link `i`'s joint frame in the world)
+    /// from the joint placements of forward kinematics.
+    pub(crate) fn link_poses(&self, placements: &[Se3], poses: &mut [Isometry3<f64>]) {
+        for (pose, joint) in poses.iter_mut().zip(&self.link_joint) {
+            *pose = joint.map_or(Isometry3::identity(), |j| placements[j].to_isometry());
+        }
     }
 
     /// The collision geometry (links in joint frames, exclusions applied).

@@ -197,8 +197,9 @@ impl RobotState {
         }
     }
 
-    /// Whether links `a` and `b` touch (ignores exclusions).
-    pub(crate) fn link_pair_collides(&self, robot: &RobotGeometry, a: usize, b: usize) -> bool {
+    /// Whether links `a` and `b` touch (ignores exclusions): link AABBs, then element AABBs,
+    /// then the narrow phase of each element pair, stopping at the first contact.
+    pub fn link_pair_collides(&self, robot: &RobotGeometry, a: usize, b: usize) -> bool {
         if !self.link_aabb[a].intersects(&self.link_aabb[b]) {
             return false;
         }
