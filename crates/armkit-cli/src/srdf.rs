@@ -97,6 +97,7 @@ pub fn run(args: &SrdfArgs) -> anyhow::Result<Value> {
         "counts": counts,
         "disabled": disabled,
         "checked": matrix.checked,
+        "default_contacts": matrix.default_contacts,
     });
 
     let generated: Pairs = matrix

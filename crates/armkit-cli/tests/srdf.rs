@@ -30,20 +30,24 @@ fn boxes_reasons_in_json_and_file() {
     let v: Value = serde_json::from_str(&stdout).unwrap();
     assert_eq!(v["robot"], "boxes");
     assert_eq!(v["counts"]["Adjacent"], 7);
+    assert!(v["disabled"].get("Default").is_none());
     assert_eq!(
-        v["disabled"]["Default"],
+        v["default_contacts"],
         serde_json::json!([["base", "link2"]])
     );
     assert_eq!(
         v["disabled"]["Never"],
         serde_json::json!([["far", "link2"]])
     );
-    assert_eq!(v["checked"], serde_json::json!([["link2", "post"]]));
+    assert_eq!(
+        v["checked"],
+        serde_json::json!([["base", "link2"], ["link2", "post"]])
+    );
     assert!(v["time_s"].as_f64().unwrap() >= 0.0);
     let text = std::fs::read_to_string(&out).unwrap();
     assert!(text.contains("<robot name=\"boxes\">"));
     let parsed = parse_disable_collisions(&text).unwrap();
-    assert_eq!(parsed.len(), 9);
+    assert_eq!(parsed.len(), 8, "7 Adjacent and 1 Never");
     assert!(parsed
         .iter()
         .any(|p| p.link1 == "far" && p.link2 == "link2" && p.reason == "Never"));

@@ -13,13 +13,19 @@
 //!    geometry) are adjacent. This is MoveIt's connection graph seen through the folded
 //!    model; where a body holds several links it pairs more links across a joint than the
 //!    URDF tree does (every link of the parent body with every link of the child body).
-//! 2. **Default**: the pair touches in the default configuration (q = 0 per joint, the middle
-//!    of the limits where 0 lies outside them).
-//! 3. **Always**: the pair touches in at least [`ALWAYS_FRACTION`] of the first
+//! 2. **Always**: the pair touches in at least [`ALWAYS_FRACTION`] of the first
 //!    [`ALWAYS_SAMPLES`] (or fewer, if fewer are asked for) random configurations (MoveIt's
 //!    95 % threshold).
-//! 4. **Never**: the pair touches in none of the `samples` random configurations (uniform
-//!    within the joint limits, seeded; the first ones are those of rule 3).
+//! 3. **Never**: the pair touches in none of the `samples` random configurations (uniform
+//!    within the joint limits, seeded; the first ones are those of rule 2) and not in the
+//!    default configuration (q = 0 per joint, the middle of the limits where 0 lies outside
+//!    them).
+//!
+//! MoveIt also disables the pairs that touch in the default configuration ("Default"). Here
+//! they stay checked unless they touch always, and are listed in
+//! [`CollisionMatrix::default_contacts`]: at q = 0 the Panda's hand rests on link 5, a contact
+//! of 8.5 % of its random configurations, which a disabled pair would let the planner pass
+//! through.
 //!
 //! Every other pair stays checked. After rule 3 a pair that touches once is decided (it stays
 //! checked), so a sample only tests the pairs still without a collision. Contacts are those
@@ -51,8 +57,6 @@ pub const ALWAYS_SAMPLES: usize = 1000;
 pub enum DisableReason {
     /// The links are on the same body or on bodies joined by one joint.
     Adjacent,
-    /// The links touch in the default configuration.
-    Default,
     /// The links touch in (almost) every sampled configuration.
     Always,
     /// The links touch in none of the sampled configurations.
@@ -60,14 +64,13 @@ pub enum DisableReason {
 }
 
 impl DisableReason {
-    /// The four reasons, in the order they are decided.
-    pub const ALL: [Self; 4] = [Self::Adjacent, Self::Default, Self::Always, Self::Never];
+    /// The three reasons, in the order they are decided.
+    pub const ALL: [Self; 3] = [Self::Adjacent, Self::Always, Self::Never];
 
-    /// The SRDF spelling: `Adjacent`, `Default`, `Always`, `Never`.
+    /// The SRDF spelling: `Adjacent`, `Always`, `Never`.
     pub fn as_str(self) -> &'static str {
         match self {
             Self::Adjacent => "Adjacent",
-            Self::Default => "Default",
             Self::Always => "Always",
             Self::Never => "Never",
         }
@@ -94,6 +97,9 @@ pub struct CollisionMatrix {
     pub disabled: Vec<DisabledCollision>,
     /// Pairs of links with geometry that stay checked.
     pub checked: Vec<[String; 2]>,
+    /// Of the checked pairs, those touching in the default configuration (MoveIt would
+    /// disable them as "Default"; see the module documentation).
+    pub default_contacts: Vec<[String; 2]>,
     /// Random configurations sampled.
     pub samples: usize,
     /// Of those, the ones over which "Always" was counted.
@@ -267,13 +273,11 @@ pub fn compute_disabled_collisions(
         };
     }
     probe.pose()?;
-    open.retain(|&(a, b)| {
-        let hit = probe.collides(a, b);
-        if hit {
-            decided.push(((a, b), DisableReason::Default));
-        }
-        !hit
-    });
+    let mut default_contacts: Vec<(usize, usize)> = open
+        .iter()
+        .copied()
+        .filter(|&(a, b)| probe.collides(a, b))
+        .collect();
 
     let mut sampler = Sampler::new(seed);
     let always_samples = samples.min(ALWAYS_SAMPLES);
@@ -291,7 +295,7 @@ pub fn compute_disabled_collisions(
     for (&pair, &h) in open.iter().zip(&hits) {
         if h as f64 >= ALWAYS_FRACTION * always_samples as f64 {
             decided.push((pair, DisableReason::Always));
-        } else if h > 0 {
+        } else if h > 0 || default_contacts.contains(&pair) {
             checked.push(pair);
         } else {
             never.push(pair);
@@ -313,6 +317,13 @@ pub fn compute_disabled_collisions(
     decided.extend(never.into_iter().map(|p| (p, DisableReason::Never)));
     decided.sort_by_key(|&(pair, reason)| (reason, pair));
     checked.sort_unstable();
+    default_contacts.retain(|p| checked.contains(p));
+    let names = |pairs: Vec<(usize, usize)>| -> Vec<[String; 2]> {
+        pairs
+            .into_iter()
+            .map(|(a, b)| [probe.name(a).to_owned(), probe.name(b).to_owned()])
+            .collect()
+    };
     Ok(CollisionMatrix {
         robot: model.name.clone(),
         disabled: decided
@@ -323,10 +334,8 @@ pub fn compute_disabled_collisions(
                 reason,
             })
             .collect(),
-        checked: checked
-            .into_iter()
-            .map(|(a, b)| [probe.name(a).to_owned(), probe.name(b).to_owned()])
-            .collect(),
+        checked: names(checked),
+        default_contacts: names(default_contacts),
         samples,
         always_samples,
     })

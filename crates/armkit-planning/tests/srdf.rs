@@ -46,10 +46,12 @@ fn boxes_get_the_reasons_worked_out_by_hand() {
             ["link1", "post"],
         ]
     );
-    assert_eq!(pairs(&m, DisableReason::Default), [["base", "link2"]]);
     assert!(pairs(&m, DisableReason::Always).is_empty());
     assert_eq!(pairs(&m, DisableReason::Never), [["far", "link2"]]);
-    assert_eq!(m.checked, [["link2".to_owned(), "post".to_owned()]]);
+    // Touching at q = 0 but not always: kept checked, and reported.
+    let pair = |a: &str, b: &str| [a.to_owned(), b.to_owned()];
+    assert_eq!(m.checked, [pair("base", "link2"), pair("link2", "post")]);
+    assert_eq!(m.default_contacts, [pair("base", "link2")]);
     // The checked pair really touches sometimes; the Never pair never does.
     let hits =
         count_pair_collisions(&model, &[("link2", "post"), ("far", "link2")], 2000, 8).unwrap();
