@@ -10,7 +10,7 @@ use std::time::{Duration, Instant};
 
 use anyhow::{bail, Context};
 use armkit::calibration::{calibrate_hand_eye, HandEyeOptions};
-use armkit::ik::{IkSolver, NumericStatus, Solutions};
+use armkit::ik::{IkQuery, IkSolver, IkStatus};
 use armkit::kinematics::{forward_kinematics, frame_placement};
 use armkit::model::presets;
 use armkit::spatial::{so3, Se3};
@@ -209,57 +209,20 @@ fn pose(position: [f64; 3], wxyz: [f64; 4]) -> anyhow::Result<Se3> {
     ))
 }
 
-/// IK solutions of `target` for the tip frame, nearest `seed` first: every analytic solution
-/// (UR and spherical-wrist arms), or the distinct converged numeric solutions from `seed` and
-/// from eight seeds scattered ±1 rad around it (other arms, e.g. the 7-DOF Panda).
+/// Every IK solution of `target` for the tip frame inside the limits, nearest `seed` first
+/// (`IkSolver::solve`; arms without a closed form: the distinct numeric solutions from nine
+/// starts).
 fn solve_ik(model: &Model, target: &Se3, seed: &[f64]) -> anyhow::Result<Vec<Vec<f64>>> {
-    let solver = IkSolver::new(model, model.tip_frame)?;
-    let analytic = |out: Solutions| out.as_slice().iter().map(|q| q.to_vec()).collect();
-    match solver {
-        IkSolver::Ur(s) => {
-            let seed: [f64; 6] = seed.try_into()?;
-            let mut out = Solutions::new();
-            s.solve(model, target, Some(&seed), &mut out)?;
-            out.sort_nearest(&seed, s.bounds(), None);
-            Ok(analytic(out))
-        }
-        IkSolver::SphericalWrist(s) => {
-            let seed: [f64; 6] = seed.try_into()?;
-            let mut out = Solutions::new();
-            s.solve(model, target, Some(&seed), &mut out)?;
-            out.sort_nearest(&seed, s.bounds(), None);
-            Ok(analytic(out))
-        }
-        IkSolver::Numeric(mut s) => {
-            let mut rng = SplitMix(0x5eed);
-            let mut found: Vec<Vec<f64>> = Vec::new();
-            let mut q = vec![0.0; seed.len()];
-            for k in 0..9 {
-                let start: Vec<f64> = if k == 0 {
-                    seed.to_vec()
-                } else {
-                    seed.iter().map(|x| x + rng.symmetric()).collect()
-                };
-                let report = s.solve(model, target, Some(&start), &mut q)?;
-                let distinct = found.iter().all(|f| distance(f, &q) > 1e-3);
-                if report.status == NumericStatus::Converged && distinct {
-                    found.push(q.clone());
-                }
-            }
-            found.sort_by(|a, b| distance(a, seed).total_cmp(&distance(b, seed)));
-            Ok(found)
-        }
-        other => bail!("the demo has no IK for the {} family", other.name()),
+    let mut solver = IkSolver::new(model, model.tip_frame)?;
+    let query = IkQuery {
+        seed: Some(seed),
+        all_equivalents: false,
+        numeric_starts: 9,
+    };
+    match solver.solve(model, target, &query)? {
+        IkStatus::Solved { solutions, .. } => Ok(solutions),
+        other => bail!("no IK solution for a demo pose: {}", other.name()),
     }
-}
-
-/// Euclidean joint distance \[rad\].
-fn distance(a: &[f64], b: &[f64]) -> f64 {
-    a.iter()
-        .zip(b)
-        .map(|(x, y)| (x - y).powi(2))
-        .sum::<f64>()
-        .sqrt()
 }
 
 fn ms(d: Duration) -> String {

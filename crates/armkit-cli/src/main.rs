@@ -10,11 +10,17 @@ use clap::Parser;
 
 fn print(value: &serde_json::Value) {
     let text = serde_json::to_string_pretty(value).expect("JSON values serialise");
-    // A closed pipe (`armkit ... | head`) is not an error of ours.
     let _ = writeln!(std::io::stdout().lock(), "{text}");
 }
 
 fn main() -> ExitCode {
+    // A closed pipe (`armkit demo | head`) ends the process quietly, as it ends `cat`, instead
+    // of a panic in the next `println!`.
+    #[cfg(unix)]
+    // SAFETY: restoring the default disposition of SIGPIPE before any thread starts.
+    unsafe {
+        libc::signal(libc::SIGPIPE, libc::SIG_DFL);
+    }
     let cli = Cli::parse();
     match run(cli) {
         Ok(serde_json::Value::Null) => ExitCode::SUCCESS,
