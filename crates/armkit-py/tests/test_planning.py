@@ -1,6 +1,5 @@
 """Collision checking and planning on the MotionBenchMaker UR5 (spherized) problems."""
 
-import os
 import threading
 import time
 
@@ -108,34 +107,34 @@ def test_plan_many_equals_plan(mbm_robot, mbm_problems):
     np.testing.assert_array_equal(again[1].path, many[1].path)
 
 
-@pytest.mark.skipif((os.cpu_count() or 1) < 2, reason="needs two CPUs")
 def test_plan_many_releases_the_gil(mbm_robot, mbm_problems):
-    problems = [problem(mbm_problems, "bookshelf_small", i) for i in range(12)]
+    """While plan_many plans (in Rust, after it has read every problem), another Python thread
+    runs. The problems come from a generator that sets `read` once exhausted; the main thread
+    waits for it. Were the GIL held through the planning, the main thread could only take it
+    back after plan_many returned (Rust code never yields it), so it would see `read` after
+    the return. An ordering, not a speed figure: the speed-up of threads=2 is measured by
+    benchmarks/python/bench.py."""
+    base = [problem(mbm_problems, "bookshelf_small", i) for i in range(12)]
+    read = threading.Event()
+    returned = []
+
+    def problems():
+        for _ in range(10):
+            yield from base
+        read.set()
 
     def run():
-        armkit.plan_many(mbm_robot, problems, time_limit=5.0)
+        results = armkit.plan_many(mbm_robot, problems(), time_limit=5.0)
+        returned.append((time.perf_counter(), len(results)))
 
-    run()  # warm
-    best = float("inf")
-    for _ in range(3):
-        t0 = time.perf_counter()
-        run()
-        one = time.perf_counter() - t0
-        t0 = time.perf_counter()
-        workers = [threading.Thread(target=run) for _ in range(2)]
-        for w in workers:
-            w.start()
-        for w in workers:
-            w.join()
-        two = time.perf_counter() - t0
-        best = min(best, two / one)
-        if best < 1.6:
-            break
-    # Serialised on the GIL, two runs would take twice as long as one.
-    assert best < 1.6, f"two concurrent plan_many calls took {best:.2f}x one"
-    t0 = time.perf_counter()
-    armkit.plan_many(mbm_robot, problems + problems, threads=2, time_limit=5.0)
-    assert time.perf_counter() - t0 < 1.6 * 2 * one
+    worker = threading.Thread(target=run)
+    worker.start()
+    read.wait()
+    seen = time.perf_counter()
+    worker.join()
+    (finished, count), = returned
+    assert count == 120
+    assert seen < finished, "the main thread ran only after plan_many returned: GIL held"
 
 
 def test_robot_errors(ur5e, mbm_robot):
