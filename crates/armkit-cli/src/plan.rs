@@ -97,15 +97,22 @@ fn load_arm(model: &Model, srdf: Option<&Path>) -> anyhow::Result<ArmGeometry> {
         .context("building the robot's collision geometry")
 }
 
-/// The robot prepared for planning, its self-collision tables from the user's cache
-/// ([`DiskCache::from_env`]); the cache's warnings go to stderr.
-fn prepare(model: &Model, arm: ArmGeometry) -> anyhow::Result<PlanningRobot> {
+/// Runs `build` with the user's table cache ([`DiskCache::from_env`], none when no cache
+/// directory is known), then prints the cache's warnings on stderr.
+fn with_user_cache<T>(
+    build: impl FnOnce(Option<&dyn TableCache>) -> armkit_planning::Result<T>,
+) -> anyhow::Result<T> {
     let cache = DiskCache::from_env();
-    let robot = PlanningRobot::new(model, arm, cache.as_ref().map(|c| c as &dyn TableCache))?;
+    let built = build(cache.as_ref().map(|c| c as &dyn TableCache));
     for w in cache.iter().flat_map(DiskCache::warnings) {
         eprintln!("warning: {w}");
     }
-    Ok(robot)
+    Ok(built?)
+}
+
+/// The robot prepared for planning, its self-collision tables from the user's cache.
+fn prepare(model: &Model, arm: ArmGeometry) -> anyhow::Result<PlanningRobot> {
+    with_user_cache(|cache| PlanningRobot::new(model, arm, cache))
 }
 
 fn load_scene(path: &Path) -> anyhow::Result<Scene> {
@@ -408,17 +415,9 @@ pub fn bench_plan(args: &BenchPlanArgs) -> anyhow::Result<Value> {
     let mut summary = Map::new();
     let mut all = SceneStats::default();
     // The robot's precomputation once; each problem only adds its scene.
-    let cache = DiskCache::from_env();
-    let robot = SphereChecker::with_cache(
-        &model,
-        &arm,
-        &Scene::new(),
-        args.batch_width,
-        cache.as_ref().map(|c| c as &dyn TableCache),
-    )?;
-    for w in cache.iter().flat_map(DiskCache::warnings) {
-        eprintln!("warning: {w}");
-    }
+    let robot = with_user_cache(|cache| {
+        SphereChecker::with_cache(&model, &arm, &Scene::new(), args.batch_width, cache)
+    })?;
     for (scene_name, list) in scenes {
         let mut stats = SceneStats::default();
         let mut planned = Vec::new();
