@@ -195,7 +195,7 @@ fn aba_inverts_rnea_and_minv_inverts_m() {
             let back = aba(&model, &mut data, &q, &v, tau.as_slice()).unwrap();
             assert!((back - DVector::from_column_slice(&a)).amax() < 1e-9);
             let minv = mass_matrix_inverse(&model, &mut data, &q).unwrap().clone();
-            let m = data.mass_matrix.clone();
+            let m = crba(&model, &mut data, &q).unwrap().clone();
             assert!((minv * m - DMatrix::identity(n, n)).amax() < 1e-9);
         }
     }

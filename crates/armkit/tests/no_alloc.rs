@@ -1,12 +1,13 @@
 //! The hot paths allocate nothing after `Data::new`: FK (to second order), frame velocities and
 //! accelerations, Jacobians, the centre of mass and its Jacobian, RNEA, CRBA, ABA, gravity,
-//! nonlinear effects, Coriolis, M⁻¹ and Newton–Euler, checked with a counting global allocator.
+//! nonlinear effects, Coriolis, M⁻¹, Newton–Euler and the RNEA and ABA derivatives, checked with a counting global allocator.
 //! Each thread counts its own allocations, so the harness's threads do not disturb the count.
 
 use armkit::alloc_count::{allocations_during, CountingAllocator};
 use armkit::dynamics::{
-    aba, center_of_mass, center_of_mass_velocity, coriolis_matrix, crba, gravity,
-    jacobian_center_of_mass, mass_matrix_inverse, newton_euler, nonlinear_effects, rnea,
+    aba, aba_derivatives, aba_derivatives_with_forces, center_of_mass, center_of_mass_velocity,
+    coriolis_matrix, crba, gravity, jacobian_center_of_mass, mass_matrix_inverse, newton_euler,
+    nonlinear_effects, rnea, rnea_derivatives, rnea_derivatives_with_forces,
 };
 use armkit::kinematics::{
     forward_kinematics, forward_kinematics_acceleration, frame_acceleration,
@@ -53,6 +54,13 @@ fn hot_paths_of(model: &armkit::Model) {
     let v = [0.3, -0.2, 0.5, 0.1, -0.4, 0.2];
     let a = [1.0, 0.5, -0.5, 0.2, 0.1, -0.3];
     let tip = model.tip_frame;
+    let fext = vec![
+        armkit::spatial::Force::new(
+            nalgebra::Vector3::new(1.0, -2.0, 3.0),
+            nalgebra::Vector3::new(0.1, 0.2, -0.3)
+        );
+        model.nv()
+    ];
     let n = allocations_during(|| {
         for _ in 0..10 {
             forward_kinematics(&model, &mut data, &q).unwrap();
@@ -80,6 +88,10 @@ fn hot_paths_of(model: &armkit::Model) {
             coriolis_matrix(&model, &mut data, &q, &v).unwrap();
             mass_matrix_inverse(&model, &mut data, &q).unwrap();
             newton_euler(&model, &mut data, &q, &v, &a, None).unwrap();
+            rnea_derivatives(&model, &mut data, &q, &v, &a).unwrap();
+            rnea_derivatives_with_forces(&model, &mut data, &q, &v, &a, &fext).unwrap();
+            aba_derivatives(&model, &mut data, &q, &v, &a).unwrap();
+            aba_derivatives_with_forces(&model, &mut data, &q, &v, &a, &fext).unwrap();
         }
     });
     assert_eq!(n, 0, "{n} allocations in the hot paths of {}", model.name);

@@ -67,7 +67,14 @@ fn transform_articulated(t: &Se3, ia: &Matrix6<f64>) -> Matrix6<f64> {
     out
 }
 
-fn run(model: &Model, data: &mut Data, q: &[f64], v: &[f64], tau: &[f64], fext: Option<&[Force]>) {
+pub(super) fn run(
+    model: &Model,
+    data: &mut Data,
+    q: &[f64],
+    v: &[f64],
+    tau: &[f64],
+    fext: Option<&[Force]>,
+) {
     let n = model.nv();
     if let (Some(links), None) = (&data.axis_chain, fext) {
         sin_cos_slice(q, &mut data.sin[..n], &mut data.cos[..n]);
@@ -108,7 +115,7 @@ fn run(model: &Model, data: &mut Data, q: &[f64], v: &[f64], tau: &[f64], fext: 
     for i in (0..n).rev() {
         let si = data.subspaces[i].to_vector();
         let u = s.articulated[i] * si;
-        let d_inv = 1.0 / si.dot(&u);
+        let d_inv = 1.0 / (si.dot(&u) + model.joints[i].dynamics.armature);
         let ui = tau[i] - si.dot(&s.bias[i]);
         s.u_vec[i] = u;
         s.d_inv[i] = d_inv;
@@ -290,7 +297,7 @@ fn aba_in<const A: usize, const B: usize, const C: usize>(
     let art = joint.art;
     let ub = [art.b[0][2], art.b[1][2], art.b[2][2]];
     let uc = [art.c[4], art.c[5], art.c[2]];
-    let d_inv = 1.0 / art.c[2];
+    let d_inv = 1.0 / (art.c[2] + link.armature);
     let u = tau - joint.bias[1][2];
     joint.u_vec = [ub, uc];
     joint.d_inv = d_inv;

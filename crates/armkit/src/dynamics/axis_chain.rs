@@ -65,6 +65,8 @@ pub(crate) struct AxisLink {
     pub offset: [f64; 3],
     /// The body inertia in frame `i'`.
     pub body: Inertia6,
+    /// The joint's armature [kg·m²].
+    pub armature: f64,
 }
 
 /// A signed permutation within `tol` of `r`, as `(perm, sign)`; `None` otherwise.
@@ -123,6 +125,7 @@ pub(crate) fn axis_chain(model: &Model, bodies: &[BodyInertia]) -> Option<Vec<Ax
                 h: [h.x, h.y, h.z],
                 i: SYM.map(|(a, b)| r[(a, b)]),
             },
+            armature: joint.dynamics.armature,
         });
         turns.push(q);
     }

@@ -18,7 +18,8 @@ use crate::spatial::trig::sin_cos_slice;
 use crate::spatial::Motion;
 use crate::{Data, Error, Model};
 
-/// The joint-space inertia matrix `M(q)` (full, symmetric) into `data.mass_matrix`.
+/// The joint-space inertia matrix `M(q)` (full, symmetric; the joints' armature on its
+/// diagonal) into `data.mass_matrix`.
 /// Allocation-free.
 pub fn crba<'a>(model: &Model, data: &'a mut Data, q: &[f64]) -> Result<&'a DMatrix<f64>, Error> {
     check_inputs(model, &[("q", q)])?;
@@ -27,6 +28,14 @@ pub fn crba<'a>(model: &Model, data: &'a mut Data, q: &[f64]) -> Result<&'a DMat
 }
 
 pub(super) fn run(model: &Model, data: &mut Data, q: &[f64]) {
+    composite_inertias(model, data, q);
+    for (i, joint) in model.joints.iter().enumerate() {
+        data.mass_matrix[(i, i)] += joint.dynamics.armature;
+    }
+}
+
+/// `M(q)` without the armature.
+fn composite_inertias(model: &Model, data: &mut Data, q: &[f64]) {
     let n = model.nv();
     if let Some(links) = &data.axis_chain {
         sin_cos_slice(q, &mut data.sin[..n], &mut data.cos[..n]);

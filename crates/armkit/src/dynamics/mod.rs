@@ -9,30 +9,37 @@
 //! inputs (lengths, finiteness, the model carrying inertias) and then run without allocating.
 
 mod aba;
+mod aba_derivatives;
 mod axis_chain;
 mod body;
 mod center_of_mass;
 mod coriolis;
 mod crba;
+mod derivative_data;
 mod energy;
 mod gravity;
 mod minv;
 mod newton_euler;
 mod rnea;
+mod rnea_derivatives;
+mod world;
 
 pub(crate) use aba::AbaJoint;
 pub use aba::{aba, aba_with_forces};
+pub use aba_derivatives::{aba_derivatives, aba_derivatives_with_forces, AbaDerivatives};
 pub(crate) use axis_chain::{axis_chain, AxisLink, Inertia6};
 pub(crate) use body::BodyInertia;
 pub use center_of_mass::{center_of_mass, center_of_mass_velocity, jacobian_center_of_mass};
 pub use coriolis::coriolis_matrix;
 pub use crba::crba;
 pub(crate) use crba::ColumnPair;
+pub use derivative_data::DerivativeData;
 pub use energy::{kinetic_energy, potential_energy};
 pub use gravity::{gravity, nonlinear_effects};
 pub use minv::mass_matrix_inverse;
 pub use newton_euler::newton_euler;
 pub use rnea::{rnea, rnea_with_forces};
+pub use rnea_derivatives::{rnea_derivatives, rnea_derivatives_with_forces, RneaDerivatives};
 
 use crate::error::check_vector;
 use crate::spatial::Force;

@@ -1,5 +1,6 @@
 //! RNEA, the recursive Newton–Euler algorithm for inverse dynamics (Luh, Walker & Paul 1980;
-//! Featherstone 2008, §5.3): `τ = M(q)·a + C(q, v)·v + g(q) − Σ J_iᵀ·f_ext,i`.
+//! Featherstone 2008, §5.3): `τ = M(q)·a + C(q, v)·v + g(q) − Σ J_iᵀ·f_ext,i`, the joints'
+//! armature included in `M` (`armature_i·a_i`, as pinocchio).
 //!
 //! Without external forces, axis-aligned serial chains run in joint frames turned to rotate
 //! about z ([`super::axis_chain`]); everything else in the model's joint frames.
@@ -46,6 +47,21 @@ pub fn rnea_with_forces<'a>(
 }
 
 pub(super) fn run(
+    model: &Model,
+    data: &mut Data,
+    q: &[f64],
+    v: &[f64],
+    a: &[f64],
+    fext: Option<&[Force]>,
+) {
+    recursion(model, data, q, v, a, fext);
+    for (i, joint) in model.joints.iter().enumerate() {
+        data.tau[i] += joint.dynamics.armature * a[i];
+    }
+}
+
+/// The recursion, without the armature's `armature·a`.
+fn recursion(
     model: &Model,
     data: &mut Data,
     q: &[f64],

@@ -2,7 +2,9 @@
 
 use nalgebra::Vector3;
 
-use super::{Axis, Frame, FrameKind, Geometry, Joint, JointKind, JointLimits, Model};
+use super::{
+    Axis, Frame, FrameKind, Geometry, Joint, JointDynamics, JointKind, JointLimits, Model,
+};
 use crate::spatial::{Inertia, Se3};
 use crate::Error;
 
@@ -91,10 +93,44 @@ impl ModelBuilder {
             kind,
             axis,
             limits,
+            dynamics: JointDynamics::default(),
         });
         self.model.inertias.push(Inertia::zero());
         self.add_frame(name, Some(id), Se3::identity(), FrameKind::Joint)?;
         Ok(id)
+    }
+
+    /// Sets the friction, damping and armature of joint `joint`. Each must be finite and not
+    /// negative.
+    pub fn set_joint_dynamics(
+        &mut self,
+        joint: usize,
+        dynamics: JointDynamics,
+    ) -> Result<(), Error> {
+        let Some(j) = self.model.joints.get_mut(joint) else {
+            return Err(Error::InvalidModel {
+                reason: format!("joint dynamics for unknown joint {joint}"),
+            });
+        };
+        let JointDynamics {
+            damping,
+            friction,
+            armature,
+        } = dynamics;
+        if [damping, friction, armature]
+            .iter()
+            .any(|x| !x.is_finite() || *x < 0.0)
+        {
+            return Err(Error::InvalidModel {
+                reason: format!(
+                    "joint '{}' has invalid dynamics (damping {damping}, friction {friction}, \
+                     armature {armature}): each must be finite and not negative",
+                    j.name
+                ),
+            });
+        }
+        j.dynamics = dynamics;
+        Ok(())
     }
 
     /// Adds a named frame attached to `parent` (`None` = base) at `joint_t_frame`. Names are

@@ -3,7 +3,9 @@
 use nalgebra::{DMatrix, DVector, Matrix3xX, Matrix6xX, Vector3};
 
 use super::Model;
-use crate::dynamics::{axis_chain, AbaJoint, AxisLink, BodyInertia, ColumnPair, Inertia6};
+use crate::dynamics::{
+    axis_chain, AbaJoint, AxisLink, BodyInertia, ColumnPair, DerivativeData, Inertia6,
+};
 use crate::spatial::{Force, Motion, Se3};
 
 /// Workspace for one thread. Created once with [`Data::new`]; the algorithms then only write
@@ -75,6 +77,8 @@ pub struct Data {
     pub(crate) cos: Vec<f64>,
     /// Scratch storage for ABA and the dynamics helpers.
     pub(crate) scratch: Scratch,
+    /// Derivatives of the dynamics, the regressor, and the workspace of M⁻¹.
+    pub derivatives: DerivativeData,
 }
 
 /// Per-joint scratch of the articulated-body algorithm and friends.
@@ -89,7 +93,6 @@ pub(crate) struct Scratch {
     pub world_subspace: Vec<nalgebra::Vector6<f64>>,
     pub world_subspace_dot: Vec<nalgebra::Vector6<f64>>,
     pub coriolis_b: Vec<nalgebra::Matrix6<f64>>,
-    pub cholesky: DMatrix<f64>,
     /// Mass of each joint's subtree \[kg\] (centre-of-mass Jacobian).
     pub subtree_mass: Vec<f64>,
     /// First moment `Σ m·c` of each joint's subtree, world coordinates [kg·m].
@@ -151,10 +154,10 @@ impl Data {
                 world_subspace: vec![nalgebra::Vector6::zeros(); n],
                 world_subspace_dot: vec![nalgebra::Vector6::zeros(); n],
                 coriolis_b: vec![nalgebra::Matrix6::zeros(); n],
-                cholesky: DMatrix::zeros(n, n),
                 subtree_mass: vec![0.0; n],
                 subtree_moment: vec![Vector3::zeros(); n],
             },
+            derivatives: DerivativeData::new(model),
         }
     }
 }

@@ -122,6 +122,50 @@ pub struct Joint {
     pub axis: Axis,
     /// Limits.
     pub limits: JointLimits,
+    /// Friction, damping and armature (zero unless the source gives them).
+    pub dynamics: JointDynamics,
+}
+
+/// Joint friction, damping and armature, as URDF's `<dynamics damping friction>` and
+/// pinocchio's `model.damping`, `model.friction`, `model.armature`.
+///
+/// The friction torque opposing the motion is `τ_f = damping·v + friction·sign(v)` (viscous
+/// plus Coulomb, [`JointDynamics::friction_torque`]); the armature (reflected rotor inertia)
+/// adds `armature·a` to the joint's torque and `armature` to `M`'s diagonal.
+#[derive(Clone, Copy, Debug, Default, PartialEq)]
+pub struct JointDynamics {
+    /// Viscous damping [N·m·s/rad or N·s/m].
+    pub damping: f64,
+    /// Coulomb friction [N·m or N].
+    pub friction: f64,
+    /// Armature: reflected rotor inertia [kg·m² or kg].
+    pub armature: f64,
+}
+
+impl JointDynamics {
+    /// `damping·v + friction·sign(v)` with `sign(0) = 0` [N·m or N]: the torque friction takes
+    /// from a joint moving at `v`.
+    pub fn friction_torque(&self, v: f64) -> f64 {
+        let sign = if v > 0.0 {
+            1.0
+        } else if v < 0.0 {
+            -1.0
+        } else {
+            0.0
+        };
+        self.damping * v + self.friction * sign
+    }
+
+    /// `damping·v + friction·tanh(v / v_s)` [N·m or N]: Coulomb friction smoothed over the
+    /// speed `v_s` > 0 [rad/s or m/s], for integrators that need a continuous right-hand side.
+    pub fn smooth_friction_torque(&self, v: f64, v_s: f64) -> f64 {
+        self.damping * v + self.friction * (v / v_s).tanh()
+    }
+
+    /// Whether every coefficient is zero.
+    pub fn is_zero(&self) -> bool {
+        self.damping == 0.0 && self.friction == 0.0 && self.armature == 0.0
+    }
 }
 
 /// What a named frame stands for.
