@@ -9,6 +9,8 @@ Layout written (package dir = tests/fixtures/robots/<robot>):
   tests/fixtures/robots/ur5/ur_description/meshes/ur5/collision/*.stl
   tests/fixtures/robots/panda/panda_description/urdf/panda.urdf
   tests/fixtures/robots/panda/panda_description/meshes/collision/*.stl
+  tests/fixtures/robots/xarm7/xarm_description/urdf/xarm7.urdf (+ README.md; no meshes: the dynamics
+  fixtures need none)
 The only edit to the URDFs: mesh URIs "package://example-robot-data/robots/<pkg>/..." are rewritten
 to "package://<pkg>/..." so they resolve with package dir = tests/fixtures/robots/<robot>.
 Visual meshes (.dae) are NOT copied (6.4 MB for UR5, 11 MB for Panda); the URDFs still name them.
@@ -20,13 +22,18 @@ ERD = os.path.join(sys.prefix, "lib", f"python{sys.version_info[0]}.{sys.version
 REPO = os.path.abspath(os.path.join(os.path.dirname(__file__), "..", ".."))
 OUT = os.path.join(REPO, "tests", "fixtures", "robots")
 
-ROBOTS = [("ur5", "ur_description", "urdf/ur5_robot.urdf"),
-          ("panda", "panda_description", "urdf/panda.urdf")]
+# (robot, package, URDF, copy the collision meshes)
+ROBOTS = [("ur5", "ur_description", "urdf/ur5_robot.urdf", True),
+          ("panda", "panda_description", "urdf/panda.urdf", True),
+          ("xarm7", "xarm_description", "urdf/xarm7.urdf", False)]
 
 
-def main():
+def main(only=None):
+    """Copies every robot, or those named in `only` (e.g. `copy_robots.py xarm7`)."""
     manifest = []
-    for robot, pkg, rel in ROBOTS:
+    for robot, pkg, rel, with_meshes in ROBOTS:
+        if only and robot not in only:
+            continue
         src_urdf = os.path.join(ERD, pkg, rel)
         raw = open(src_urdf, "rb").read()
         txt = raw.decode()
@@ -46,6 +53,8 @@ def main():
         # collision meshes referenced by the URDF
         coll = re.findall(r"<collision>.*?</collision>", new, flags=re.S)
         meshes = sorted({m for c in coll for m in re.findall(r'filename="package://([^"]+)"', c)})
+        if not with_meshes:
+            meshes = []
         for m in meshes:
             assert m.startswith(pkg + "/"), m
             s = os.path.join(ERD, m)
@@ -60,4 +69,4 @@ def main():
 
 
 if __name__ == "__main__":
-    main()
+    main(sys.argv[1:])

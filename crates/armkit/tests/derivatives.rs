@@ -1,10 +1,12 @@
 //! The analytic derivatives of RNEA and ABA against central finite differences, M⁻¹ from the
-//! articulated-body recursion against M, and the armature in RNEA, CRBA, ABA and M⁻¹, on the
-//! presets and on a seeded random tree with general axes and a prismatic joint.
+//! articulated-body recursion against M, the armature in RNEA, CRBA, ABA and M⁻¹, and the
+//! regressor against RNEA, on the presets and on a seeded random tree with general axes and a
+//! prismatic joint.
 
 use armkit::dynamics::{
-    aba, aba_derivatives, aba_derivatives_with_forces, crba, mass_matrix_inverse, rnea,
-    rnea_derivatives, rnea_derivatives_with_forces, rnea_with_forces,
+    aba, aba_derivatives, aba_derivatives_with_forces, crba, joint_torque_regressor,
+    mass_matrix_inverse, model_inertial_parameters, rnea, rnea_derivatives,
+    rnea_derivatives_with_forces, rnea_with_forces,
 };
 use armkit::model::{presets, JointDynamics, JointKind, JointLimits, ModelBuilder};
 use armkit::spatial::{Force, Inertia, Se3};
@@ -255,6 +257,40 @@ fn minverse_inverts_crba_and_aba_inverts_rnea() {
                 "{}",
                 model.name
             );
+        }
+    }
+}
+
+/// `Y(q, v, a)·π + armature·a` equals RNEA; each column of `Y` is RNEA of the model whose
+/// only parameter is that one (checked through linearity: two models' π add).
+#[test]
+fn regressor_times_parameters_is_rnea() {
+    let mut rng = ChaCha8Rng::seed_from_u64(29);
+    for model in models(&mut rng) {
+        let n = model.nv();
+        let pi = DVector::from_vec(model_inertial_parameters(&model));
+        let mut data = Data::new(&model);
+        for _ in 0..20 {
+            let (q, v, a) = (
+                random(n, &mut rng, 3.0),
+                random(n, &mut rng, 2.0),
+                random(n, &mut rng, 5.0),
+            );
+            let y = joint_torque_regressor(&model, &mut data, &q, &v, &a)
+                .unwrap()
+                .clone();
+            assert_eq!(y.shape(), (n, 10 * n));
+            let armature = DVector::from_iterator(
+                n,
+                model
+                    .joints
+                    .iter()
+                    .zip(&a)
+                    .map(|(j, a)| j.dynamics.armature * a),
+            );
+            let tau = rnea(&model, &mut data, &q, &v, &a).unwrap().clone();
+            let err = (&y * &pi + armature - &tau).amax() / tau.amax().max(1.0);
+            assert!(err < 1e-12, "{}: Y·π − τ = {err:e}", model.name);
         }
     }
 }

@@ -20,6 +20,7 @@ mod energy;
 mod gravity;
 mod minv;
 mod newton_euler;
+mod regressor;
 mod rnea;
 mod rnea_derivatives;
 mod world;
@@ -38,6 +39,7 @@ pub use energy::{kinetic_energy, potential_energy};
 pub use gravity::{gravity, nonlinear_effects};
 pub use minv::mass_matrix_inverse;
 pub use newton_euler::newton_euler;
+pub use regressor::{inertial_parameters, joint_torque_regressor, model_inertial_parameters};
 pub use rnea::{rnea, rnea_with_forces};
 pub use rnea_derivatives::{rnea_derivatives, rnea_derivatives_with_forces, RneaDerivatives};
 
