@@ -17,6 +17,11 @@
 //! com = [0.0, -0.02, 0.0]        # \[m\] in DH link frame i
 //! inertia = [ixx, iyy, izz, ixy, ixz, iyz]   # [kg·m²] about the CoM, link-frame axes
 //! radius = 0.05                  # \[m\], optional: collision spheres along the link
+//! damping = 0.5                  # [N·m·s/rad], optional: viscous friction
+//! friction = 1.2                 # [N·m], optional: Coulomb friction
+//! armature = 0.1                 # [kg·m²], optional: reflected rotor inertia, or instead
+//! rotor_inertia = 6.0e-5         # [kg·m²] of the motor's rotor, with
+//! gear_ratio = 100.0             # the reduction: armature = rotor_inertia · gear_ratio²
 //! [flange]                       # last DH frame → flange, optional
 //! xyz = [0.0, 0.0, 0.107]
 //! [tool]                         # flange → tool, optional
@@ -27,7 +32,7 @@
 use std::path::Path;
 
 use armkit::model::dh::{Convention, DhJoint, DhTable};
-use armkit::model::{JointKind, JointLimits};
+use armkit::model::{JointDynamics, JointKind, JointLimits};
 use armkit::spatial::{so3, Inertia, Se3};
 use armkit::Model;
 use nalgebra::{Matrix3, Vector3};
@@ -63,6 +68,11 @@ struct Row {
     com: Option<[f64; 3]>,
     inertia: Option<[f64; 6]>,
     radius: Option<f64>,
+    damping: Option<f64>,
+    friction: Option<f64>,
+    armature: Option<f64>,
+    rotor_inertia: Option<f64>,
+    gear_ratio: Option<f64>,
 }
 
 #[derive(Deserialize)]
@@ -129,6 +139,23 @@ pub fn parse_dh_toml(text: &str, default_name: &str) -> Result<Model, LoadError>
                 )))
             }
         };
+        let armature = match (r.armature, r.rotor_inertia, r.gear_ratio) {
+            (Some(_), Some(_), _) => {
+                return Err(LoadError::DhSyntax(format!(
+                    "joint {}: give armature or rotor_inertia (with gear_ratio), not both",
+                    i + 1
+                )))
+            }
+            (None, None, Some(_)) => {
+                return Err(LoadError::DhSyntax(format!(
+                    "joint {}: gear_ratio given without rotor_inertia",
+                    i + 1
+                )))
+            }
+            (Some(a), None, _) => a,
+            (None, Some(rotor), ratio) => rotor * ratio.unwrap_or(1.0).powi(2),
+            (None, None, None) => 0.0,
+        };
         joints.push(DhJoint {
             a: r.a,
             alpha: r.alpha,
@@ -143,6 +170,11 @@ pub fn parse_dh_toml(text: &str, default_name: &str) -> Result<Model, LoadError>
             },
             inertia,
             link_radius: r.radius,
+            dynamics: JointDynamics {
+                damping: r.damping.unwrap_or(0.0),
+                friction: r.friction.unwrap_or(0.0),
+                armature,
+            },
         });
     }
     let placement = |t: Option<Tool>| {

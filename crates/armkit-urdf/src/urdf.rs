@@ -18,7 +18,9 @@
 use std::collections::{HashMap, HashSet};
 use std::path::{Path, PathBuf};
 
-use armkit::model::{FrameKind, Geometry, JointKind, JointLimits, ModelBuilder, Shape};
+use armkit::model::{
+    FrameKind, Geometry, JointDynamics, JointKind, JointLimits, ModelBuilder, Shape,
+};
 use armkit::spatial::{so3, Inertia, Se3};
 use nalgebra::{Matrix3, Vector3};
 
@@ -213,6 +215,12 @@ fn add_joint(
             }
             let axis = Vector3::from(j.axis);
             let id = b.add_joint(&j.name, parent, placement, kind, axis, limits(j, kind))?;
+            let dynamics = JointDynamics {
+                damping: j.damping,
+                friction: j.friction,
+                armature: 0.0,
+            };
+            b.set_joint_dynamics(id, dynamics)?;
             Ok((Some(id), Se3::identity()))
         }
     }

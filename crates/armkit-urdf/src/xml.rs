@@ -68,6 +68,9 @@ pub(crate) struct JointXml {
     /// `<axis xyz>`, default `(1, 0, 0)`.
     pub axis: [f64; 3],
     pub limit: Limit,
+    /// `<dynamics damping friction>` (missing attributes are 0, as in urdfdom).
+    pub damping: f64,
+    pub friction: f64,
     /// The joint named by `<mimic joint>`.
     pub mimic: Option<String>,
 }
@@ -244,6 +247,10 @@ fn joint(node: Node) -> Result<JointXml, LoadError> {
             effort: scalar(l, "effort", 0.0)?,
         },
     };
+    let (damping, friction) = match child(node, "dynamics") {
+        None => (0.0, 0.0),
+        Some(d) => (scalar(d, "damping", 0.0)?, scalar(d, "friction", 0.0)?),
+    };
     let kind = required(node, "type")?;
     if !matches!(
         kind,
@@ -262,6 +269,8 @@ fn joint(node: Node) -> Result<JointXml, LoadError> {
         axis: child(node, "axis")
             .map_or(Ok([1.0, 0.0, 0.0]), |a| triple(a, "xyz", [1.0, 0.0, 0.0]))?,
         limit,
+        damping,
+        friction,
         mimic: child(node, "mimic")
             .map(|m| required(m, "joint").map(str::to_owned))
             .transpose()?,

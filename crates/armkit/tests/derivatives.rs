@@ -4,9 +4,9 @@
 //! prismatic joint.
 
 use armkit::dynamics::{
-    aba, aba_derivatives, aba_derivatives_with_forces, crba, joint_torque_regressor,
-    mass_matrix_inverse, model_inertial_parameters, rnea, rnea_derivatives,
-    rnea_derivatives_with_forces, rnea_with_forces,
+    aba, aba_derivatives, aba_derivatives_with_forces, aba_with_friction, crba, friction_torques,
+    joint_torque_regressor, mass_matrix_inverse, model_inertial_parameters, rnea, rnea_derivatives,
+    rnea_derivatives_with_forces, rnea_with_forces, rnea_with_friction,
 };
 use armkit::model::{presets, JointDynamics, JointKind, JointLimits, ModelBuilder};
 use armkit::spatial::{Force, Inertia, Se3};
@@ -222,7 +222,7 @@ fn aba_derivatives_match_finite_differences() {
 }
 
 /// M⁻¹ from the recursion inverts CRBA's M (armature on the diagonal of both), and ABA inverts
-/// RNEA with the armature on.
+/// RNEA with the armature on, also with friction.
 #[test]
 fn minverse_inverts_crba_and_aba_inverts_rnea() {
     let mut rng = ChaCha8Rng::seed_from_u64(28);

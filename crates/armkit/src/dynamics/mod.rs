@@ -3,7 +3,9 @@
 //! them, plus the explicit link-frame Newton–Euler recursion of Craig (*Introduction to
 //! Robotics*, 3rd ed., §6.5) for DH models.
 //!
-//! Equation of motion: `M(q)·a + C(q, v)·v + g(q) = τ + Σ J_iᵀ·f_ext,i`. Gravity is
+//! Equation of motion: `M(q)·a + C(q, v)·v + g(q) = τ + Σ J_iᵀ·f_ext,i`, with the joints'
+//! armature on the diagonal of `M`; joint friction `τ_f(v)` is subtracted from `τ` where a
+//! function says so (`*_with_friction`, the simulator). Gravity is
 //! `model.gravity` [m/s²] in the base frame. External forces are given per joint body, in the
 //! joint frame, as the wrench the environment applies to the body. All functions validate their
 //! inputs (lengths, finiteness, the model carrying inertias) and then run without allocating.
@@ -17,6 +19,7 @@ mod coriolis;
 mod crba;
 mod derivative_data;
 mod energy;
+mod friction;
 mod gravity;
 mod minv;
 mod newton_euler;
@@ -36,6 +39,7 @@ pub use crba::crba;
 pub(crate) use crba::ColumnPair;
 pub use derivative_data::DerivativeData;
 pub use energy::{kinetic_energy, potential_energy};
+pub use friction::{aba_with_friction, friction_torques, rnea_with_friction};
 pub use gravity::{gravity, nonlinear_effects};
 pub use minv::mass_matrix_inverse;
 pub use newton_euler::newton_euler;

@@ -12,7 +12,9 @@
 
 use nalgebra::Vector3;
 
-use super::{FrameKind, Geometry, JointKind, JointLimits, Model, ModelBuilder, Shape};
+use super::{
+    FrameKind, Geometry, JointDynamics, JointKind, JointLimits, Model, ModelBuilder, Shape,
+};
 use crate::spatial::{Inertia, Se3};
 use crate::Error;
 
@@ -45,6 +47,8 @@ pub struct DhJoint {
     /// Collision radius of the link \[m\]: when given, the link carries a chain of spheres of this
     /// radius from its joint origin to the next joint origin (the flange for the last link).
     pub link_radius: Option<f64>,
+    /// Friction, damping and armature of the joint.
+    pub dynamics: JointDynamics,
 }
 
 impl DhJoint {
@@ -59,6 +63,7 @@ impl DhJoint {
             limits: JointLimits::position(lower, upper),
             inertia: None,
             link_radius: None,
+            dynamics: JointDynamics::default(),
         }
     }
 }
@@ -158,6 +163,7 @@ impl DhTable {
                 Vector3::z(),
                 row.limits,
             )?;
+            b.set_joint_dynamics(id, row.dynamics)?;
             b.add_frame(&format!("link{n}"), Some(id), joint_t_link, FrameKind::Link)?;
             if let Some(inertia) = row.inertia {
                 b.add_inertia(&format!("link{n}"), Some(id), &joint_t_link, inertia)?;
