@@ -12,6 +12,9 @@
 mod bench;
 mod contact;
 mod error;
+pub mod fault;
+pub mod fault_run;
+pub mod faults;
 mod push;
 pub mod response;
 pub mod scenarios;
@@ -22,6 +25,7 @@ mod stack;
 pub use bench::bench;
 pub use contact::{Shape, Surface};
 pub use error::SimError;
+pub use fault::{Fault, FaultEvent, FaultSchedule, Injector};
 pub use push::ScriptedForce;
 pub use sensor::SensorConfig;
 pub use simulator::{SimConfig, Simulator, ToolLoad};

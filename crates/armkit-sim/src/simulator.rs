@@ -205,6 +205,11 @@ impl Simulator {
         &self.v
     }
 
+    /// The surfaces the tool point can touch, to move, add or remove during a run.
+    pub fn surfaces_mut(&mut self) -> &mut Vec<Surface> {
+        &mut self.config.surfaces
+    }
+
     /// Whether a protective stop is active.
     pub fn is_stopped(&self) -> bool {
         self.stopped
@@ -389,6 +394,7 @@ impl Driver for Simulator {
             ("q", state.q.len()),
             ("dq", state.dq.len()),
             ("tau", state.tau.len()),
+            ("q_target", state.q_target.len()),
         ] {
             if len != n {
                 return Err(armkit::control::ControlError::DimensionMismatch {
@@ -403,8 +409,16 @@ impl Driver for Simulator {
         state.q.copy_from_slice(&self.q);
         state.dq.copy_from_slice(&self.v);
         state.tau.copy_from_slice(&self.tau);
+        let target = if self.mode == CommandMode::Torque && !self.stopped {
+            &self.q
+        } else {
+            &self.segment_to
+        };
+        state.q_target.copy_from_slice(target);
         let w = self.true_sensor_wrench();
         state.flange_wrench = self.sensor.read(&w);
+        state.wrench_time = self.time;
+        state.estop = false;
         Ok(())
     }
 

@@ -1,18 +1,22 @@
-//! Complete controller cycles: wrench processing → safety check → admittance or hybrid step →
-//! Cartesian step limit → damped-least-squares mapping → joint clamping, ready to be written.
-//! These are "the controller step" that the allocation test and the benchmark measure.
+//! Complete controller cycles: sample check → wrench processing → force limits → admittance or
+//! hybrid step → Cartesian step limit → workspace check → damped-least-squares mapping → joint
+//! clamping → command check, ready to be written. These are "the controller step" that the
+//! allocation test and the benchmark measure. Every reaction to a fault is the
+//! [`FaultMonitor`]'s; the stacks only route the cycle through it.
 
 use nalgebra::Vector6;
 
 use armkit::control::{
     limit_pose_step, AdmittanceController, AdmittanceParams, CartesianToJoint, CommandMode,
-    ControlError, ControlFrame, DlsStep, HybridController, HybridParams, HybridTarget,
-    JointCommand, JointLimiter, RobotState, SafetyLimits, SafetyMonitor, StopReason, WrenchConfig,
-    WrenchProcessor,
+    ControlError, ControlFrame, DlsStep, FaultLimits, FaultMonitor, HybridController, HybridParams,
+    HybridTarget, JointCommand, JointLimiter, Reaction, RobotState, SafetyLimits, StopReason,
+    WrenchConfig, WrenchProcessor,
 };
 use armkit::kinematics::{forward_kinematics, frame_placement};
 use armkit::spatial::Se3;
 use armkit::{Data, Model};
+
+use crate::fault::CommandCorruption;
 
 /// Settings shared by the controller stacks.
 #[derive(Clone, Debug, PartialEq)]
@@ -27,6 +31,8 @@ pub struct StackConfig {
     pub wrench: WrenchConfig,
     /// Force/torque limits and the watchdog.
     pub limits: SafetyLimits,
+    /// The fault monitor's other thresholds.
+    pub faults: FaultLimits,
     /// Cartesian speed limit of the goal [m/s].
     pub max_linear_velocity: f64,
     /// Cartesian angular speed limit of the goal [rad/s].
@@ -39,7 +45,8 @@ pub struct StackConfig {
 
 impl StackConfig {
     /// 1 kHz, sensor at "flange", tool "tool", the given wrench settings, default safety
-    /// limits, 0.25 m/s and 1 rad/s, DLS damping 1e-3, half the joint speed limits.
+    /// limits and fault thresholds, 0.25 m/s and 1 rad/s, DLS damping 1e-3, half the joint
+    /// speed limits.
     pub fn new(wrench: WrenchConfig) -> Self {
         Self {
             period: 1e-3,
@@ -47,6 +54,7 @@ impl StackConfig {
             tool_frame: "tool".into(),
             wrench,
             limits: SafetyLimits::default(),
+            faults: FaultLimits::default(),
             max_linear_velocity: 0.25,
             max_angular_velocity: 1.0,
             dls_damping: 1e-3,
@@ -64,7 +72,7 @@ struct Common {
     sensor_frame: usize,
     tool_frame: usize,
     wrench: WrenchProcessor,
-    monitor: SafetyMonitor,
+    monitor: FaultMonitor,
     dls: DlsStep,
     limiter: JointLimiter,
     q_command: Vec<f64>,
@@ -72,6 +80,19 @@ struct Common {
     previous_goal: Se3,
     world_t_sensor: Se3,
     world_t_tool: Se3,
+    /// The processed wrench of the last new sample, sensor frame [N, N·m].
+    sensor_wrench: Vector6<f64>,
+    corruption: Option<CommandCorruption>,
+}
+
+/// What the sample stage of a cycle leaves to the controller.
+enum Sensed {
+    /// The external wrench at the tool point, world axes [N, N·m]: step the controller.
+    Wrench(Vector6<f64>),
+    /// The monitor ramps the joints to zero velocity (command already set).
+    Ramp,
+    /// Protective stop.
+    Stop(StopReason),
 }
 
 impl Common {
@@ -84,7 +105,7 @@ impl Common {
             sensor_frame,
             tool_frame,
             wrench: WrenchProcessor::new(config.wrench, config.period)?,
-            monitor: SafetyMonitor::new(config.limits)?,
+            monitor: FaultMonitor::new(model, config.limits, config.faults, config.period)?,
             dls: DlsStep::new(model, tool_frame, config.dls_damping, 1)?,
             limiter: JointLimiter::new(model, config.joint_velocity_scale)?,
             q_command: vec![0.0; n],
@@ -92,65 +113,80 @@ impl Common {
             previous_goal: Se3::identity(),
             world_t_sensor: Se3::identity(),
             world_t_tool: Se3::identity(),
+            sensor_wrench: Vector6::zeros(),
+            corruption: None,
             model: model.clone(),
             config,
         })
     }
 
-    fn measure(&mut self, q: &[f64]) -> Result<(), ControlError> {
-        forward_kinematics(&self.model, &mut self.data, q)?;
+    /// Forward kinematics at the monitor's joint positions: sensor and tool poses.
+    fn measure(&mut self) -> Result<(), ControlError> {
+        forward_kinematics(&self.model, &mut self.data, self.monitor.q())?;
         self.world_t_sensor = frame_placement(&self.model, &self.data, self.sensor_frame);
         self.world_t_tool = frame_placement(&self.model, &self.data, self.tool_frame);
         Ok(())
     }
 
-    fn start(&mut self, state: &RobotState) -> Result<(), ControlError> {
-        self.measure(&state.q)?;
+    fn start(&mut self, state: &RobotState, deadline_misses: u64) -> Result<(), ControlError> {
+        self.monitor.reset(state, deadline_misses)?;
+        self.measure()?;
         self.wrench
             .zero_bias(&state.flange_wrench, &self.world_t_sensor.rotation)?;
-        self.monitor.reset();
+        self.sensor_wrench.fill(0.0);
         self.q_command.copy_from_slice(&state.q);
         self.previous_goal = self.world_t_tool;
         Ok(())
     }
 
-    /// Processes the wrench and checks safety; returns the wrench at the tool point in world
-    /// axes, or the stop.
-    fn sense(
-        &mut self,
-        state: &RobotState,
-        deadline_misses: u64,
-    ) -> Result<Result<Vector6<f64>, StopReason>, ControlError> {
-        self.measure(&state.q)?;
-        let w = match self
-            .wrench
-            .process(&state.flange_wrench, &self.world_t_sensor.rotation)
-        {
-            Ok(w) => w,
-            Err(ControlError::NotFinite { .. }) => {
-                let nan = Vector6::repeat(f64::NAN);
-                return Ok(Err(self
-                    .monitor
-                    .check(&nan, deadline_misses)
-                    .unwrap_or(StopReason::SensorFault)));
-            }
-            Err(e) => return Err(e),
-        };
-        if let Some(stop) = self
-            .monitor
-            .check(self.wrench.compensated(), deadline_misses)
-        {
-            return Ok(Err(stop));
+    /// The sample stage: the monitor's sample check, wrench processing of a new sample and the
+    /// force limits.
+    fn sense(&mut self, state: &RobotState, deadline_misses: u64) -> Result<Sensed, ControlError> {
+        if let Reaction::Stop(stop) = self.monitor.check_sample(state, deadline_misses)? {
+            return Ok(Sensed::Stop(stop));
         }
-        Ok(Ok(WrenchProcessor::to_control_frame(
-            &w,
+        self.measure()?;
+        if self.monitor.fresh_wrench() {
+            self.sensor_wrench = self
+                .wrench
+                .process(&state.flange_wrench, &self.world_t_sensor.rotation)?;
+        }
+        match self.monitor.check_wrench(self.wrench.compensated()) {
+            Reaction::Stop(stop) => return Ok(Sensed::Stop(stop)),
+            Reaction::Ramp(_) => {
+                self.monitor.ramp(&state.q_target, &mut self.q_command);
+                self.follow_command()?;
+                return Ok(Sensed::Ramp);
+            }
+            _ => {}
+        }
+        Ok(Sensed::Wrench(WrenchProcessor::to_control_frame(
+            &self.sensor_wrench,
             &self.world_t_sensor,
             &self.world_t_tool,
             ControlFrame::Base,
         )))
     }
 
-    fn map(&mut self, mut goal: Se3) -> Result<(), ControlError> {
+    /// After the monitor changed the command: the goal becomes the tool pose it commands.
+    fn follow_command(&mut self) -> Result<(), ControlError> {
+        forward_kinematics(&self.model, &mut self.data, &self.q_command)?;
+        self.previous_goal = frame_placement(&self.model, &self.data, self.tool_frame);
+        Ok(())
+    }
+
+    /// The command stage: the workspace check of the controller's goal, the Cartesian step
+    /// limit, DLS, joint clamping and the monitor's command check. Returns the stop, if any.
+    fn map(
+        &mut self,
+        mut goal: Se3,
+        state: &RobotState,
+    ) -> Result<Option<StopReason>, ControlError> {
+        if let Reaction::Hold(_) = self.monitor.check_goal(&goal) {
+            self.monitor.hold(&state.q_target, &mut self.q_command);
+            self.follow_command()?;
+            return Ok(None);
+        }
         let c = &self.config;
         limit_pose_step(
             &self.previous_goal,
@@ -168,9 +204,27 @@ impl Common {
         )?;
         self.limiter
             .clamp(&self.q_command, &mut self.q_next, c.period)?;
+        if let Some(corruption) = &self.corruption {
+            corruption.apply(
+                &state.q_target,
+                self.monitor.max_velocity(),
+                c.period,
+                &mut self.q_next,
+            );
+        }
+        let reaction = self
+            .monitor
+            .check_command(&state.q_target, &mut self.q_next);
+        if let Reaction::Stop(stop) = reaction {
+            return Ok(Some(stop));
+        }
         std::mem::swap(&mut self.q_command, &mut self.q_next);
-        self.previous_goal = goal;
-        Ok(())
+        if reaction == Reaction::Proceed {
+            self.previous_goal = goal;
+        } else {
+            self.follow_command()?;
+        }
+        Ok(None)
     }
 
     fn command(&self) -> JointCommand<'_> {
@@ -205,7 +259,16 @@ impl AdmittanceStack {
     /// Starts at the measured state: zeroes the sensor bias (no external load may act now)
     /// and puts the admittance equilibrium at the current tool pose.
     pub fn start(&mut self, state: &RobotState) -> Result<(), ControlError> {
-        self.common.start(state)?;
+        self.start_with_misses(state, 0)
+    }
+
+    /// [`AdmittanceStack::start`] on a driver that already counted `deadline_misses`.
+    pub fn start_with_misses(
+        &mut self,
+        state: &RobotState,
+        deadline_misses: u64,
+    ) -> Result<(), ControlError> {
+        self.common.start(state, deadline_misses)?;
         self.admittance.reset(&self.common.world_t_tool)
     }
 
@@ -215,9 +278,15 @@ impl AdmittanceStack {
         state: &RobotState,
         deadline_misses: u64,
     ) -> Result<Option<StopReason>, ControlError> {
+        let previous = self.common.previous_goal;
         let mut w = match self.common.sense(state, deadline_misses)? {
-            Ok(w) => w,
-            Err(stop) => return Ok(Some(stop)),
+            Sensed::Wrench(w) => w,
+            Sensed::Ramp => {
+                self.admittance
+                    .follow_commanded(&previous, &self.common.previous_goal)?;
+                return Ok(None);
+            }
+            Sensed::Stop(stop) => return Ok(Some(stop)),
         };
         if self.admittance.params().frame == ControlFrame::Tool {
             let r = self.admittance.world_t_goal().rotation.transpose();
@@ -226,9 +295,10 @@ impl AdmittanceStack {
             w = Vector6::new(f.x, f.y, f.z, t.x, t.y, t.z);
         }
         let goal = *self.admittance.step(&w)?;
-        let previous = self.common.previous_goal;
-        self.common.map(goal)?;
-        // Anti-windup: the controller continues from the rate-limited goal.
+        if let Some(stop) = self.common.map(goal, state)? {
+            return Ok(Some(stop));
+        }
+        // Anti-windup: the controller continues from the rate-limited (or held) goal.
         self.admittance
             .follow_commanded(&previous, &self.common.previous_goal)?;
         Ok(None)
@@ -242,6 +312,22 @@ impl AdmittanceStack {
     /// The admittance controller.
     pub fn admittance(&self) -> &AdmittanceController {
         &self.admittance
+    }
+
+    /// The monitor's reaction in the last cycle.
+    pub fn reaction(&self) -> Reaction {
+        self.common.monitor.reaction()
+    }
+
+    /// The fault monitor.
+    pub fn monitor(&self) -> &FaultMonitor {
+        &self.common.monitor
+    }
+
+    /// A corruption applied to the candidate command before the monitor's check (fault
+    /// injection).
+    pub(crate) fn set_corruption(&mut self, corruption: Option<CommandCorruption>) {
+        self.common.corruption = corruption;
     }
 
     /// The last processed wrench's unfiltered compensated value, sensor frame [N, N·m].
@@ -276,7 +362,17 @@ impl HybridStack {
     /// Starts at the measured state with the task frame `world_t_task`: zeroes the sensor
     /// bias (no contact yet) and enters the approach phase.
     pub fn start(&mut self, state: &RobotState, world_t_task: &Se3) -> Result<(), ControlError> {
-        self.common.start(state)?;
+        self.start_with_misses(state, world_t_task, 0)
+    }
+
+    /// [`HybridStack::start`] on a driver that already counted `deadline_misses`.
+    pub fn start_with_misses(
+        &mut self,
+        state: &RobotState,
+        world_t_task: &Se3,
+        deadline_misses: u64,
+    ) -> Result<(), ControlError> {
+        self.common.start(state, deadline_misses)?;
         self.hybrid.reset(world_t_task, &self.common.world_t_tool)
     }
 
@@ -288,16 +384,16 @@ impl HybridStack {
         deadline_misses: u64,
     ) -> Result<Option<StopReason>, ControlError> {
         let w = match self.common.sense(state, deadline_misses)? {
-            Ok(w) => w,
-            Err(stop) => return Ok(Some(stop)),
+            Sensed::Wrench(w) => w,
+            Sensed::Ramp => return Ok(None),
+            Sensed::Stop(stop) => return Ok(Some(stop)),
         };
         let r = self.hybrid.world_t_task().rotation.transpose();
         let f = r * w.fixed_rows::<3>(0);
         let t = r * w.fixed_rows::<3>(3);
         self.wrench_task = Vector6::new(f.x, f.y, f.z, t.x, t.y, t.z);
         let goal = *self.hybrid.step(target, &self.wrench_task)?;
-        self.common.map(goal)?;
-        Ok(None)
+        self.common.map(goal, state)
     }
 
     /// The joint command of the last cycle.
@@ -308,6 +404,22 @@ impl HybridStack {
     /// The hybrid controller.
     pub fn hybrid(&self) -> &HybridController {
         &self.hybrid
+    }
+
+    /// The monitor's reaction in the last cycle.
+    pub fn reaction(&self) -> Reaction {
+        self.common.monitor.reaction()
+    }
+
+    /// The fault monitor.
+    pub fn monitor(&self) -> &FaultMonitor {
+        &self.common.monitor
+    }
+
+    /// A corruption applied to the candidate command before the monitor's check (fault
+    /// injection).
+    pub(crate) fn set_corruption(&mut self, corruption: Option<CommandCorruption>) {
+        self.common.corruption = corruption;
     }
 
     /// The measured external wrench of the last cycle in task axes at the tool point.

@@ -20,10 +20,18 @@ pub struct RobotState {
     /// Raw flange force/torque sensor reading, sensor (flange) frame at the sensor origin,
     /// `[f; τ]` [N, N·m] (bias and tool load included).
     pub flange_wrench: Vector6<f64>,
+    /// Time the force/torque sample was taken \[s\]: `time` for a fresh sample; a sensor that
+    /// delivered no new sample repeats the last one with its old time.
+    pub wrench_time: f64,
+    /// Joint positions the drives are holding or heading to \[rad\] (Franka's `q_d`, UR's
+    /// `target_q`): the next position command is interpolated from here.
+    pub q_target: Vec<f64>,
+    /// Whether the emergency-stop input is pressed.
+    pub estop: bool,
 }
 
 impl RobotState {
-    /// Zeroed state for `dof` joints (the only allocation).
+    /// Zeroed state for `dof` joints (the only allocations).
     pub fn new(dof: usize) -> Self {
         Self {
             time: 0.0,
@@ -31,6 +39,9 @@ impl RobotState {
             dq: vec![0.0; dof],
             tau: vec![0.0; dof],
             flange_wrench: Vector6::zeros(),
+            wrench_time: 0.0,
+            q_target: vec![0.0; dof],
+            estop: false,
         }
     }
 }

@@ -35,6 +35,62 @@ pub enum StopReason {
     },
     /// The wrench was not a number (a failed sensor).
     SensorFault,
+    /// A force/torque axis read at or beyond the sensor's range: the true load is unknown.
+    SensorSaturated {
+        /// Sensor axis (0–5: fx, fy, fz, τx, τy, τz).
+        axis: usize,
+        /// The reading [N or N·m].
+        value: f64,
+        /// The range [N or N·m].
+        range: f64,
+    },
+    /// The force/torque sensor delivered no new sample for too long.
+    SensorTimeout {
+        /// Consecutive cycles without a new sample.
+        cycles: u64,
+        /// The limit.
+        limit: u64,
+    },
+    /// A joint's measured position jumped implausibly in consecutive samples.
+    EncoderFault {
+        /// The joint.
+        joint: usize,
+        /// Distance from the predicted position \[rad\].
+        jump: f64,
+    },
+    /// A command would move a joint faster than its velocity limit.
+    JointVelocityLimit {
+        /// The joint.
+        joint: usize,
+        /// Commanded speed [rad/s].
+        speed: f64,
+        /// The limit [rad/s].
+        limit: f64,
+    },
+    /// A command was not a number.
+    CommandFault,
+    /// The emergency-stop input was pressed.
+    EmergencyStop,
+}
+
+impl StopReason {
+    /// A short name: `force_limit`, `torque_limit`, `watchdog`, `sensor_fault`,
+    /// `sensor_saturated`, `sensor_timeout`, `encoder_fault`, `joint_velocity_limit`,
+    /// `command_fault`, `emergency_stop`.
+    pub fn name(&self) -> &'static str {
+        match self {
+            Self::ForceLimit { .. } => "force_limit",
+            Self::TorqueLimit { .. } => "torque_limit",
+            Self::Watchdog { .. } => "watchdog",
+            Self::SensorFault => "sensor_fault",
+            Self::SensorSaturated { .. } => "sensor_saturated",
+            Self::SensorTimeout { .. } => "sensor_timeout",
+            Self::EncoderFault { .. } => "encoder_fault",
+            Self::JointVelocityLimit { .. } => "joint_velocity_limit",
+            Self::CommandFault => "command_fault",
+            Self::EmergencyStop => "emergency_stop",
+        }
+    }
 }
 
 impl std::fmt::Display for StopReason {
@@ -50,6 +106,31 @@ impl std::fmt::Display for StopReason {
                 write!(f, "{missed} consecutive missed cycles (limit {limit})")
             }
             Self::SensorFault => write!(f, "non-finite force/torque reading"),
+            Self::SensorSaturated { axis, value, range } => {
+                write!(
+                    f,
+                    "force/torque axis {axis} reads {value:.1}, at its range {range}"
+                )
+            }
+            Self::SensorTimeout { cycles, limit } => {
+                write!(
+                    f,
+                    "no force/torque sample for {cycles} cycles (limit {limit})"
+                )
+            }
+            Self::EncoderFault { joint, jump } => {
+                write!(f, "joint {joint} encoder jumped {jump:.3} rad repeatedly")
+            }
+            Self::JointVelocityLimit {
+                joint,
+                speed,
+                limit,
+            } => write!(
+                f,
+                "command moves joint {joint} at {speed:.2} rad/s, above its limit {limit:.2} rad/s"
+            ),
+            Self::CommandFault => write!(f, "non-finite joint command"),
+            Self::EmergencyStop => write!(f, "emergency stop pressed"),
         }
     }
 }

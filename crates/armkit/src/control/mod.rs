@@ -1,15 +1,26 @@
 //! Force control: wrench processing, admittance control, hybrid force/position control, safety
-//! limits, the Cartesian-to-joint mapping and the driver interface of the real-time loop.
+//! limits and the fault monitor, the Cartesian-to-joint mapping and the driver interface of the
+//! real-time loop.
 //!
 //! One cycle of a controller, at the driver's fixed period `T` \[s\]:
 //!
 //! ```text
-//! Driver::read ─► WrenchProcessor::process ─► SafetyMonitor::check ─► AdmittanceController::step
-//!      ▲            (bias, tool gravity,         (force/torque limits,     or HybridController::step
-//!      │             low-pass, deadband,          watchdog)                   │ world_t_goal
-//!      │             control frame)                                           ▼
-//! Driver::write ◄── JointLimiter::clamp ◄── CartesianToJoint::solve ◄── limit_pose_step
+//! Driver::read ─► FaultMonitor::check_sample ─► WrenchProcessor::process ─► FaultMonitor::check_wrench
+//!      ▲           (e-stop, NaN, saturation,      (bias, tool gravity,        (force/torque limits,
+//!      │            stale sample, encoders)        low-pass, deadband)          watchdog)
+//!      │                                                                            │
+//!      │                              AdmittanceController::step or HybridController::step
+//!      │                                                                            │ world_t_goal
+//!      │                                                                            ▼
+//!      │           FaultMonitor::check_goal (workspace) ◄──────────────────── limit_pose_step
+//!      │                    │
+//!      │                    ▼
+//! Driver::write ◄── FaultMonitor::check_command ◄── JointLimiter::clamp ◄── CartesianToJoint::solve
+//!                   (NaN, joint limits, velocity)
 //! ```
+//!
+//! Each check of the [`FaultMonitor`] yields a [`Reaction`]: proceed, filter, hold the last
+//! safe command, ramp to zero velocity, or a protective stop with its [`StopReason`].
 //!
 //! The controllers output a Cartesian goal pose (`world_t_goal` of the tool frame); a
 //! [`CartesianToJoint`] maps it to joint positions. [`DlsStep`] is the damped-least-squares
@@ -23,16 +34,20 @@ mod admittance;
 mod cartesian_to_joint;
 mod driver;
 mod error;
+mod fault_monitor;
 mod hybrid;
 mod limits;
+mod reaction;
 mod wrench;
 
 pub use admittance::{AdmittanceController, AdmittanceParams};
 pub use cartesian_to_joint::{pose_error, CartesianToJoint, DlsStep};
 pub use driver::{CommandMode, Driver, JointCommand, RobotState};
 pub use error::ControlError;
+pub use fault_monitor::{FaultLimits, FaultMonitor};
 pub use hybrid::{ContactState, HybridController, HybridParams, HybridTarget, Selection};
 pub use limits::{limit_pose_step, JointLimiter, SafetyLimits, SafetyMonitor, StopReason};
+pub use reaction::{Anomaly, Reaction};
 pub use wrench::{WrenchConfig, WrenchProcessor};
 
 /// The frame in which a controller takes its wrench and expresses its motion.
