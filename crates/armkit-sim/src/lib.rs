@@ -20,6 +20,7 @@ pub mod response;
 pub mod scenarios;
 mod sensor;
 mod simulator;
+pub mod soak;
 mod stack;
 
 pub use bench::bench;

@@ -210,6 +210,11 @@ impl Simulator {
         &mut self.config.surfaces
     }
 
+    /// The scripted forces on the tool point, to change during a run.
+    pub fn pushes_mut(&mut self) -> &mut Vec<ScriptedForce> {
+        &mut self.config.pushes
+    }
+
     /// Whether a protective stop is active.
     pub fn is_stopped(&self) -> bool {
         self.stopped

@@ -422,6 +422,11 @@ impl HybridStack {
         self.common.corruption = corruption;
     }
 
+    /// The last processed wrench's unfiltered compensated value, sensor frame [N, N·m].
+    pub fn compensated_wrench(&self) -> &Vector6<f64> {
+        self.common.wrench.compensated()
+    }
+
     /// The measured external wrench of the last cycle in task axes at the tool point.
     pub fn wrench_task(&self) -> &Vector6<f64> {
         &self.wrench_task
