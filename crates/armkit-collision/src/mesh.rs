@@ -24,6 +24,27 @@ pub struct TriangleMesh {
     bounding_radius: f64,
 }
 
+/// A positive scale and a mesh format armkit reads (by the extension of `path`).
+fn check_request(path: &Path, scale: &Vector3<f64>) -> Result<()> {
+    for (what, s) in [
+        ("mesh scale x", scale.x),
+        ("mesh scale y", scale.y),
+        ("mesh scale z", scale.z),
+    ] {
+        crate::error::check_positive(s, what)?;
+    }
+    let ext = path
+        .extension()
+        .and_then(|e| e.to_str())
+        .map(str::to_ascii_lowercase);
+    if !matches!(ext.as_deref(), Some("stl" | "obj" | "dae")) {
+        return Err(CollisionError::UnsupportedMeshFormat {
+            path: path.to_owned(),
+        });
+    }
+    Ok(())
+}
+
 impl TriangleMesh {
     /// Builds a mesh from vertices \[m\] and triangles (vertex indices, counter-clockwise seen
     /// from outside). Triangles that repeat a vertex index are dropped. `source_name` names the
@@ -83,29 +104,32 @@ impl TriangleMesh {
     /// Loads an STL, OBJ or COLLADA (.dae) file, merges all its meshes and duplicate vertices,
     /// and multiplies coordinates by `scale` (the URDF `<mesh scale>`, per axis).
     pub fn load(path: &Path, scale: Vector3<f64>) -> Result<Self> {
-        for (what, s) in [
-            ("mesh scale x", scale.x),
-            ("mesh scale y", scale.y),
-            ("mesh scale z", scale.z),
-        ] {
-            crate::error::check_positive(s, what)?;
-        }
-        let ext = path
-            .extension()
-            .and_then(|e| e.to_str())
-            .map(str::to_ascii_lowercase);
-        if !matches!(ext.as_deref(), Some("stl" | "obj" | "dae")) {
-            return Err(CollisionError::UnsupportedMeshFormat {
-                path: path.to_owned(),
-            });
-        }
-        let loaded = mesh_loader::Loader::default()
-            .merge_meshes(true)
-            .load(path)
-            .map_err(|source| CollisionError::MeshLoad {
-                path: path.to_owned(),
-                source,
-            })?;
+        check_request(path, &scale)?;
+        let bytes = std::fs::read(path).map_err(|source| CollisionError::MeshLoad {
+            path: path.to_owned(),
+            source,
+        })?;
+        Self::from_slice(&bytes, path, scale)
+    }
+
+    /// [`TriangleMesh::load`] of a file's bytes; `path` names the mesh and its extension the
+    /// format. Only geometry is read: no other file (an OBJ's material library) is opened.
+    pub fn from_slice(bytes: &[u8], path: &Path, scale: Vector3<f64>) -> Result<Self> {
+        check_request(path, &scale)?;
+        let no_other_files =
+            |_: &Path| -> std::io::Result<Vec<u8>> { Err(std::io::ErrorKind::NotFound.into()) };
+        // mesh-loader's COLLADA reader panics on some malformed documents (indices past its
+        // inputs, `todo!` for unsupported primitives): a load error like any other.
+        let loaded = std::panic::catch_unwind(|| {
+            mesh_loader::Loader::default()
+                .merge_meshes(true)
+                .load_from_slice_with_reader(bytes, path, no_other_files)
+        })
+        .unwrap_or_else(|_| Err(std::io::Error::other("the mesh reader failed on this file")))
+        .map_err(|source| CollisionError::MeshLoad {
+            path: path.to_owned(),
+            source,
+        })?;
         let mut index_of: HashMap<[u32; 3], u32> = HashMap::new();
         let mut vertices = Vec::new();
         let mut triangles = Vec::new();

@@ -68,7 +68,12 @@ fn feature_contact(
         (None, Some((s, p))) => (&***s, *p),
         (None, None) => unreachable_pair(),
     };
-    if let Ok(Some(c)) = query::contact(&posa, sa, &posb, sb, 0.0) {
+    // parry's EPA can panic on a degenerate simplex (an index past its face list): that is a
+    // failed query like any other, answered by the fallback below.
+    let found = std::panic::catch_unwind(std::panic::AssertUnwindSafe(|| {
+        query::contact(&posa, sa, &posb, sb, 0.0)
+    }));
+    if let Ok(Ok(Some(c))) = found {
         let p1 = adapter::to_point(c.point1);
         let p2 = adapter::to_point(c.point2);
         return Contact {

@@ -170,8 +170,8 @@ impl<const N: usize> LaneBatch<N> {
     ) -> Option<bool> {
         match self.kernel {
             #[cfg(target_arch = "x86_64")]
-            // SAFETY: `Kernel::detect` found the AVX-512 subsets the function enables, and AVX2
-            // and FMA, which every CPU with AVX-512F has.
+            // SAFETY: `Kernel::detect` found every feature the function enables (`has_avx512`
+            // checks AVX2 and FMA too: a virtual machine may mask any of them).
             Kernel::Avx512 => unsafe { collide_avx512(self, chain, input, half) },
             #[cfg(target_arch = "x86_64")]
             // SAFETY: `Kernel::detect` found AVX2 and FMA, the only features the function
@@ -182,12 +182,18 @@ impl<const N: usize> LaneBatch<N> {
     }
 }
 
-/// Whether the CPU has the AVX-512 subsets the sixteen-lane check is compiled for.
+/// Whether the CPU has every feature the sixteen-lane check is compiled for: the AVX-512
+/// subsets, and AVX2 and FMA, which a CPU with AVX-512F has but a virtual machine may mask.
 pub fn has_avx512() -> bool {
     #[cfg(target_arch = "x86_64")]
     {
         use std::arch::is_x86_feature_detected as has;
-        has!("avx512f") && has!("avx512vl") && has!("avx512dq") && has!("avx512bw")
+        has!("avx2")
+            && has!("fma")
+            && has!("avx512f")
+            && has!("avx512vl")
+            && has!("avx512dq")
+            && has!("avx512bw")
     }
     #[cfg(not(target_arch = "x86_64"))]
     {

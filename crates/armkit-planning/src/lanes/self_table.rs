@@ -180,7 +180,7 @@ impl SelfTable {
         if N == 16 && has_avx512f() {
             if let Ok(index) = <&[u32; 16]>::try_from(&index[..]) {
                 // SAFETY: the CPU has AVX-512F, and every index lies inside the table: it has
-                // the table's `shift · joints` bits only.
+                // the table's `shift · joints` bits only (debug builds check it in the call).
                 let found = unsafe { gather_bits16(&self.bits, index) };
                 return LaneMask(std::array::from_fn(|l| found[l]));
             }
@@ -355,6 +355,11 @@ fn has_avx512f() -> bool {
 #[target_feature(enable = "avx512f")]
 unsafe fn gather_bits16(words: &[u32], index: &[u32; 16]) -> [i32; 16] {
     use std::arch::x86_64::*;
+    debug_assert!(
+        index.iter().all(|&i| ((i / 32) as usize) < words.len()),
+        "gathered bit index beyond a table of {} words: {index:?}",
+        words.len()
+    );
     let index = _mm512_loadu_si512(index.as_ptr().cast());
     let word = _mm512_i32gather_epi32::<4>(_mm512_srli_epi32::<5>(index), words.as_ptr().cast());
     let bit = _mm512_and_si512(index, _mm512_set1_epi32(31));

@@ -92,6 +92,9 @@ fn modified_fixed(j: &DhJoint) -> Se3 {
         * Se3::from_translation(0.0, 0.0, j.d)
 }
 
+/// Most spheres along one link (a radius a thousandth of the link's length needs a thousand).
+const MAX_LINK_SPHERES: usize = 10_000;
+
 /// Spheres of `radius` [m] spaced at most one radius apart along the segment from the origin of
 /// joint `joint` to `end` (in that joint's frame), as collision geometry of link `joint + 1`.
 fn add_link_spheres(
@@ -105,7 +108,17 @@ fn add_link_spheres(
             reason: format!("link {} has collision radius {radius}", joint + 1),
         });
     }
-    let count = (end.norm() / radius).ceil().max(1.0) as usize;
+    let count = (end.norm() / radius).ceil().max(1.0);
+    if !(count <= MAX_LINK_SPHERES as f64) {
+        return Err(Error::InvalidModel {
+            reason: format!(
+                "link {} would need {count} collision spheres of radius {radius} \
+                 (at most {MAX_LINK_SPHERES})",
+                joint + 1
+            ),
+        });
+    }
+    let count = count as usize;
     for k in 0..=count {
         let centre = end * (k as f64 / count as f64);
         b.add_collision(Geometry {
