@@ -106,7 +106,7 @@ pub fn planning(data: &[u8]) {
         } else {
             defaults.resolution
         },
-        verify_resolution: match flags >> 2 & 3 {
+        verify_resolution: match (flags >> 2) & 3 {
             0 => None,
             1 => Some(b.f64()),
             _ => defaults.verify_resolution,
