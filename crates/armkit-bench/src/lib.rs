@@ -1,5 +1,7 @@
 //! Shared setup of the armkit benchmarks: the robots of the pinocchio comparison and seeded
-//! random inputs.
+//! random inputs, and the timing statistics of `armkit bench`.
+
+pub mod stats;
 
 use std::path::PathBuf;
 

@@ -5,7 +5,6 @@
 //! in `shared/bench/pinocchio` measures.
 
 use std::hint::black_box;
-use std::time::Instant;
 
 use armkit::dynamics::{aba, crba, gravity, rnea};
 use armkit::kinematics::{forward_kinematics, frame_jacobian, frame_placement, ReferenceFrame};
@@ -13,6 +12,7 @@ use armkit::{Data, Model};
 use serde_json::{json, Map, Value};
 
 use armkit_bench::random_inputs;
+use armkit_bench::stats::{median_ns, BATCH, BATCHES};
 
 use crate::robot::RobotArgs;
 
@@ -50,27 +50,6 @@ pub struct RobotBench {
     json: bool,
 }
 
-const BATCH: usize = 1000;
-const BATCHES: usize = 101;
-
-/// Median over batches of ns per call of `f(i)` for `i` in a batch.
-pub fn median_ns(mut f: impl FnMut(usize)) -> f64 {
-    for i in 0..BATCH {
-        f(i);
-    }
-    let mut samples: Vec<f64> = (0..BATCHES)
-        .map(|_| {
-            let start = Instant::now();
-            for i in 0..BATCH {
-                f(i);
-            }
-            start.elapsed().as_nanos() as f64 / BATCH as f64
-        })
-        .collect();
-    samples.sort_by(f64::total_cmp);
-    samples[BATCHES / 2]
-}
-
 fn kinematics(model: &Model) -> Map<String, Value> {
     let mut data = Data::new(model);
     let qs = random_inputs(model, BATCH, 0.0, 1);
@@ -78,14 +57,14 @@ fn kinematics(model: &Model) -> Map<String, Value> {
     let mut out = Map::new();
     out.insert(
         "forward_kinematics".into(),
-        json!(median_ns(|i| {
+        json!(median_ns(BATCH, BATCHES, |i| {
             forward_kinematics(model, &mut data, &qs[i]).unwrap();
             black_box(frame_placement(model, &data, tip));
         })),
     );
     out.insert(
         "frame_jacobian".into(),
-        json!(median_ns(|i| {
+        json!(median_ns(BATCH, BATCHES, |i| {
             black_box(
                 frame_jacobian(
                     model,
@@ -109,25 +88,25 @@ fn dynamics(model: &Model) -> Map<String, Value> {
     let mut out = Map::new();
     out.insert(
         "rnea".into(),
-        json!(median_ns(|i| {
+        json!(median_ns(BATCH, BATCHES, |i| {
             black_box(rnea(model, &mut data, &qs[i], &vs[i], &als[i]).unwrap());
         })),
     );
     out.insert(
         "crba".into(),
-        json!(median_ns(|i| {
+        json!(median_ns(BATCH, BATCHES, |i| {
             black_box(crba(model, &mut data, &qs[i]).unwrap());
         })),
     );
     out.insert(
         "aba".into(),
-        json!(median_ns(|i| {
+        json!(median_ns(BATCH, BATCHES, |i| {
             black_box(aba(model, &mut data, &qs[i], &vs[i], &als[i]).unwrap());
         })),
     );
     out.insert(
         "gravity".into(),
-        json!(median_ns(|i| {
+        json!(median_ns(BATCH, BATCHES, |i| {
             black_box(gravity(model, &mut data, &qs[i]).unwrap());
         })),
     );

@@ -9,9 +9,9 @@ use armkit_collision::Scene;
 use armkit_planning::{ArmGeometry, GeometryChecker, SphereChecker, StateValidityChecker};
 use serde_json::{json, Value};
 
-use crate::bench::median_ns;
 use crate::robot::RobotArgs;
 use armkit_bench::random_inputs;
+use armkit_bench::stats::{median_ns, BATCH, BATCHES};
 
 /// Arguments of `armkit bench collision`.
 #[derive(clap::Args)]
@@ -76,14 +76,14 @@ pub fn run(args: &BenchCollisionArgs) -> anyhow::Result<Value> {
         "scene": args.scene,
         "scene_objects": scene.objects().len(),
         "colliding_fraction": colliding as f64 / qs.len() as f64,
-        "sphere_check_ns": median_ns(|i| {
+        "sphere_check_ns": median_ns(BATCH, BATCHES, |i| {
             black_box(spheres.is_valid(&qs[i]));
         }),
         "batch_width": lanes,
-        "sphere_batch_ns_per_configuration": median_ns(|i| {
+        "sphere_batch_ns_per_configuration": median_ns(BATCH, BATCHES, |i| {
             black_box(spheres.all_valid(batches[i % batches.len()], dim));
         }) / lanes as f64,
-        "geometry_check_ns": median_ns(|i| {
+        "geometry_check_ns": median_ns(BATCH, BATCHES, |i| {
             black_box(general.is_valid(&qs[i]));
         }),
     });

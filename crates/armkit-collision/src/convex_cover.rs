@@ -14,25 +14,19 @@
 //! Hence the cover is **conservative**: if every pair of parts of two covers (or a part and a
 //! convex shape) is farther apart than `gap`, so are the meshes; the minimum over part pairs of
 //! the convex distance is a lower bound on the mesh distance. It is used only to answer "no
-//! contact" / "not closer than the bound" early (see `ConvexCover::apart`), never for a
-//! reported distance or contact, so answers do not change.
+//! contact" / "not closer than the bound" early (the tests are in [`crate::query::early_out`]),
+//! never for a reported distance or contact, so answers do not change.
 //!
 //! Units and frames: metres; parts are given in the mesh's own frame (the frame of its
 //! vertices), and placed in the world by the mesh shape's pose.
 
-use nalgebra::{Isometry3, Point3};
-use parry3d_f64::math::Pose;
-use parry3d_f64::query::{self, ClosestPoints};
+use nalgebra::Point3;
 use parry3d_f64::shape::SharedShape;
 
 use crate::adapter;
 use crate::mesh::TriangleMesh;
-use crate::obb::{boxes_apart, GroupBox};
-use crate::shape::Shape;
+use crate::obb::GroupBox;
 
-/// Slack \[m\] added to every gap, as for the single hull: rounding in the hull construction and
-/// in GJK can never turn a contact into an early out.
-const SLACK: f64 = 1e-6;
 /// Triangles per part aimed at.
 const TRIANGLES_PER_PART: usize = 256;
 /// Most parts per mesh.
@@ -40,15 +34,15 @@ const MAX_PARTS: usize = 16;
 
 /// One convex part of a cover: the hull of a group of the mesh's triangles.
 #[derive(Clone, Debug)]
-struct Part {
+pub(crate) struct Part {
     /// The convex hull of the group's vertices, mesh frame.
-    hull: SharedShape,
+    pub hull: SharedShape,
     /// Centre of a sphere holding the part, mesh frame \[m\].
-    center: Point3<f64>,
+    pub center: Point3<f64>,
     /// Radius of that sphere \[m\].
-    radius: f64,
+    pub radius: f64,
     /// The OBB-tree node box of the group, mesh frame (it holds the hull too).
-    obb: GroupBox,
+    pub obb: GroupBox,
 }
 
 /// A convex cover of a triangle mesh: convex parts, in the mesh frame, whose union contains
@@ -56,17 +50,6 @@ struct Part {
 #[derive(Clone, Debug)]
 pub struct ConvexCover {
     parts: Vec<Part>,
-}
-
-/// A convex bound of one side of a pair at its world pose: a part or a whole convex shape.
-struct Bound<'a> {
-    shape: &'a SharedShape,
-    pose: Pose,
-    /// Bounding sphere centre, world frame \[m\], and radius \[m\].
-    center: Point3<f64>,
-    radius: f64,
-    /// For a part: its group's box and the mesh's world pose.
-    obb: Option<(&'a GroupBox, &'a Isometry3<f64>)>,
 }
 
 impl ConvexCover {
@@ -138,93 +121,10 @@ impl ConvexCover {
         self.parts.iter().map(|p| &p.hull)
     }
 
-    /// Calls `f` on each part at `pose` (the mesh's world pose) until it returns `false`.
-    #[inline]
-    fn bounds<'a>(
-        &'a self,
-        pose: &'a Isometry3<f64>,
-        mut f: impl FnMut(&Bound<'a>) -> bool,
-    ) -> bool {
-        let p = adapter::to_pose(pose);
-        self.parts.iter().all(|part| {
-            f(&Bound {
-                shape: &part.hull,
-                pose: p,
-                center: pose * part.center,
-                radius: part.radius,
-                obb: Some((&part.obb, pose)),
-            })
-        })
+    /// The parts, mesh frame.
+    pub(crate) fn parts(&self) -> &[Part] {
+        &self.parts
     }
-
-    /// Whether the mesh covered by `self` at `pose` is provably farther than `gap` \[m\] (≥ 0)
-    /// from the convex set `other` (a parry shape at parry pose `other_pose`, inside the sphere
-    /// of `other_radius` \[m\] about `other_center`, world frame) or, with `other_cover`, from
-    /// the mesh that cover covers: every part pair is farther apart than `gap` (bounding
-    /// spheres first, then GJK with [`SLACK`]). Allocation-free.
-    #[inline]
-    pub(crate) fn apart(&self, pose: &Isometry3<f64>, other: OtherSide, gap: f64) -> bool {
-        let margin = gap + SLACK;
-        // Bounding spheres, then (two parts) the groups' boxes, then GJK on the hulls.
-        let pair = |a: &Bound, b: &Bound| {
-            let reach = a.radius + b.radius + margin;
-            (a.center - b.center).norm_squared() > reach * reach
-                || matches!((a.obb, b.obb), (Some((ba, pa)), Some((bb, pb))) if boxes_apart(ba, pa, bb, pb, margin))
-                || matches!(
-                    query::closest_points(&a.pose, &**a.shape, &b.pose, &**b.shape, margin),
-                    Ok(ClosestPoints::Disjoint)
-                )
-        };
-        match other {
-            OtherSide::Cover(cover, other_pose) => {
-                self.bounds(pose, |a| cover.bounds(other_pose, |b| pair(a, b)))
-            }
-            OtherSide::Convex {
-                shape,
-                pose: other_pose,
-                center,
-                radius,
-            } => {
-                let b = Bound {
-                    shape,
-                    pose: other_pose,
-                    center,
-                    radius,
-                    obb: None,
-                };
-                self.bounds(pose, |a| pair(a, &b))
-            }
-        }
-    }
-}
-
-/// Whether `a` at `pose_a` and `b` at `pose_b` (world frame) are provably farther apart than
-/// `gap` \[m\] (≥ 0) through the convex cover of at least one of them ([`Shape::cover`]; the
-/// other side's hull or convex shape otherwise): the test the queries run after the hull test.
-/// `false` when neither has a cover or it proves nothing; `true` implies the shapes are
-/// farther apart than `gap`.
-pub fn proves_apart(
-    a: &Shape,
-    pose_a: &Isometry3<f64>,
-    b: &Shape,
-    pose_b: &Isometry3<f64>,
-    gap: f64,
-) -> bool {
-    crate::query::covers_apart(a, pose_a, b, pose_b, gap.max(0.0))
-}
-
-/// The other side of a cover test.
-pub(crate) enum OtherSide<'a> {
-    /// Another mesh's cover at its world pose.
-    Cover(&'a ConvexCover, &'a Isometry3<f64>),
-    /// A convex set (a shape or a hull) at a parry pose, inside the sphere of `radius` \[m\]
-    /// about `center` (world frame).
-    Convex {
-        shape: &'a SharedShape,
-        pose: Pose,
-        center: Point3<f64>,
-        radius: f64,
-    },
 }
 
 #[cfg(test)]

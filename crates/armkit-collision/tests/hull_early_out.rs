@@ -73,7 +73,7 @@ mod common;
 /// overlap (or are within the tolerance), else it would be doing nothing.
 #[test]
 fn ur5_cover_keeps_answers() {
-    use armkit_collision::convex_cover::proves_apart;
+    use armkit_collision::query::early_out::proves_apart;
     use armkit_collision::robot::RobotState;
     use armkit_collision::{LinkShape, RobotGeometry, ShapeKind};
 

@@ -14,22 +14,9 @@ use nalgebra::Vector6;
 use crate::scenarios::home_pose;
 use crate::{AdmittanceStack, HybridStack, SimConfig, Simulator, StackConfig};
 
+/// Median ns per call of `f` over 51 batches of 1000 calls.
 fn median_ns(mut f: impl FnMut()) -> f64 {
-    const BATCH: usize = 1000;
-    for _ in 0..BATCH {
-        f();
-    }
-    let mut samples: Vec<f64> = (0..51)
-        .map(|_| {
-            let t = Instant::now();
-            for _ in 0..BATCH {
-                f();
-            }
-            t.elapsed().as_nanos() as f64 / BATCH as f64
-        })
-        .collect();
-    samples.sort_by(f64::total_cmp);
-    samples[samples.len() / 2]
+    armkit_bench::stats::median_ns(1000, 51, |_| f())
 }
 
 /// Times one admittance cycle and one hybrid cycle (wrench processing, safety, controller,

@@ -4,7 +4,8 @@ use nalgebra::Isometry3;
 use parry3d_f64::math::Pose;
 use parry3d_f64::query;
 
-use super::{check_poses, convex_in_mesh, covers_apart, hulls_apart, parry_triangle};
+use super::early_out::{covers_apart, hulls_apart};
+use super::{check_poses, convex_in_mesh, parry_triangle};
 use crate::error::{CollisionError, Result};
 use crate::mesh::TriangleMesh;
 use crate::obb::ObbTree;

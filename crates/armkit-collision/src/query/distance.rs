@@ -6,7 +6,8 @@ use parry3d_f64::math::Pose;
 use parry3d_f64::query::closest_points::closest_points_support_map_support_map;
 use parry3d_f64::query::{self, ClosestPoints};
 
-use super::{check_poses, convex_in_mesh, covers_apart, hulls_apart, parry_triangle};
+use super::early_out::{covers_apart, hulls_apart};
+use super::{check_poses, convex_in_mesh, parry_triangle};
 use crate::adapter;
 use crate::error::{CollisionError, Result};
 use crate::mesh::TriangleMesh;
