@@ -14,6 +14,7 @@ pub mod convex_cover;
 pub mod error;
 pub mod mesh;
 mod obb;
+pub mod primitive;
 pub mod query;
 pub mod robot;
 pub mod scene;

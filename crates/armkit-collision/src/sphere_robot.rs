@@ -6,6 +6,7 @@
 use nalgebra::{Isometry3, Point3, Vector3};
 
 use crate::error::{CollisionError, Result};
+use crate::primitive::Primitive;
 use crate::robot::RobotGeometry;
 use crate::scene::Scene;
 use crate::shape::ShapeKind;
@@ -13,32 +14,14 @@ use crate::shape::ShapeKind;
 /// Scene primitives in structure-of-arrays form, world frame \[m\].
 #[derive(Clone, Debug, Default)]
 pub struct SphereScene {
-    // Bounding spheres of every obstacle (all kinds), for culling.
+    // Bounding spheres of every obstacle (all kinds), for culling; their centres are the
+    // obstacles' centres.
     bx: Vec<f64>,
     by: Vec<f64>,
     bz: Vec<f64>,
     br: Vec<f64>,
-    /// Per obstacle: kind and index into that kind's arrays.
-    kind: Vec<(Kind, u32)>,
-    // Spheres.
-    sr: Vec<f64>,
-    // Boxes: centre, world-to-box rotation (rows), half extents.
-    box_c: Vec<Vector3<f64>>,
-    box_rt: Vec<nalgebra::Matrix3<f64>>,
-    box_h: Vec<Vector3<f64>>,
-    // Cylinders and capsules: centre, unit axis, half length, radius.
-    cyl_c: Vec<Vector3<f64>>,
-    cyl_a: Vec<Vector3<f64>>,
-    cyl_h: Vec<f64>,
-    cyl_r: Vec<f64>,
-}
-
-#[derive(Clone, Copy, Debug, PartialEq, Eq)]
-enum Kind {
-    Sphere,
-    Box,
-    Cylinder,
-    Capsule,
+    /// Per obstacle: its shape about its centre.
+    shape: Vec<Primitive<f64>>,
 }
 
 impl SphereScene {
@@ -47,100 +30,37 @@ impl SphereScene {
     pub fn from_scene(scene: &Scene) -> Result<Self> {
         let mut s = Self::default();
         for o in scene.objects() {
+            let shape = Primitive::from_shape(o.shape.kind(), &o.pose).ok_or(
+                CollisionError::Unsupported {
+                    query: "sphere-robot scene (mesh or hull)",
+                },
+            )?;
             let c = o.pose.translation.vector;
-            let rot = o.pose.rotation.to_rotation_matrix().into_inner();
-            let (kind, index) = match o.shape.kind() {
-                ShapeKind::Sphere { radius } => {
-                    s.sr.push(*radius);
-                    (Kind::Sphere, s.sr.len() - 1)
-                }
-                ShapeKind::Box { half_extents } => {
-                    s.box_c.push(c);
-                    s.box_rt.push(rot.transpose());
-                    s.box_h.push(*half_extents);
-                    (Kind::Box, s.box_c.len() - 1)
-                }
-                ShapeKind::Cylinder {
-                    radius,
-                    half_length,
-                }
-                | ShapeKind::Capsule {
-                    radius,
-                    half_length,
-                } => {
-                    let capsule = matches!(o.shape.kind(), ShapeKind::Capsule { .. });
-                    s.cyl_c.push(c);
-                    s.cyl_a.push(rot.column(2).into_owned());
-                    s.cyl_h.push(*half_length);
-                    s.cyl_r.push(*radius);
-                    (
-                        if capsule {
-                            Kind::Capsule
-                        } else {
-                            Kind::Cylinder
-                        },
-                        s.cyl_c.len() - 1,
-                    )
-                }
-                _ => {
-                    return Err(CollisionError::Unsupported {
-                        query: "sphere-robot scene (mesh or hull)",
-                    })
-                }
-            };
             s.bx.push(c.x);
             s.by.push(c.y);
             s.bz.push(c.z);
             s.br.push(o.shape.bounding_radius());
-            s.kind.push((kind, index as u32));
+            s.shape.push(shape);
         }
         Ok(s)
     }
 
     /// Number of obstacles.
     pub fn len(&self) -> usize {
-        self.kind.len()
+        self.shape.len()
     }
 
     /// Whether there is no obstacle.
     pub fn is_empty(&self) -> bool {
-        self.kind.is_empty()
+        self.shape.is_empty()
     }
 
     /// Whether the sphere (centre `p`, radius `r`) touches obstacle `o`.
     #[inline(always)]
     fn touches(&self, o: usize, p: Vector3<f64>, r: f64) -> bool {
-        let (kind, i) = self.kind[o];
-        let i = i as usize;
-        match kind {
-            Kind::Sphere => {
-                let d = p - Vector3::new(self.bx[o], self.by[o], self.bz[o]);
-                let rr = r + self.sr[i];
-                d.norm_squared() <= rr * rr
-            }
-            Kind::Box => {
-                let l = self.box_rt[i] * (p - self.box_c[i]);
-                let h = self.box_h[i];
-                let q = Vector3::new(
-                    l.x.clamp(-h.x, h.x),
-                    l.y.clamp(-h.y, h.y),
-                    l.z.clamp(-h.z, h.z),
-                );
-                (l - q).norm_squared() <= r * r
-            }
-            Kind::Cylinder | Kind::Capsule => {
-                let d = p - self.cyl_c[i];
-                let axial = d.dot(&self.cyl_a[i]);
-                let radial2 = (d.norm_squared() - axial * axial).max(0.0);
-                let dz = (axial.abs() - self.cyl_h[i]).max(0.0);
-                if kind == Kind::Capsule {
-                    let rr = r + self.cyl_r[i];
-                    return radial2 + dz * dz <= rr * rr;
-                }
-                let dr = (radial2.sqrt() - self.cyl_r[i]).max(0.0);
-                dz * dz + dr * dr <= r * r
-            }
-        }
+        let d = [p.x - self.bx[o], p.y - self.by[o], p.z - self.bz[o]];
+        let (d2, reach) = self.shape[o].sphere_reach::<f64, false>(&d, r);
+        d2 <= reach * reach
     }
 }
 

@@ -9,6 +9,7 @@
 //! configurations keep clear of the obstacles. Spheres are posed only when a test needs them. Every radius is inflated by
 //! [`PADDING`], so the answer is conservative with respect to the `f64` checker.
 
+use armkit_collision::primitive::Primitive;
 use armkit_collision::{RobotGeometry, Scene, ShapeKind};
 use nalgebra::Vector3;
 
@@ -23,26 +24,6 @@ use super::PADDING;
 use crate::error::{PlanningError, Result};
 use crate::table_cache::{Digest, TableCache};
 
-/// A scene primitive in single precision, world frame \[m\].
-#[derive(Clone, Copy, Debug)]
-enum Obstacle {
-    Sphere {
-        radius: f32,
-    },
-    /// Rows of the world-to-box rotation, half extents.
-    Box {
-        rows: [f32; 9],
-        half: [f32; 3],
-    },
-    /// Unit axis, half length, radius; a capsule when `capsule`.
-    Cylinder {
-        axis: [f32; 3],
-        half_length: f32,
-        radius: f32,
-        capsule: bool,
-    },
-}
-
 #[derive(Clone, Copy, Debug)]
 struct LaneObstacle {
     centre: [f32; 3],
@@ -51,7 +32,7 @@ struct LaneObstacle {
     /// `bounding_radius`, and its square (the unswept bounding-sphere test).
     near_radius: f32,
     near_radius2: f32,
-    shape: Obstacle,
+    shape: Primitive<f32>,
 }
 
 impl LaneObstacle {
@@ -68,48 +49,8 @@ impl LaneObstacle {
             p[1] - LaneF32::splat(c[1]),
             p[2] - LaneF32::splat(c[2]),
         ];
-        match self.shape {
-            Obstacle::Sphere { radius } => {
-                let rr = r + LaneF32::splat(radius);
-                LaneF32::norm2::<FUSED>(&d).lt(rr * rr)
-            }
-            Obstacle::Box { rows, half } => {
-                let mut e2 = LaneF32::splat(0.0);
-                for k in 0..3 {
-                    let l = d[0].mul_add::<FUSED>(
-                        LaneF32::splat(rows[3 * k]),
-                        d[1].mul_add::<FUSED>(
-                            LaneF32::splat(rows[3 * k + 1]),
-                            d[2] * rows[3 * k + 2],
-                        ),
-                    );
-                    let e = (l.abs() - LaneF32::splat(half[k])).max(LaneF32::splat(0.0));
-                    e2 = e.mul_add::<FUSED>(e, e2);
-                }
-                e2.lt(r * r)
-            }
-            Obstacle::Cylinder {
-                axis,
-                half_length,
-                radius,
-                capsule,
-            } => {
-                let axial = d[0].mul_add::<FUSED>(
-                    LaneF32::splat(axis[0]),
-                    d[1].mul_add::<FUSED>(LaneF32::splat(axis[1]), d[2] * axis[2]),
-                );
-                let radial2 = (-axial)
-                    .mul_add::<FUSED>(axial, LaneF32::norm2::<FUSED>(&d))
-                    .max(LaneF32::splat(0.0));
-                let dz = (axial.abs() - LaneF32::splat(half_length)).max(LaneF32::splat(0.0));
-                if capsule {
-                    let rr = r + LaneF32::splat(radius);
-                    return dz.mul_add::<FUSED>(dz, radial2).lt(rr * rr);
-                }
-                let dr = (radial2.sqrt() - LaneF32::splat(radius)).max(LaneF32::splat(0.0));
-                dz.mul_add::<FUSED>(dz, dr * dr).lt(r * r)
-            }
-        }
+        let (d2, reach) = self.shape.sphere_reach::<LaneF32<N>, FUSED>(&d, r);
+        d2.lt(reach * reach)
     }
 
     /// The lanes where a point `p` is closer than `sqrt(rr2)` to the obstacle's centre.
@@ -980,30 +921,9 @@ fn reachable_obstacles(chain: &LaneChain, bodies: &[Body], scene: &Scene) -> Res
     };
     let mut obstacles = Vec::with_capacity(scene.objects().len());
     for o in scene.objects() {
-        let rot = o.pose.rotation.to_rotation_matrix().into_inner();
-        let shape = match o.shape.kind() {
-            ShapeKind::Sphere { radius } => Obstacle::Sphere {
-                radius: *radius as f32,
-            },
-            ShapeKind::Box { half_extents } => Obstacle::Box {
-                rows: std::array::from_fn(|k| rot[(k % 3, k / 3)] as f32),
-                half: to_f32(half_extents),
-            },
-            ShapeKind::Cylinder {
-                radius,
-                half_length,
-            }
-            | ShapeKind::Capsule {
-                radius,
-                half_length,
-            } => Obstacle::Cylinder {
-                axis: to_f32(&rot.column(2).into_owned()),
-                half_length: *half_length as f32,
-                radius: *radius as f32,
-                capsule: matches!(o.shape.kind(), ShapeKind::Capsule { .. }),
-            },
-            _ => return Err(unsupported("meshes or convex hulls in the scene")),
-        };
+        let shape = Primitive::from_shape(o.shape.kind(), &o.pose)
+            .ok_or_else(|| unsupported("meshes or convex hulls in the scene"))?
+            .to_f32();
         obstacles.push(LaneObstacle {
             centre: to_f32(&o.pose.translation.vector),
             bounding_radius: o.shape.bounding_radius() as f32 + PADDING,

@@ -223,6 +223,35 @@ impl<const N: usize> Neg for LaneF32<N> {
     }
 }
 
+/// The sphere–primitive test of `armkit_collision::primitive` on lanes.
+impl<const N: usize> armkit_collision::primitive::Lanes for LaneF32<N> {
+    type Scalar = f32;
+    #[inline(always)]
+    fn splat(x: f32) -> Self {
+        LaneF32::splat(x)
+    }
+    #[inline(always)]
+    fn zero() -> Self {
+        LaneF32::splat(0.0)
+    }
+    #[inline(always)]
+    fn mul_add<const FUSED: bool>(self, b: Self, c: Self) -> Self {
+        LaneF32::mul_add::<FUSED>(self, b, c)
+    }
+    #[inline(always)]
+    fn abs(self) -> Self {
+        LaneF32::abs(self)
+    }
+    #[inline(always)]
+    fn max(self, o: Self) -> Self {
+        LaneF32::max(self, o)
+    }
+    #[inline(always)]
+    fn sqrt(self) -> Self {
+        LaneF32::sqrt(self)
+    }
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
