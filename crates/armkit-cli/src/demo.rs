@@ -32,7 +32,8 @@ use nalgebra::{Isometry3, Translation3, UnitQuaternion, Vector3};
 use serde_json::{json, Value};
 
 use crate::report::{write_report, Plot, Report, StageRow};
-use crate::viewer::{resample, scene_items, ViewerData};
+use crate::viewer::{scene_items, ViewerData};
+use armkit::trajectory::resample_linear;
 
 /// Arguments of `armkit demo`.
 #[derive(clap::Args)]
@@ -535,9 +536,10 @@ pub fn run(args: &DemoArgs) -> anyhow::Result<Value> {
         printer.stage("report", || {
             report.stages = stages.iter().map(|s| s.row.clone()).collect();
             report.plots = plots(n, &samples, &track, &wipe, &guide);
-            let times: Vec<f64> = track.trace.iter().map(|(t, _, _)| *t).collect();
-            let qs: Vec<Vec<f64>> = track.trace.iter().map(|(_, q, _)| q.clone()).collect();
-            let mut viewer = ViewerData::new(&model, &resample(&times, &qs, 30.0)?, 1.0 / 30.0)?;
+            let times: Vec<f64> = track.trace.iter().map(|s| s.t).collect();
+            let qs: Vec<Vec<f64>> = track.trace.iter().map(|s| s.q.clone()).collect();
+            let mut viewer =
+                ViewerData::new(&model, &resample_linear(&times, &qs, 30.0)?, 1.0 / 30.0)?;
             viewer.scene = scene_items(&layout.scene, std::path::Path::new("."))?;
             report.viewer = Some(viewer);
             write_report(dir, &report)
@@ -667,20 +669,28 @@ fn plots(
     guide: &armkit_sim::scenarios::HandguideReport,
 ) -> Vec<Plot> {
     let rows = |flat: &[f64]| flat.chunks(n).map(<[f64]>::to_vec).collect::<Vec<_>>();
-    let t_track: Vec<f64> = track.trace.iter().map(|(t, _, _)| *t).collect();
-    let err_mm: Vec<f64> = track.trace.iter().map(|(_, _, e)| e * 1e3).collect();
-    let t_wipe: Vec<f64> = wipe.trace.iter().map(|r| r[0]).collect();
-    let force: Vec<f64> = wipe.trace.iter().map(|r| r[6]).collect();
+    let t_track: Vec<f64> = track.trace.iter().map(|s| s.t).collect();
+    let err_mm: Vec<f64> = track.trace.iter().map(|s| s.tool_error * 1e3).collect();
+    let t_wipe: Vec<f64> = wipe.trace.iter().map(|s| s.t).collect();
+    let force: Vec<f64> = wipe.trace.iter().map(|s| s.normal_force).collect();
     let target: Vec<f64> = wipe
         .trace
         .iter()
-        .map(|r| if r[8] > 0.5 { 10.0 } else { 0.0 })
+        .map(|s| if s.in_contact { 10.0 } else { 0.0 })
         .collect();
-    let t_guide: Vec<f64> = guide.trace.iter().map(|r| r[0]).collect();
-    let x: Vec<f64> = guide.trace.iter().map(|r| r[1] * 1e3).collect();
-    let x_ideal: Vec<f64> = guide.trace.iter().map(|r| r[4] * 1e3).collect();
-    let y: Vec<f64> = guide.trace.iter().map(|r| r[2] * 1e3).collect();
-    let y_ideal: Vec<f64> = guide.trace.iter().map(|r| r[5] * 1e3).collect();
+    let t_guide: Vec<f64> = guide.trace.iter().map(|s| s.t).collect();
+    let x: Vec<f64> = guide
+        .trace
+        .iter()
+        .map(|s| s.displacement[0] * 1e3)
+        .collect();
+    let x_ideal: Vec<f64> = guide.trace.iter().map(|s| s.ideal[0] * 1e3).collect();
+    let y: Vec<f64> = guide
+        .trace
+        .iter()
+        .map(|s| s.displacement[1] * 1e3)
+        .collect();
+    let y_ideal: Vec<f64> = guide.trace.iter().map(|s| s.ideal[1] * 1e3).collect();
     vec![
         Plot::joints(
             "positions.png",

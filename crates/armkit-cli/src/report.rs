@@ -425,7 +425,8 @@ fn sync_dir(dir: &Path) -> Result<()> {
 #[cfg(test)]
 mod tests {
     use super::*;
-    use crate::viewer::{interpolate, ViewerData};
+    use crate::viewer::ViewerData;
+    use armkit::trajectory::interpolate_waypoints;
 
     fn sample_report() -> Report {
         let model = armkit::model::presets::preset("ur5e").unwrap();
@@ -433,7 +434,7 @@ mod tests {
             vec![0.0, -1.2, 1.4, -0.3, 1.2, 0.0],
             vec![0.6, -0.9, 1.0, -0.6, 1.0, 0.8],
         ];
-        let frames = interpolate(&waypoints, 20);
+        let frames = interpolate_waypoints(&waypoints, 20);
         let times: Vec<f64> = (0..frames.len()).map(|k| k as f64 * 0.05).collect();
         let target: Vec<f64> = times.iter().map(|_| 10.0).collect();
         let force: Vec<f64> = times

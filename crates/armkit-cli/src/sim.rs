@@ -168,7 +168,7 @@ fn admittance(a: &AdmittanceArgs) -> Result<Value> {
                 a.duration,
                 SimConfig::new(crate::demo::force_home(&model)?),
             )?;
-            let rows: Vec<Vec<f64>> = r.trace.iter().map(|s| s[..7].to_vec()).collect();
+            let rows: Vec<Vec<f64>> = r.trace.iter().map(|s| s.row()[..7].to_vec()).collect();
             outputs(
                 a.output.as_deref(),
                 a.plot.as_deref(),
@@ -195,7 +195,7 @@ fn hybrid(h: &HybridArgs) -> Result<Value> {
     config.sim = SimConfig::new(crate::demo::force_home(&model)?);
     config.length = config.speed * h.duration;
     let r = hybrid_wipe(&model, &config)?;
-    let rows: Vec<Vec<f64>> = r.trace.iter().map(|s| s.to_vec()).collect();
+    let rows: Vec<Vec<f64>> = r.trace.iter().map(|s| s.row().to_vec()).collect();
     outputs(
         h.output.as_deref(),
         h.plot.as_deref(),

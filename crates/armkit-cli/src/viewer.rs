@@ -9,9 +9,11 @@ use anyhow::{bail, ensure, Context, Result};
 use armkit::kinematics::{forward_kinematics, frame_placement};
 use armkit::model::{Geometry, Shape};
 use armkit::spatial::Se3;
+use armkit::trajectory::{interpolate_waypoints, resample_linear};
 use armkit::{Data, Model};
+use armkit_collision::{Scene, ShapeKind, TriangleMesh};
 use nalgebra::{UnitQuaternion, Vector3};
-use serde::{Deserialize, Serialize};
+use serde::Serialize;
 use serde_json::Value;
 
 use crate::output::write_atomic;
@@ -218,64 +220,6 @@ pub fn run(args: &ViewArgs) -> Result<Value> {
     }))
 }
 
-/// Display frames along a joint path: linear interpolation with `frames_per_segment` frames per
-/// segment, ending exactly on the last waypoint.
-pub fn interpolate(waypoints: &[Vec<f64>], frames_per_segment: usize) -> Vec<Vec<f64>> {
-    let n = frames_per_segment.max(1);
-    let mut out: Vec<Vec<f64>> = Vec::new();
-    for pair in waypoints.windows(2) {
-        for k in 0..n {
-            let s = k as f64 / n as f64;
-            out.push(
-                pair[0]
-                    .iter()
-                    .zip(&pair[1])
-                    .map(|(a, b)| a + s * (b - a))
-                    .collect(),
-            );
-        }
-    }
-    out.extend(waypoints.last().cloned());
-    out
-}
-
-/// Resamples a timed trajectory (`times` increasing, one configuration each) at `rate` \[Hz\] by
-/// linear interpolation, e.g. a 1 kHz simulation log down to 30 display frames per second.
-pub fn resample(times: &[f64], qs: &[Vec<f64>], rate: f64) -> Result<Vec<Vec<f64>>> {
-    ensure!(
-        times.len() == qs.len() && !qs.is_empty(),
-        "need as many times as configurations (and at least one)"
-    );
-    ensure!(rate > 0.0 && rate.is_finite(), "rate must be positive");
-    ensure!(
-        times.windows(2).all(|w| w[1] >= w[0]),
-        "times must not decrease"
-    );
-    let (t0, t1) = (times[0], times[times.len() - 1]);
-    let count = ((t1 - t0) * rate).floor() as usize + 1;
-    let mut i = 0;
-    Ok((0..count)
-        .map(|k| {
-            let t = t0 + k as f64 / rate;
-            while i + 2 < times.len() && times[i + 1] < t {
-                i += 1;
-            }
-            let j = (i + 1).min(times.len() - 1);
-            let span = times[j] - times[i];
-            let s = if span > 0.0 {
-                ((t - times[i]) / span).clamp(0.0, 1.0)
-            } else {
-                0.0
-            };
-            qs[i]
-                .iter()
-                .zip(&qs[j])
-                .map(|(a, b)| a + s * (b - a))
-                .collect()
-        })
-        .collect())
-}
-
 /// Reads a joint path file: `{"path": [[q...], ...]}`, a bare array of configurations, or the
 /// JSON output of `armkit traj` (`{"t": [...], "position": [[q...], ...]}`, resampled at `fps`).
 /// Returns the display frames.
@@ -288,12 +232,12 @@ pub fn load_path(path: &Path, frames_per_segment: usize, fps: f64) -> Result<Vec
         serde_json::from_value(v.clone()).context("expected an array of joint vectors")
     };
     let frames = if let Some(waypoints) = value.get("path") {
-        interpolate(&configurations(waypoints)?, frames_per_segment)
+        interpolate_waypoints(&configurations(waypoints)?, frames_per_segment)
     } else if let (Some(t), Some(q)) = (value.get("t"), value.get("position")) {
         let times: Vec<f64> = serde_json::from_value(t.clone()).context("field 't'")?;
-        resample(&times, &configurations(q)?, fps)?
+        resample_linear(&times, &configurations(q)?, fps)?
     } else if value.is_array() {
-        interpolate(&configurations(&value)?, frames_per_segment)
+        interpolate_waypoints(&configurations(&value)?, frames_per_segment)
     } else {
         bail!(
             "{}: expected {{\"path\": [[q...]]}}, an array of joint vectors or `armkit traj` JSON",
@@ -308,109 +252,45 @@ pub fn load_path(path: &Path, frames_per_segment: usize, fps: f64) -> Result<Vec
     Ok(frames)
 }
 
-// The other fields of a MotionBenchMaker problem (start, goals, index) are ignored, as the
-// planner's scene reader ignores them.
-#[derive(Deserialize)]
-struct SceneFile {
-    #[serde(default, rename = "box")]
-    boxes: Vec<SceneBox>,
-    #[serde(default, rename = "cylinder")]
-    cylinders: Vec<SceneCylinder>,
-    #[serde(default, rename = "sphere")]
-    spheres: Vec<SceneSphere>,
-    #[serde(default, rename = "mesh")]
-    meshes: Vec<SceneMesh>,
-}
-
-#[derive(Deserialize)]
-struct SceneBox {
-    name: Option<String>,
-    half_extents: [f64; 3],
-    position: [f64; 3],
-    #[serde(default = "identity_xyzw")]
-    orientation_quat_xyzw: [f64; 4],
-}
-
-#[derive(Deserialize)]
-struct SceneCylinder {
-    name: Option<String>,
-    radius: f64,
-    length: f64,
-    position: [f64; 3],
-    #[serde(default = "identity_xyzw")]
-    orientation_quat_xyzw: [f64; 4],
-}
-
-#[derive(Deserialize)]
-struct SceneSphere {
-    name: Option<String>,
-    radius: f64,
-    position: [f64; 3],
-}
-
-#[derive(Deserialize)]
-#[serde(untagged)]
-enum MeshScale {
-    Uniform(f64),
-    PerAxis([f64; 3]),
-}
-
-#[derive(Deserialize)]
-struct SceneMesh {
-    name: Option<String>,
-    file: std::path::PathBuf,
-    scale: Option<MeshScale>,
-    position: [f64; 3],
-    #[serde(default = "identity_xyzw")]
-    orientation_quat_xyzw: [f64; 4],
-}
-
-fn identity_xyzw() -> [f64; 4] {
-    [0.0, 0.0, 0.0, 1.0]
-}
-
-/// Scene objects from a MotionBenchMaker-style scene (`box` with `half_extents`, `cylinder` with
-/// `radius` and `length` along z, `sphere`, `mesh` with `file` relative to `mesh_dir`; poses as
-/// `position` and `orientation_quat_xyzw`).
+/// Scene objects from a MotionBenchMaker-style scene (read by [`Scene::from_mbm_json`]: `box`,
+/// `cylinder`, `sphere`, `mesh` with `file` relative to `mesh_dir`), meshes decimated to
+/// [`MAX_MESH_TRIANGLES`].
 pub fn scene_items(json: &str, mesh_dir: &Path) -> Result<Vec<ViewItem>> {
-    let scene: SceneFile = serde_json::from_str(json).context("scene JSON")?;
-    let mut items = Vec::new();
-    let mut add = |kind: &str, name: Option<String>, shape, position, xyzw: [f64; 4]| {
-        let [x, y, z, w] = xyzw;
-        let q = UnitQuaternion::from_quaternion(nalgebra::Quaternion::new(w, x, y, z));
-        let name = name.unwrap_or_else(|| format!("{kind}_{}", items.len()));
-        items.push(item(name, shape, &q, position, SCENE_COLOR, 0.85));
-    };
-    for b in scene.boxes {
-        let size = b.half_extents.map(|h| 2.0 * h);
-        let shape = ViewShape::Box { size };
-        add("box", b.name, shape, b.position, b.orientation_quat_xyzw);
-    }
-    for c in scene.cylinders {
-        let shape = ViewShape::Cylinder {
-            radius: c.radius,
-            length: c.length,
+    let scene = Scene::from_mbm_json(json, mesh_dir)?;
+    let mut items = Vec::with_capacity(scene.objects().len());
+    for o in scene.objects() {
+        let shape = match o.shape.kind() {
+            ShapeKind::Box { half_extents } => ViewShape::Box {
+                size: [half_extents.x, half_extents.y, half_extents.z].map(|h| 2.0 * h),
+            },
+            ShapeKind::Cylinder {
+                radius,
+                half_length,
+            } => ViewShape::Cylinder {
+                radius: *radius,
+                length: 2.0 * half_length,
+            },
+            ShapeKind::Capsule {
+                radius,
+                half_length,
+            } => ViewShape::Capsule {
+                radius: *radius,
+                length: 2.0 * half_length,
+            },
+            ShapeKind::Sphere { radius } => ViewShape::Sphere { radius: *radius },
+            ShapeKind::Mesh(mesh) => mesh_shape(mesh),
+            _ => bail!("scene object {:?}: cannot draw its shape", o.name),
         };
-        add(
-            "cylinder",
-            c.name,
+        let p = o.pose.translation.vector;
+        let item = item(
+            o.name.clone(),
             shape,
-            c.position,
-            c.orientation_quat_xyzw,
+            &o.pose.rotation,
+            [p.x, p.y, p.z],
+            SCENE_COLOR,
+            0.85,
         );
-    }
-    for s in scene.spheres {
-        let shape = ViewShape::Sphere { radius: s.radius };
-        add("sphere", s.name, shape, s.position, identity_xyzw());
-    }
-    for m in scene.meshes {
-        let scale = match m.scale {
-            None => Vector3::repeat(1.0),
-            Some(MeshScale::Uniform(s)) => Vector3::repeat(s),
-            Some(MeshScale::PerAxis(s)) => Vector3::from(s),
-        };
-        let shape = load_mesh(&mesh_dir.join(&m.file), &scale)?;
-        add("mesh", m.name, shape, m.position, m.orientation_quat_xyzw);
+        items.push(item);
     }
     Ok(items)
 }
@@ -650,87 +530,16 @@ fn segment(a: &Vector3<f64>, b: &Vector3<f64>, radius: f64, color: &str) -> Opti
 /// Loads an STL, OBJ or COLLADA mesh, scaled, with shared vertices merged and at most
 /// [`MAX_MESH_TRIANGLES`] triangles.
 fn load_mesh(path: &Path, scale: &Vector3<f64>) -> Result<ViewShape> {
-    let scene = mesh_loader::Loader::default()
-        .merge_meshes(true)
-        .load(path)
-        .with_context(|| format!("loading mesh {}", path.display()))?;
-    let mut vertices: Vec<Vector3<f64>> = Vec::new();
-    let mut triangles: Vec<[u32; 3]> = Vec::new();
-    for m in &scene.meshes {
-        let offset = vertices.len() as u32;
-        vertices.extend(m.vertices.iter().map(|v| {
-            Vector3::new(
-                f64::from(v[0]) * scale.x,
-                f64::from(v[1]) * scale.y,
-                f64::from(v[2]) * scale.z,
-            )
-        }));
-        for f in &m.faces {
-            ensure!(
-                f.iter().all(|&k| (k as usize) < m.vertices.len()),
-                "{}: triangle index out of range",
-                path.display()
-            );
-            triangles.push(f.map(|k| k + offset));
-        }
-    }
-    ensure!(
-        !triangles.is_empty(),
-        "{} holds no triangles",
-        path.display()
-    );
-    let (lo, hi) = vertices.iter().fold(
-        (
-            Vector3::repeat(f64::INFINITY),
-            Vector3::repeat(f64::NEG_INFINITY),
-        ),
-        |(lo, hi), v| (lo.inf(v), hi.sup(v)),
-    );
-    let diagonal = (hi - lo).norm().max(1e-9);
-    // Merge coincident vertices first (STL repeats them per triangle), then coarser grids until
-    // the triangle budget is met.
-    let mut cell = diagonal * 1e-6;
-    loop {
-        let (v, t) = cluster(&vertices, &triangles, &lo, cell);
-        if t.len() <= MAX_MESH_TRIANGLES {
-            return Ok(ViewShape::Mesh {
-                vertices: v.iter().flat_map(|p| p.iter().map(|&x| round(x))).collect(),
-                indices: t.into_iter().flatten().collect(),
-            });
-        }
-        cell *= 2.0;
-    }
+    Ok(mesh_shape(&TriangleMesh::load(path, *scale)?))
 }
 
-/// Vertex clustering on a grid of `cell` size: vertices in one cell become their mean, and
-/// triangles that collapse are dropped.
-fn cluster(
-    vertices: &[Vector3<f64>],
-    triangles: &[[u32; 3]],
-    origin: &Vector3<f64>,
-    cell: f64,
-) -> (Vec<Vector3<f64>>, Vec<[u32; 3]>) {
-    let mut index_of: HashMap<[i64; 3], u32> = HashMap::new();
-    let mut sums: Vec<(Vector3<f64>, f64)> = Vec::new();
-    let remap: Vec<u32> = vertices
-        .iter()
-        .map(|v| {
-            let key = ((v - origin) / cell).map(|x| x.floor() as i64);
-            let id = *index_of.entry([key.x, key.y, key.z]).or_insert_with(|| {
-                sums.push((Vector3::zeros(), 0.0));
-                (sums.len() - 1) as u32
-            });
-            sums[id as usize].0 += v;
-            sums[id as usize].1 += 1.0;
-            id
-        })
-        .collect();
-    let kept = triangles
-        .iter()
-        .map(|t| t.map(|k| remap[k as usize]))
-        .filter(|[a, b, c]| a != b && b != c && a != c)
-        .collect();
-    (sums.into_iter().map(|(s, n)| s / n).collect(), kept)
+/// A mesh as the page draws it: decimated to [`MAX_MESH_TRIANGLES`], coordinates rounded.
+fn mesh_shape(mesh: &TriangleMesh) -> ViewShape {
+    let (v, t) = mesh.decimated(MAX_MESH_TRIANGLES);
+    ViewShape::Mesh {
+        vertices: v.iter().flat_map(|p| p.iter().map(|&x| round(x))).collect(),
+        indices: t.into_iter().flatten().collect(),
+    }
 }
 
 #[cfg(test)]
@@ -750,11 +559,11 @@ pub(crate) mod tests {
 
     #[test]
     fn interpolates_and_resamples() {
-        let frames = interpolate(&[vec![0.0, 0.0], vec![1.0, 2.0], vec![1.0, 0.0]], 4);
+        let frames = interpolate_waypoints(&[vec![0.0, 0.0], vec![1.0, 2.0], vec![1.0, 0.0]], 4);
         assert_eq!(frames.len(), 9);
         assert_eq!(frames[2], vec![0.5, 1.0]);
         assert_eq!(frames[8], vec![1.0, 0.0]);
-        let q = resample(&[0.0, 1.0, 2.0], &[vec![0.0], vec![1.0], vec![3.0]], 4.0).unwrap();
+        let q = resample_linear(&[0.0, 1.0, 2.0], &[vec![0.0], vec![1.0], vec![3.0]], 4.0).unwrap();
         assert_eq!(q.len(), 9);
         assert!((q[6][0] - 2.0).abs() < 1e-12);
         assert!((q[8][0] - 3.0).abs() < 1e-12);
@@ -764,7 +573,8 @@ pub(crate) mod tests {
     fn preset_viewer_embeds_poses_geometry_and_scene() {
         // The UR5 preset has no collision geometry: the viewer draws its DH chain.
         let model = armkit::model::presets::preset("ur5").unwrap();
-        let frames = interpolate(&[vec![0.0; 6], vec![0.5, -1.0, 1.0, 0.0, 0.5, 0.0]], 10);
+        let frames =
+            interpolate_waypoints(&[vec![0.0; 6], vec![0.5, -1.0, 1.0, 0.0, 0.5, 0.0]], 10);
         let mut data = ViewerData::new(&model, &frames, 1.0 / 30.0).unwrap();
         let scene = r#"{"box": [{"name": "table", "half_extents": [0.4, 0.4, 0.02],
             "position": [0.5, 0, -0.02], "orientation_quat_xyzw": [0, 0, 0, 1]}],
@@ -853,25 +663,5 @@ pub(crate) mod tests {
         args.path = Some(dir.join("bad.json"));
         assert!(run(&args).is_err());
         std::fs::remove_dir_all(&dir).unwrap();
-    }
-
-    #[test]
-    fn clustering_decimates_a_dense_grid() {
-        let n = 200;
-        let vertices: Vec<Vector3<f64>> = (0..n * n)
-            .map(|k| Vector3::new((k % n) as f64, (k / n) as f64, 0.0))
-            .collect();
-        let mut triangles = Vec::new();
-        for y in 0..n - 1 {
-            for x in 0..n - 1 {
-                let k = (y * n + x) as u32;
-                let n = n as u32;
-                triangles.push([k, k + 1, k + n]);
-                triangles.push([k + 1, k + n + 1, k + n]);
-            }
-        }
-        let (v, t) = cluster(&vertices, &triangles, &Vector3::zeros(), 4.0);
-        assert_eq!(v.len(), 50 * 50);
-        assert!(t.len() < triangles.len() / 10 && !t.is_empty());
     }
 }

@@ -1,6 +1,7 @@
 //! Triangle meshes: loading (STL, OBJ, DAE through mesh-loader), duplicate-vertex merging,
-//! URDF scale, and the per-mesh trees used by mesh queries: an AABB tree (mesh against convex
-//! shapes) and an OBB tree (mesh against mesh), both built once per mesh.
+//! URDF scale, vertex-clustering decimation (for display), and the per-mesh trees used by mesh
+//! queries: an AABB tree (mesh against convex shapes) and an OBB tree (mesh against mesh), both
+//! built once per mesh.
 
 use std::collections::HashMap;
 use std::path::Path;
@@ -174,11 +175,88 @@ impl TriangleMesh {
         ]
     }
 
+    /// The mesh with at most `max_triangles` triangles, by vertex clustering on the coarsest
+    /// grid needed (cells from 1e-6 of the bounding-box diagonal up, doubling): vertices in one
+    /// cell become their mean and triangles that collapse are dropped. Vertices \[m\] and
+    /// triangles as in [`Self::vertices`] and [`Self::triangles`].
+    pub fn decimated(&self, max_triangles: usize) -> (Vec<Point3<f64>>, Vec<[u32; 3]>) {
+        let aabb = self.local_aabb();
+        let diagonal = (aabb.max - aabb.min).norm().max(1e-9);
+        let mut cell = diagonal * 1e-6;
+        loop {
+            let (v, t) = cluster(&self.vertices, &self.triangles, &aabb.min, cell);
+            if t.len() <= max_triangles {
+                return (v, t);
+            }
+            cell *= 2.0;
+        }
+    }
+
     pub(crate) fn bvh(&self) -> &Bvh {
         &self.bvh
     }
 
     pub(crate) fn obb(&self) -> &ObbTree {
         &self.obb
+    }
+}
+
+/// Vertex clustering on a grid of `cell` \[m\] from `origin`: vertices in one cell become their
+/// mean, and triangles that collapse are dropped.
+fn cluster(
+    vertices: &[Point3<f64>],
+    triangles: &[[u32; 3]],
+    origin: &Point3<f64>,
+    cell: f64,
+) -> (Vec<Point3<f64>>, Vec<[u32; 3]>) {
+    let mut index_of: HashMap<[i64; 3], u32> = HashMap::new();
+    let mut sums: Vec<(Vector3<f64>, f64)> = Vec::new();
+    let remap: Vec<u32> = vertices
+        .iter()
+        .map(|v| {
+            let key = ((v - origin) / cell).map(|x| x.floor() as i64);
+            let id = *index_of.entry([key.x, key.y, key.z]).or_insert_with(|| {
+                sums.push((Vector3::zeros(), 0.0));
+                (sums.len() - 1) as u32
+            });
+            sums[id as usize].0 += v.coords;
+            sums[id as usize].1 += 1.0;
+            id
+        })
+        .collect();
+    let kept = triangles
+        .iter()
+        .map(|t| t.map(|k| remap[k as usize]))
+        .filter(|[a, b, c]| a != b && b != c && a != c)
+        .collect();
+    let vertices = sums.into_iter().map(|(s, n)| Point3::from(s / n)).collect();
+    (vertices, kept)
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn clustering_decimates_a_dense_grid() {
+        let n = 200;
+        let vertices: Vec<Point3<f64>> = (0..n * n)
+            .map(|k| Point3::new((k % n) as f64, (k / n) as f64, 0.0))
+            .collect();
+        let mut triangles = Vec::new();
+        for y in 0..n - 1 {
+            for x in 0..n - 1 {
+                let k = (y * n + x) as u32;
+                let n = n as u32;
+                triangles.push([k, k + 1, k + n]);
+                triangles.push([k + 1, k + n + 1, k + n]);
+            }
+        }
+        let (v, t) = cluster(&vertices, &triangles, &Point3::origin(), 4.0);
+        assert_eq!(v.len(), 50 * 50);
+        assert!(t.len() < triangles.len() / 10 && !t.is_empty());
+        let mesh = TriangleMesh::new(vertices, triangles, "grid").unwrap();
+        let (_, t) = mesh.decimated(1000);
+        assert!(t.len() <= 1000 && !t.is_empty());
     }
 }

@@ -109,7 +109,7 @@ impl Scene {
 
     /// Loads a MotionBenchMaker problem or scene: `box` (`half_extents`), `cylinder` (`radius`,
     /// `length` along local z), `sphere` (`radius`) and `mesh` (`file` relative to `mesh_dir`,
-    /// optional `scale`) arrays, each entry with `position` \[m\] and (except spheres)
+    /// optional `scale`) arrays, each entry with `position` \[m\] and (except spheres, optional)
     /// `orientation_quat_xyzw`. Other fields are ignored; missing names become `box_0` etc.
     pub fn from_mbm_json(json: &str, mesh_dir: &Path) -> Result<Self> {
         let v: serde_json::Value =
@@ -234,6 +234,7 @@ struct MbmBox {
     name: Option<String>,
     half_extents: [f64; 3],
     position: [f64; 3],
+    #[serde(default = "identity_xyzw")]
     orientation_quat_xyzw: [f64; 4],
 }
 
@@ -243,6 +244,7 @@ struct MbmCylinder {
     radius: f64,
     length: f64,
     position: [f64; 3],
+    #[serde(default = "identity_xyzw")]
     orientation_quat_xyzw: [f64; 4],
 }
 

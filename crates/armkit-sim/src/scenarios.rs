@@ -242,9 +242,30 @@ pub struct HandguideReport {
     pub max_deviation: f64,
     /// Peak tool speed [m/s].
     pub peak_speed: f64,
-    /// Trace rows `[t, x, y, z, ideal x, ideal y, ideal z, fx, fy, fz]`.
+    /// One sample per period.
     #[serde(skip)]
-    pub trace: Vec<[f64; 10]>,
+    pub trace: Vec<HandguideSample>,
+}
+
+/// One period of [`handguide`].
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct HandguideSample {
+    /// Time \[s\].
+    pub t: f64,
+    /// Tool displacement since the start, world \[m\].
+    pub displacement: [f64; 3],
+    /// Displacement of the ideal mass–damper \[m\].
+    pub ideal: [f64; 3],
+    /// Force of the hand on the tool, world \[N\].
+    pub force: [f64; 3],
+}
+
+impl HandguideSample {
+    /// `[t, x, y, z, ideal x, ideal y, ideal z, fx, fy, fz]`.
+    pub fn row(&self) -> [f64; 10] {
+        let ([x, y, z], [ix, iy, iz], [fx, fy, fz]) = (self.displacement, self.ideal, self.force);
+        [self.t, x, y, z, ix, iy, iz, fx, fy, fz]
+    }
 }
 
 /// Hand guiding: zero stiffness, a hand pushes the tool along x, then y, then lets go; the
@@ -310,7 +331,12 @@ pub fn handguide(
         peak_speed = peak_speed.max((p - last).norm() / dt);
         last = p;
         let f = simu.external_wrench();
-        trace.push([state.time, d.x, d.y, d.z, x.x, x.y, x.z, f[0], f[1], f[2]]);
+        trace.push(HandguideSample {
+            t: state.time,
+            displacement: [d.x, d.y, d.z],
+            ideal: [x.x, x.y, x.z],
+            force: [f[0], f[1], f[2]],
+        });
     }
     let d = last - p0;
     Ok(HandguideReport {
@@ -409,9 +435,51 @@ pub struct HybridWipeReport {
     pub force_peak_to_peak_end: f64,
     /// Losses of contact.
     pub contact_losses: u32,
-    /// Trace rows `[t, x_ref, y_ref, x, y, z, f_normal, f_sensed, state (0 approach, 1 contact)]`.
+    /// One sample per period.
     #[serde(skip)]
-    pub trace: Vec<[f64; 9]>,
+    pub trace: Vec<WipeSample>,
+}
+
+/// One period of [`hybrid_wipe`], task frame.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct WipeSample {
+    /// Time \[s\].
+    pub t: f64,
+    /// Reference position in the plane (x, y) \[m\].
+    pub reference: [f64; 2],
+    /// Tool position \[m\].
+    pub tool: [f64; 3],
+    /// True normal contact force \[N\].
+    pub normal_force: f64,
+    /// Sensed normal force \[N\].
+    pub sensed_force: f64,
+    /// Whether the controller is in contact (else approaching).
+    pub in_contact: bool,
+}
+
+impl WipeSample {
+    /// `[t, x_ref, y_ref, x, y, z, f_normal, f_sensed, state (0 approach, 1 contact)]`.
+    pub fn row(&self) -> [f64; 9] {
+        let ([xr, yr], [x, y, z]) = (self.reference, self.tool);
+        let state = if self.in_contact { 1.0 } else { 0.0 };
+        [
+            self.t,
+            xr,
+            yr,
+            x,
+            y,
+            z,
+            self.normal_force,
+            self.sensed_force,
+            state,
+        ]
+    }
+
+    /// In-plane distance of the tool from the reference \[m\].
+    fn path_error(&self) -> f64 {
+        ((self.tool[0] - self.reference[0]).powi(2) + (self.tool[1] - self.reference[1]).powi(2))
+            .sqrt()
+    }
 }
 
 /// Smooth arc length along the path at time `t` since its start: constant `speed` with 0.1 s
@@ -505,21 +573,17 @@ pub fn hybrid_wipe(model: &Model, config: &HybridWipeConfig) -> Result<HybridWip
         sim.read(&mut state)?;
         let p = sim.world_t_tool()?.translation - world_t_task.translation;
         let sensed = stack.wrench_task()[2];
-        trace.push([
-            state.time,
-            task_t_tool0.translation.x + r.x,
-            task_t_tool0.translation.y + r.y,
-            p.x,
-            p.y,
-            p.z,
-            sim.contact_force().z,
-            sensed,
-            if stack.hybrid().state() == ContactState::Contact {
-                1.0
-            } else {
-                0.0
-            },
-        ]);
+        trace.push(WipeSample {
+            t: state.time,
+            reference: [
+                task_t_tool0.translation.x + r.x,
+                task_t_tool0.translation.y + r.y,
+            ],
+            tool: [p.x, p.y, p.z],
+            normal_force: sim.contact_force().z,
+            sensed_force: sensed,
+            in_contact: stack.hybrid().state() == ContactState::Contact,
+        });
     }
     let contact_time = contact_time.ok_or(SimError::InvalidConfig {
         name: "gap",
@@ -527,24 +591,27 @@ pub fn hybrid_wipe(model: &Model, config: &HybridWipeConfig) -> Result<HybridWip
         reason: "no contact established within 3 s",
     })?;
     let motion_start = contact_time + config.settle;
-    let after: Vec<&[f64; 9]> = trace.iter().filter(|r| r[0] >= motion_start).collect();
+    let after: Vec<&WipeSample> = trace.iter().filter(|r| r.t >= motion_start).collect();
     let n = after.len().max(1) as f64;
     let f = config.force;
-    let rms =
-        |g: &dyn Fn(&[f64; 9]) -> f64| (after.iter().map(|r| g(r).powi(2)).sum::<f64>() / n).sqrt();
-    let force_rms_error = rms(&|r| f - r[6]);
-    let sensed_force_rms_error = rms(&|r| f - r[7]);
-    let path_err = |r: &[f64; 9]| ((r[3] - r[1]).powi(2) + (r[4] - r[2]).powi(2)).sqrt();
-    let path_rms_error = rms(&path_err);
-    let path_max_error = after.iter().map(|r| path_err(r)).fold(0.0, f64::max);
-    let force_max_error = after.iter().map(|r| (f - r[6]).abs()).fold(0.0, f64::max);
-    let force_mean = after.iter().map(|r| r[6]).sum::<f64>() / n;
-    let last_t = trace.last().map_or(0.0, |r| r[0]);
+    let rms = |g: &dyn Fn(&WipeSample) -> f64| {
+        (after.iter().map(|r| g(r).powi(2)).sum::<f64>() / n).sqrt()
+    };
+    let force_rms_error = rms(&|r| f - r.normal_force);
+    let sensed_force_rms_error = rms(&|r| f - r.sensed_force);
+    let path_rms_error = rms(&WipeSample::path_error);
+    let path_max_error = after.iter().map(|r| r.path_error()).fold(0.0, f64::max);
+    let force_max_error = after
+        .iter()
+        .map(|r| (f - r.normal_force).abs())
+        .fold(0.0, f64::max);
+    let force_mean = after.iter().map(|r| r.normal_force).sum::<f64>() / n;
+    let last_t = trace.last().map_or(0.0, |r| r.t);
     let (lo, hi) = trace
         .iter()
-        .filter(|r| r[0] >= last_t - 0.5)
+        .filter(|r| r.t >= last_t - 0.5)
         .fold((f64::INFINITY, f64::NEG_INFINITY), |(a, b), r| {
-            (a.min(r[6]), b.max(r[6]))
+            (a.min(r.normal_force), b.max(r.normal_force))
         });
     Ok(HybridWipeReport {
         surface_stiffness: config.surface_stiffness,
@@ -575,9 +642,20 @@ pub struct TrackReport {
     pub max_tool_error: f64,
     /// Wall-clock time per simulated second \[s\].
     pub wall_per_sim_second: f64,
-    /// Per period: time \[s\], measured joint positions \[rad\] and tool position error \[m\].
+    /// One sample per period.
     #[serde(skip)]
-    pub trace: Vec<(f64, Vec<f64>, f64)>,
+    pub trace: Vec<TrackSample>,
+}
+
+/// One period of [`track_trajectory`].
+#[derive(Clone, Debug, PartialEq)]
+pub struct TrackSample {
+    /// Time \[s\].
+    pub t: f64,
+    /// Measured joint positions \[rad\].
+    pub q: Vec<f64>,
+    /// Tool position error \[m\].
+    pub tool_error: f64,
 }
 
 /// Executes `trajectory` in the simulator (no contact) with a computed-torque controller at
@@ -646,7 +724,11 @@ pub fn track_trajectory(
         let err = frame_placement(&plant, &ref_data, tool).translation
             - frame_placement(&plant, &data, tool).translation;
         max_tool = max_tool.max(err.norm());
-        trace.push((state.time, state.q.clone(), err.norm()));
+        trace.push(TrackSample {
+            t: state.time,
+            q: state.q.clone(),
+            tool_error: err.norm(),
+        });
         tau.copy_from_slice(rnea(&plant, &mut data, &state.q, &state.dq, &a)?.as_slice());
         simu.write(JointCommand {
             mode: CommandMode::Torque,

@@ -31,7 +31,8 @@ pub use cubic::{CubicSpline, SplineBoundary};
 pub use quartic::{QuarticThreePoint, ThreePointConditions};
 pub use quintic::{Quintic, QuinticSegment};
 pub use sample::{
-    max_limit_ratios, sample_fixed_rate, JointSample, LimitRatios, SampledTrajectory, Trajectory,
+    interpolate_waypoints, max_limit_ratios, resample_linear, sample_fixed_rate, JointSample,
+    LimitRatios, SampledTrajectory, Trajectory,
 };
 pub use scurve::{ScurveProfile, ScurveTrajectory};
 pub use timing::{uniform_time_scaling, UniformScaling};
@@ -137,6 +138,16 @@ pub enum TrajectoryError {
     /// Knot times are not strictly increasing.
     #[error("times must be strictly increasing: t[{index}] = {value} after {previous}")]
     NonIncreasingTimes {
+        /// Index of the offending time.
+        index: usize,
+        /// The time before it \[s\].
+        previous: f64,
+        /// The offending time \[s\].
+        value: f64,
+    },
+    /// Sample times decrease.
+    #[error("times must not decrease: t[{index}] = {value} after {previous}")]
+    DecreasingTimes {
         /// Index of the offending time.
         index: usize,
         /// The time before it \[s\].

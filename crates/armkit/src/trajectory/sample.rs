@@ -1,5 +1,6 @@
-//! Sampling: the [`Trajectory`] trait, allocation-free evaluation into a [`JointSample`], and
-//! fixed-rate sampling (e.g. 1 kHz) into a table.
+//! Sampling: the [`Trajectory`] trait, allocation-free evaluation into a [`JointSample`],
+//! fixed-rate sampling (e.g. 1 kHz) into a table, and linear interpolation of joint paths
+//! (display frames along waypoints, a timed log resampled at another rate).
 
 use super::{JointLimits, TrajectoryError};
 
@@ -171,4 +172,87 @@ pub fn max_limit_ratios(
         }
     }
     Ok(r)
+}
+
+/// Frames along a joint path: linear interpolation with `per_segment` frames per segment
+/// (at least one), ending exactly on the last waypoint. Positions \[rad or m\].
+pub fn interpolate_waypoints(waypoints: &[Vec<f64>], per_segment: usize) -> Vec<Vec<f64>> {
+    let n = per_segment.max(1);
+    let mut out: Vec<Vec<f64>> = Vec::new();
+    for pair in waypoints.windows(2) {
+        for k in 0..n {
+            let s = k as f64 / n as f64;
+            out.push(
+                pair[0]
+                    .iter()
+                    .zip(&pair[1])
+                    .map(|(a, b)| a + s * (b - a))
+                    .collect(),
+            );
+        }
+    }
+    out.extend(waypoints.last().cloned());
+    out
+}
+
+/// Resamples a timed joint path (`times` \[s\] non-decreasing, one configuration each) at
+/// `rate` \[Hz\] by linear interpolation, from the first time to the last, e.g. a 1 kHz
+/// simulation log down to 30 display frames per second.
+pub fn resample_linear(
+    times: &[f64],
+    qs: &[Vec<f64>],
+    rate: f64,
+) -> Result<Vec<Vec<f64>>, TrajectoryError> {
+    if qs.is_empty() {
+        return Err(TrajectoryError::TooFewWaypoints { got: 0, min: 1 });
+    }
+    if times.len() != qs.len() {
+        return Err(TrajectoryError::DimensionMismatch {
+            what: "times",
+            expected: qs.len(),
+            got: times.len(),
+        });
+    }
+    if !(rate > 0.0 && rate.is_finite()) {
+        return Err(TrajectoryError::InvalidParameter {
+            what: "rate",
+            value: rate,
+        });
+    }
+    if let Some(index) = times.iter().position(|t| !t.is_finite()) {
+        return Err(TrajectoryError::NonFinite {
+            what: "times",
+            index,
+        });
+    }
+    if let Some(k) = times.windows(2).position(|w| w[1] < w[0]) {
+        return Err(TrajectoryError::DecreasingTimes {
+            index: k + 1,
+            previous: times[k],
+            value: times[k + 1],
+        });
+    }
+    let (t0, t1) = (times[0], times[times.len() - 1]);
+    let count = ((t1 - t0) * rate).floor() as usize + 1;
+    let mut i = 0;
+    Ok((0..count)
+        .map(|k| {
+            let t = t0 + k as f64 / rate;
+            while i + 2 < times.len() && times[i + 1] < t {
+                i += 1;
+            }
+            let j = (i + 1).min(times.len() - 1);
+            let span = times[j] - times[i];
+            let s = if span > 0.0 {
+                ((t - times[i]) / span).clamp(0.0, 1.0)
+            } else {
+                0.0
+            };
+            qs[i]
+                .iter()
+                .zip(&qs[j])
+                .map(|(a, b)| a + s * (b - a))
+                .collect()
+        })
+        .collect())
 }
