@@ -8,6 +8,11 @@ use std::process::ExitCode;
 use armkit_cli::{exit_status, run, Cli, NotDone};
 use clap::Parser;
 
+// Counts each thread's heap allocations (for `armkit sim soak`'s report); memory comes from the
+// system allocator.
+#[global_allocator]
+static GLOBAL: armkit::alloc_count::CountingAllocator = armkit::alloc_count::CountingAllocator;
+
 fn print(value: &serde_json::Value) {
     let text = serde_json::to_string_pretty(value).expect("JSON values serialise");
     let _ = writeln!(std::io::stdout().lock(), "{text}");

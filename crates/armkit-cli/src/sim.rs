@@ -4,19 +4,26 @@
 //! admittance controller and compares the tool's displacement with the ideal mass–damper–spring
 //! response; `armkit sim hybrid` presses on a plane while following a line or circle. Each
 //! prints a JSON summary; `-o` writes the trace as CSV, `--plot` draws it (.png or .svg).
+//! `armkit sim faults` runs the fault table (every injected fault on the admittance and hybrid
+//! stacks, the safety monitor's reaction and its bounds) and can write `docs/safety.md`;
+//! `armkit sim soak` runs hand-guiding and wiping for a long stretch of simulated time.
 
 use std::path::{Path, PathBuf};
 
 use anyhow::{bail, Result};
+use armkit_sim::fault_run::FaultRig;
+use armkit_sim::faults::{fault_table, safety_doc};
 use armkit_sim::scenarios::{
     admittance_step, handguide, hybrid_wipe, AdmittanceStepConfig, HybridWipeConfig, PathShape,
 };
+use armkit_sim::soak::{soak, SoakConfig};
 use armkit_sim::SimConfig;
 use serde_json::{json, Value};
 
 use crate::input::UsageError;
 use crate::output::write_atomic;
 use crate::robot::RobotArgs;
+use crate::NotDone;
 
 /// Arguments of `armkit sim`.
 #[derive(clap::Args)]
@@ -31,6 +38,37 @@ enum Mode {
     Admittance(AdmittanceArgs),
     /// Hybrid force/position control on a plane.
     Hybrid(HybridArgs),
+    /// Inject every fault of the fault table into both stacks; report reactions and bounds.
+    Faults(FaultsArgs),
+    /// Hand-guiding with random pushes and hybrid wipes, in turn, for a long simulated time.
+    Soak(SoakArgs),
+}
+
+#[derive(clap::Args)]
+struct FaultsArgs {
+    #[command(flatten)]
+    robot: RobotArgs,
+    /// Print the rows as JSON (the default output is the Markdown table).
+    #[arg(long)]
+    json: bool,
+    /// Write the safety document (reactions, thresholds and the table) to this file.
+    #[arg(long)]
+    doc: Option<PathBuf>,
+}
+
+#[derive(clap::Args)]
+struct SoakArgs {
+    #[command(flatten)]
+    robot: RobotArgs,
+    /// Simulated time \[s\].
+    #[arg(long, allow_negative_numbers = true, default_value_t = 3600.0)]
+    duration: f64,
+    /// Length of each phase (hand-guiding, then wiping) \[s\].
+    #[arg(long, allow_negative_numbers = true, default_value_t = 10.0)]
+    phase: f64,
+    /// Seed of the pushes.
+    #[arg(long, default_value_t = 1)]
+    seed: u64,
 }
 
 #[derive(clap::ValueEnum, Clone, Copy, Debug)]
@@ -113,6 +151,57 @@ pub fn run(args: &SimArgs) -> Result<Value> {
     match &args.mode {
         Mode::Admittance(a) => admittance(a),
         Mode::Hybrid(h) => hybrid(h),
+        Mode::Faults(f) => faults(f),
+        Mode::Soak(s) => soak_run(s),
+    }
+}
+
+fn faults(f: &FaultsArgs) -> Result<Value> {
+    let model = f.robot.load()?;
+    let rig = FaultRig::new(SimConfig::new(crate::demo::force_home(&model)?));
+    let rows = fault_table(&model, &rig)?;
+    if let Some(path) = &f.doc {
+        write_atomic(path, safety_doc(&f.robot.robot, &rig, &rows).as_bytes())?;
+    }
+    let failed: Vec<String> = rows
+        .iter()
+        .filter(|r| !r.within_bound)
+        .map(|r| {
+            format!(
+                "{} on {}: {}",
+                r.fault,
+                r.stack.name(),
+                r.violations.join("; ")
+            )
+        })
+        .collect();
+    let value = serde_json::to_value(&rows)?;
+    if !f.json {
+        print!("{}", safety_doc(&f.robot.robot, &rig, &rows));
+    }
+    if !failed.is_empty() {
+        let reason = format!("faults outside their bounds: {}", failed.join(" | "));
+        return Err(NotDone { value, reason }.into());
+    }
+    Ok(if f.json { value } else { Value::Null })
+}
+
+fn soak_run(s: &SoakArgs) -> Result<Value> {
+    let model = s.robot.load()?;
+    check("duration", s.duration, 0.0)?;
+    check("phase", s.phase, 2.0 - 1e-9)?;
+    let mut config = SoakConfig::new(s.duration, SimConfig::new(crate::demo::force_home(&model)?));
+    config.phase = s.phase;
+    config.seed = s.seed;
+    let r = soak(&model, &config)?;
+    let value = serde_json::to_value(&r)?;
+    match &r.stop {
+        Some(stop) => Err(NotDone {
+            value,
+            reason: format!("protective stop during the soak run: {stop}"),
+        }
+        .into()),
+        None => Ok(value),
     }
 }
 

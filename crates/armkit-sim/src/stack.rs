@@ -1,6 +1,6 @@
 //! Complete controller cycles: sample check → wrench processing → force limits → admittance or
-//! hybrid step → Cartesian step limit → workspace check → damped-least-squares mapping → joint
-//! clamping → command check, ready to be written. These are "the controller step" that the
+//! hybrid step → workspace check of the goal → Cartesian step limit → damped-least-squares
+//! mapping → joint clamping → command check, ready to be written. These are "the controller step" that the
 //! allocation test and the benchmark measure. Every reaction to a fault is the
 //! [`FaultMonitor`]'s; the stacks only route the cycle through it.
 

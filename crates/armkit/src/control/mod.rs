@@ -12,9 +12,9 @@
 //!      │                              AdmittanceController::step or HybridController::step
 //!      │                                                                            │ world_t_goal
 //!      │                                                                            ▼
-//!      │           FaultMonitor::check_goal (workspace) ◄──────────────────── limit_pose_step
-//!      │                    │
-//!      │                    ▼
+//!      │                    limit_pose_step ◄──────────────── FaultMonitor::check_goal (workspace)
+//!      │                           │
+//!      │                           ▼
 //! Driver::write ◄── FaultMonitor::check_command ◄── JointLimiter::clamp ◄── CartesianToJoint::solve
 //!                   (NaN, joint limits, velocity)
 //! ```
