@@ -24,5 +24,5 @@ pub use contact::{Shape, Surface};
 pub use error::SimError;
 pub use push::ScriptedForce;
 pub use sensor::SensorConfig;
-pub use simulator::{SimConfig, Simulator, ToolLoad};
+pub use simulator::{SimConfig, Simulator, ToolLoad, DEFAULT_JOINT_DYNAMICS};
 pub use stack::{AdmittanceStack, HybridStack, StackConfig};

@@ -581,7 +581,8 @@ pub struct TrackReport {
 }
 
 /// Executes `trajectory` in the simulator (no contact) with a computed-torque controller at
-/// the simulator's period: `τ = RNEA(q, q̇, q̈_d + K_p·e + K_d·ė)` with `K_p = ω²`,
+/// the simulator's period: `τ = RNEA(q, q̇, q̈_d + K_p·e + K_d·ė) + τ_f(q̇)` (the plant's
+/// joint friction compensated with the simulator's smoothing) with `K_p = ω²`,
 /// `K_d = 2ω`, `ω` = `bandwidth` [rad/s], on the simulator's model (tool included), written
 /// as torque commands; reports the tracking errors.
 pub fn track_trajectory(
@@ -613,6 +614,7 @@ pub fn track_trajectory(
     sim_config.q0 = sample.position.clone();
     let mut simu = Simulator::new(model, sim_config)?;
     let plant = simu.plant().clone();
+    let smoothing = simu.config().friction_smoothing;
     let mut data = Data::new(&plant);
     let tool = plant.frame_id(&simu.config().tool_frame)?;
     let mut ref_data = Data::new(&plant);
@@ -648,6 +650,9 @@ pub fn track_trajectory(
         max_tool = max_tool.max(err.norm());
         trace.push((state.time, state.q.clone(), err.norm()));
         tau.copy_from_slice(rnea(&plant, &mut data, &state.q, &state.dq, &a)?.as_slice());
+        for ((t, j), &v) in tau.iter_mut().zip(&plant.joints).zip(&state.dq) {
+            *t += j.dynamics.smooth_friction_torque(v, smoothing);
+        }
         simu.write(JointCommand {
             mode: CommandMode::Torque,
             values: &tau,

@@ -4,12 +4,20 @@
 //! that interpolates each position command linearly over the next period (one cycle of delay,
 //! as real drives do), torques saturated at the joints' effort limits, contact and scripted
 //! forces applied at the tool point as an external force on the tool's body.
+//!
+//! Joint friction acts on the plant as `τ_f = damping·v + friction·tanh(v / v_s)` (viscous
+//! plus Coulomb, the sign smoothed over `v_s` = [`SimConfig::friction_smoothing`] so that the
+//! integrator sees a continuous right-hand side); the armature is in the plant's ABA. The servo
+//! compensates both from the plant model, as drives with friction feed-forward do; in torque
+//! mode the commanded torque meets the friction unaided. [`Simulator::friction_work`] counts
+//! the energy friction has taken.
 
 use nalgebra::{Matrix3, Vector3, Vector6};
 
 use armkit::control::{CommandMode, Driver, JointCommand, RobotState};
 use armkit::dynamics::{aba_with_forces, rnea};
 use armkit::kinematics::{forward_kinematics, frame_jacobian, frame_placement, ReferenceFrame};
+use armkit::model::JointDynamics;
 use armkit::spatial::{Force, Inertia, Se3};
 use armkit::{Data, Model};
 
@@ -48,13 +56,28 @@ pub struct SimConfig {
     pub pushes: Vec<ScriptedForce>,
     /// Initial joint positions \[rad\].
     pub q0: Vec<f64>,
+    /// Friction, damping and armature of each joint of the plant; `None`: the model's own.
+    pub joint_dynamics: Option<Vec<JointDynamics>>,
+    /// Speed `v_s` over which Coulomb friction is smoothed [rad/s or m/s].
+    pub friction_smoothing: f64,
 }
+
+/// The joint friction [`SimConfig::new`] gives every joint: 0.5 N·m·s/rad viscous, 1 N·m
+/// Coulomb, 0.05 kg·m² armature.
+pub const DEFAULT_JOINT_DYNAMICS: JointDynamics = JointDynamics {
+    damping: 0.5,
+    friction: 1.0,
+    armature: 0.05,
+};
 
 impl SimConfig {
     /// 1 kHz, 4 sub-steps, a 150 rad/s servo, a 0.5 kg tool 5 cm out along the flange z axis,
-    /// the default sensor, no surfaces or pushes, starting at rest at `q0`.
+    /// the default sensor, no surfaces or pushes, [`DEFAULT_JOINT_DYNAMICS`] on every joint
+    /// with Coulomb friction smoothed over 0.01 rad/s, starting at rest at `q0`.
     pub fn new(q0: Vec<f64>) -> Self {
         Self {
+            joint_dynamics: Some(vec![DEFAULT_JOINT_DYNAMICS; q0.len()]),
+            friction_smoothing: 0.01,
             period: 1e-3,
             substeps: 4,
             servo_bandwidth: 150.0,
@@ -94,6 +117,9 @@ pub struct Simulator {
     segment_to: Vec<f64>,
     pending: Vec<f64>,
     mode: CommandMode,
+    /// Torque after friction, per joint (scratch).
+    net: Vec<f64>,
+    friction_work: f64,
     fext: Vec<Force>,
     external_world: Vector6<f64>,
     contact_world: Vector3<f64>,
@@ -122,6 +148,11 @@ impl Simulator {
                 config.servo_bandwidth > 0.0,
             ),
             ("tool.mass", config.tool.mass, config.tool.mass >= 0.0),
+            (
+                "friction_smoothing",
+                config.friction_smoothing,
+                config.friction_smoothing > 0.0,
+            ),
         ] {
             if !(ok && value.is_finite()) {
                 return Err(SimError::InvalidConfig {
@@ -139,6 +170,27 @@ impl Simulator {
                 reason: "the tool frame is fixed to the base".into(),
             })?;
         let mut plant = model.clone();
+        if let Some(dynamics) = &config.joint_dynamics {
+            if dynamics.len() != n {
+                return Err(SimError::InvalidConfig {
+                    name: "joint_dynamics",
+                    value: dynamics.len() as f64,
+                    reason: "must have one entry per joint",
+                });
+            }
+            for (joint, d) in plant.joints.iter_mut().zip(dynamics) {
+                for value in [d.damping, d.friction, d.armature] {
+                    if !(value.is_finite() && value >= 0.0) {
+                        return Err(SimError::InvalidConfig {
+                            name: "joint_dynamics",
+                            value,
+                            reason: "must be finite and not negative",
+                        });
+                    }
+                }
+                joint.dynamics = *d;
+            }
+        }
         if let Some(j) = model.frames[sensor_frame].parent {
             let com = model.frames[sensor_frame]
                 .placement
@@ -165,6 +217,8 @@ impl Simulator {
             segment_to: config.q0.clone(),
             pending: config.q0.clone(),
             mode: CommandMode::Position,
+            net: vec![0.0; n],
+            friction_work: 0.0,
             fext: vec![Force::zero(); n],
             external_world: Vector6::zeros(),
             contact_world: Vector3::zeros(),
@@ -203,6 +257,11 @@ impl Simulator {
     /// True joint velocities [rad/s].
     pub fn v(&self) -> &[f64] {
         &self.v
+    }
+
+    /// The energy joint friction has taken since the start \[J\]: `∫ τ_f·v dt`.
+    pub fn friction_work(&self) -> f64 {
+        self.friction_work
     }
 
     /// Whether a protective stop is active.
@@ -293,16 +352,29 @@ impl Simulator {
                 &self.a_cmd,
             )?;
             self.tau.copy_from_slice(tau.as_slice());
+            for ((t, j), &v) in self.tau.iter_mut().zip(&self.plant.joints).zip(&self.v) {
+                *t += j
+                    .dynamics
+                    .smooth_friction_torque(v, self.config.friction_smoothing);
+            }
         }
         for (t, j) in self.tau.iter_mut().zip(&self.plant.joints) {
             *t = t.clamp(-j.limits.effort, j.limits.effort);
+        }
+        for (i, j) in self.plant.joints.iter().enumerate() {
+            let v = self.v[i];
+            let friction = j
+                .dynamics
+                .smooth_friction_torque(v, self.config.friction_smoothing);
+            self.net[i] = self.tau[i] - friction;
+            self.friction_work += friction * v * h;
         }
         let ddq = aba_with_forces(
             &self.plant,
             &mut self.data,
             &self.q,
             &self.v,
-            &self.tau,
+            &self.net,
             &self.fext,
         )?;
         for i in 0..n {

@@ -257,6 +257,24 @@ fn minverse_inverts_crba_and_aba_inverts_rnea() {
                 "{}",
                 model.name
             );
+            // With friction: the motor torque adds τ_f(v), and ABA takes it off again.
+            let motor = rnea_with_friction(&model, &mut data, &q, &v, &a)
+                .unwrap()
+                .clone();
+            let mut tf = vec![0.0; n];
+            friction_torques(&model, &v, &mut tf).unwrap();
+            for (i, joint) in model.joints.iter().enumerate() {
+                let d = joint.dynamics;
+                let expected = d.damping * v[i] + d.friction * v[i].signum();
+                assert!((tf[i] - expected).abs() < 1e-15);
+                assert!((motor[i] - tau[i] - expected).abs() < 1e-12);
+            }
+            let back = aba_with_friction(&model, &mut data, &q, &v, motor.as_slice()).unwrap();
+            assert!(
+                (back - DVector::from_column_slice(&a)).amax() < 1e-9,
+                "{}",
+                model.name
+            );
         }
     }
 }
