@@ -7,7 +7,10 @@
 use std::hint::black_box;
 use std::time::Instant;
 
-use armkit::dynamics::{aba, crba, gravity, rnea};
+use armkit::dynamics::{
+    aba, aba_derivatives, crba, gravity, jacobian_center_of_mass, mass_matrix_inverse, rnea,
+    rnea_derivatives,
+};
 use armkit::kinematics::{forward_kinematics, frame_jacobian, frame_placement, ReferenceFrame};
 use armkit::{Data, Model};
 use serde_json::{json, Map, Value};
@@ -129,6 +132,30 @@ fn dynamics(model: &Model) -> Map<String, Value> {
         "gravity".into(),
         json!(median_ns(|i| {
             black_box(gravity(model, &mut data, &qs[i]).unwrap());
+        })),
+    );
+    out.insert(
+        "rnea_derivatives".into(),
+        json!(median_ns(|i| {
+            black_box(rnea_derivatives(model, &mut data, &qs[i], &vs[i], &als[i]).unwrap());
+        })),
+    );
+    out.insert(
+        "aba_derivatives".into(),
+        json!(median_ns(|i| {
+            black_box(aba_derivatives(model, &mut data, &qs[i], &vs[i], &als[i]).unwrap());
+        })),
+    );
+    out.insert(
+        "minverse".into(),
+        json!(median_ns(|i| {
+            black_box(mass_matrix_inverse(model, &mut data, &qs[i]).unwrap());
+        })),
+    );
+    out.insert(
+        "com_jacobian".into(),
+        json!(median_ns(|i| {
+            black_box(jacobian_center_of_mass(model, &mut data, &qs[i]).unwrap());
         })),
     );
     out

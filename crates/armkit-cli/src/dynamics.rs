@@ -1,9 +1,12 @@
-//! `armkit dynamics rnea|crba|aba|gravity|nle|coriolis`.
+//! `armkit dynamics rnea|crba|aba|gravity|nle|coriolis|rnea_derivatives|aba_derivatives|
+//! minverse|com|regressor`.
 
 use std::path::PathBuf;
 
 use armkit::dynamics::{
-    aba_with_forces, coriolis_matrix, crba, gravity, nonlinear_effects, rnea_with_forces,
+    aba_derivatives_with_forces, aba_with_forces, center_of_mass_velocity, coriolis_matrix, crba,
+    friction_torques, gravity, jacobian_center_of_mass, joint_torque_regressor,
+    mass_matrix_inverse, nonlinear_effects, rnea_derivatives_with_forces, rnea_with_forces,
 };
 use armkit::spatial::Force;
 use armkit::{Data, Model};
@@ -30,6 +33,18 @@ pub enum Algorithm {
     Nle,
     /// Coriolis matrix C(q, v).
     Coriolis,
+    /// ∂τ/∂q, ∂τ/∂v, ∂τ/∂a = M of inverse dynamics at (q, v, a).
+    #[value(name = "rnea_derivatives")]
+    RneaDerivatives,
+    /// ∂q̈/∂q, ∂q̈/∂v, ∂q̈/∂τ = M⁻¹ of forward dynamics at (q, v, τ).
+    #[value(name = "aba_derivatives")]
+    AbaDerivatives,
+    /// M(q)⁻¹ (articulated-body recursion).
+    Minverse,
+    /// Centre of mass, its velocity and its 3 × nv Jacobian (world).
+    Com,
+    /// Joint-torque regressor Y(q, v, a), τ = Y·π (10 parameters per body).
+    Regressor,
 }
 
 /// Arguments of `armkit dynamics`.
@@ -45,19 +60,23 @@ pub struct DynamicsArgs {
     /// Joint velocities [rad/s or m/s] (default 0).
     #[arg(long, allow_hyphen_values = true)]
     v: Option<String>,
-    /// Joint accelerations [rad/s² or m/s²] for rnea (default 0).
+    /// Joint accelerations [rad/s² or m/s²] for rnea, rnea_derivatives, regressor (default 0).
     #[arg(long, allow_hyphen_values = true, conflicts_with = "tau")]
     a: Option<String>,
-    /// Joint torques [N·m or N] for aba (default 0).
+    /// Joint torques [N·m or N] for aba, aba_derivatives (default 0).
     #[arg(long, allow_hyphen_values = true)]
     tau: Option<String>,
     /// External wrench "fx,fy,fz,nx,ny,nz" [N, N·m] the environment applies at --wrench-frame
-    /// (in that frame's axes, moment about its origin); rnea and aba.
+    /// (in that frame's axes, moment about its origin); rnea, aba and their derivatives.
     #[arg(long, allow_hyphen_values = true)]
     wrench: Option<String>,
     /// Frame of --wrench (default: the tool or tip frame).
     #[arg(long)]
     wrench_frame: Option<String>,
+    /// Joint friction on (rnea adds τ_f(v) = damping·v + friction·sign(v), aba subtracts it
+    /// from τ), with the model's URDF/TOML friction values.
+    #[arg(long)]
+    friction: bool,
     /// JSON array of cases `[{"q", "v"?, "a"? | "tau"?, "wrench"?}]`.
     #[arg(long, conflicts_with = "q")]
     cases: Option<PathBuf>,
@@ -77,6 +96,7 @@ fn compute(
     algorithm: Algorithm,
     inputs: &Inputs,
     wrench_frame: usize,
+    friction: bool,
 ) -> anyhow::Result<Value> {
     let mut fext = vec![Force::zero(); model.nv()];
     if let Some(w) = &inputs.wrench {
@@ -96,14 +116,50 @@ fn compute(
         );
         fext[joint] = f.placement.act_force(&wrench);
     }
-    let (q, v) = (&inputs.q, &inputs.v);
+    let (q, v, a) = (&inputs.q, &inputs.v, &inputs.a);
+    let mut tau_f = vec![0.0; model.nv()];
+    if friction {
+        friction_torques(model, v, &mut tau_f)?;
+    }
     Ok(match algorithm {
         Algorithm::Rnea => {
-            json!({"tau": rnea_with_forces(model, data, q, v, &inputs.a, &fext)?.as_slice()})
+            let tau = rnea_with_forces(model, data, q, v, a, &fext)?;
+            let tau: Vec<f64> = tau.iter().zip(&tau_f).map(|(t, f)| t + f).collect();
+            json!({ "tau": tau })
         }
         Algorithm::Crba => json!({"mass_matrix": rows(crba(model, data, q)?)}),
         Algorithm::Aba => {
-            json!({"ddq": aba_with_forces(model, data, q, v, &inputs.tau, &fext)?.as_slice()})
+            let net: Vec<f64> = inputs.tau.iter().zip(&tau_f).map(|(t, f)| t - f).collect();
+            json!({"ddq": aba_with_forces(model, data, q, v, &net, &fext)?.as_slice()})
+        }
+        Algorithm::RneaDerivatives => {
+            let d = rnea_derivatives_with_forces(model, data, q, v, a, &fext)?;
+            json!({
+                "dtau_dq": rows(d.dtau_dq),
+                "dtau_dv": rows(d.dtau_dv),
+                "dtau_da": rows(d.dtau_da),
+            })
+        }
+        Algorithm::AbaDerivatives => {
+            let d = aba_derivatives_with_forces(model, data, q, v, &inputs.tau, &fext)?;
+            json!({
+                "ddq_dq": rows(d.ddq_dq),
+                "ddq_dv": rows(d.ddq_dv),
+                "ddq_dtau": rows(d.ddq_dtau),
+            })
+        }
+        Algorithm::Minverse => json!({"minverse": rows(mass_matrix_inverse(model, data, q)?)}),
+        Algorithm::Com => {
+            let com_velocity = center_of_mass_velocity(model, data, q, v)?;
+            let jacobian = rows(jacobian_center_of_mass(model, data, q)?);
+            json!({
+                "com": data.com.as_slice(),
+                "com_velocity": com_velocity.as_slice(),
+                "com_jacobian": jacobian,
+            })
+        }
+        Algorithm::Regressor => {
+            json!({"regressor": rows(joint_torque_regressor(model, data, q, v, a)?)})
         }
         Algorithm::Gravity => json!({"gravity": gravity(model, data, q)?.as_slice()}),
         Algorithm::Nle => json!({"nle": nonlinear_effects(model, data, q, v)?.as_slice()}),
@@ -137,7 +193,14 @@ pub fn run(args: &DynamicsArgs) -> anyhow::Result<Value> {
                     .map(|w| numbers_n("wrench", w, 6))
                     .transpose()?,
             };
-            compute(&model, &mut data, args.algorithm, &inputs, wrench_frame)
+            compute(
+                &model,
+                &mut data,
+                args.algorithm,
+                &inputs,
+                wrench_frame,
+                args.friction,
+            )
         }
         Some(path) => per_case(path, |case| {
             let inputs = Inputs {
@@ -147,7 +210,14 @@ pub fn run(args: &DynamicsArgs) -> anyhow::Result<Value> {
                 tau: or_zero(case_vector(case, "tau")?, n),
                 wrench: case_vector(case, "wrench")?,
             };
-            compute(&model, &mut data, args.algorithm, &inputs, wrench_frame)
+            compute(
+                &model,
+                &mut data,
+                args.algorithm,
+                &inputs,
+                wrench_frame,
+                args.friction,
+            )
         }),
     }
 }
