@@ -29,5 +29,5 @@ pub use error::SimError;
 pub use fault::{Fault, FaultEvent, FaultSchedule, Injector};
 pub use push::ScriptedForce;
 pub use sensor::SensorConfig;
-pub use simulator::{SimConfig, Simulator, ToolLoad};
+pub use simulator::{SimConfig, Simulator, ToolLoad, DEFAULT_JOINT_DYNAMICS};
 pub use stack::{AdmittanceStack, HybridStack, StackConfig};
