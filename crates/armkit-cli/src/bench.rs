@@ -115,25 +115,25 @@ fn dynamics(model: &Model) -> Map<String, Value> {
     );
     out.insert(
         "rnea_derivatives".into(),
-        json!(median_ns(|i| {
+        json!(median_ns(BATCH, BATCHES, |i| {
             black_box(rnea_derivatives(model, &mut data, &qs[i], &vs[i], &als[i]).unwrap());
         })),
     );
     out.insert(
         "aba_derivatives".into(),
-        json!(median_ns(|i| {
+        json!(median_ns(BATCH, BATCHES, |i| {
             black_box(aba_derivatives(model, &mut data, &qs[i], &vs[i], &als[i]).unwrap());
         })),
     );
     out.insert(
         "minverse".into(),
-        json!(median_ns(|i| {
+        json!(median_ns(BATCH, BATCHES, |i| {
             black_box(mass_matrix_inverse(model, &mut data, &qs[i]).unwrap());
         })),
     );
     out.insert(
         "com_jacobian".into(),
-        json!(median_ns(|i| {
+        json!(median_ns(BATCH, BATCHES, |i| {
             black_box(jacobian_center_of_mass(model, &mut data, &qs[i]).unwrap());
         })),
     );

@@ -592,7 +592,10 @@ pub(crate) mod tests {
         assert_eq!(poses.len(), 11);
         assert!(poses.iter().all(|p| p.as_array().unwrap().len() == 42));
         assert_eq!(json["scene"][2]["name"], "ball </script>");
-        assert_eq!(json["scene"][1]["name"], "cylinder_1");
+        assert_eq!(
+            json["scene"][1]["name"], "cylinder_0",
+            "unnamed objects are numbered per kind"
+        );
         assert_eq!(json["paths"][0]["points"].as_array().unwrap().len(), 33);
         // The last tool point is the FK of the last configuration.
         let mut d = Data::new(&model);

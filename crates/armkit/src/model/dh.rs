@@ -114,7 +114,7 @@ fn add_link_spheres(
         });
     }
     let count = (end.norm() / radius).ceil().max(1.0);
-    if !(count <= MAX_LINK_SPHERES as f64) {
+    if count.is_nan() || count > MAX_LINK_SPHERES as f64 {
         return Err(Error::InvalidModel {
             reason: format!(
                 "link {} would need {count} collision spheres of radius {radius} \
