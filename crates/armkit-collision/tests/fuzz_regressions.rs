@@ -56,3 +56,26 @@ fn contact_of_a_capsule_inside_a_huge_cylinder() {
         .iter()
         .all(|c| c.point.coords.iter().all(|x| x.is_finite()) && c.depth >= 0.0));
 }
+
+/// The same pair through `distance`: overlapping convex shapes take parry's contact query for
+/// the penetration depth, whose EPA panicked; the distance is then the fallback's, ≤ 0.
+#[test]
+fn distance_of_a_capsule_inside_a_huge_cylinder() {
+    let pose = |t: [f64; 3], q: [f64; 4]| {
+        Isometry3::from_parts(
+            Translation3::new(t[0], t[1], t[2]),
+            UnitQuaternion::new_normalize(Quaternion::new(q[0], q[1], q[2], q[3])),
+        )
+    };
+    let a = Shape::capsule(0.099609375, 0.400390625).unwrap();
+    let b = Shape::cylinder(24.533203125, 6.753758952239443e199).unwrap();
+    let pa = pose(
+        [6.775962901883759e-9, 0.2509765625, 0.0],
+        [0.0, 0.0, 1.0, 0.0],
+    );
+    let pb = pose([0.0, 0.0, 0.2998046875], [0.349609375, 0.0, 0.25, 0.0]);
+    match armkit_collision::distance(&a, &pa, &b, &pb) {
+        Ok(d) => assert!(d.distance <= 0.0, "the capsule is inside: {}", d.distance),
+        Err(e) => assert!(e.to_string().contains("distance"), "{e}"),
+    }
+}

@@ -1,10 +1,9 @@
 //! Contact information: contact points, normals and penetration depths.
 
 use nalgebra::{Isometry3, Point3, Vector3};
-use parry3d_f64::query;
 
 use super::collision::{visit, FeaturePair};
-use super::{check_poses, parry_triangle};
+use super::{check_poses, parry_contact, parry_triangle};
 use crate::adapter;
 use crate::error::Result;
 use crate::shape::Shape;
@@ -68,12 +67,7 @@ fn feature_contact(
         (None, Some((s, p))) => (&***s, *p),
         (None, None) => unreachable_pair(),
     };
-    // parry's EPA can panic on a degenerate simplex (an index past its face list): that is a
-    // failed query like any other, answered by the fallback below.
-    let found = std::panic::catch_unwind(std::panic::AssertUnwindSafe(|| {
-        query::contact(&posa, sa, &posb, sb, 0.0)
-    }));
-    if let Ok(Ok(Some(c))) = found {
+    if let Ok(Some(c)) = parry_contact(&posa, sa, &posb, sb) {
         let p1 = adapter::to_point(c.point1);
         let p2 = adapter::to_point(c.point2);
         return Contact {

@@ -7,7 +7,7 @@ use parry3d_f64::query::closest_points::closest_points_support_map_support_map;
 use parry3d_f64::query::{self, ClosestPoints};
 
 use super::early_out::{covers_apart, hulls_apart};
-use super::{check_poses, convex_in_mesh, parry_triangle};
+use super::{check_poses, convex_in_mesh, parry_contact, parry_triangle};
 use crate::adapter;
 use crate::error::{CollisionError, Result};
 use crate::mesh::TriangleMesh;
@@ -95,7 +95,7 @@ fn convex_convex(
             }))
         }
         ClosestPoints::Intersecting => {
-            let c = query::contact(&pa, &**sa, &pb, &**sb, 0.0)
+            let c = parry_contact(&pa, &**sa, &pb, &**sb)
                 .map_err(|_| CollisionError::Unsupported { query: "distance" })?;
             Ok(Some(match c {
                 Some(c) => DistanceResult {
@@ -155,7 +155,7 @@ fn mesh_convex(
                 d
             }
             Ok(ClosestPoints::Intersecting) => {
-                let p = query::contact(&Pose::IDENTITY, &t, &c.pose, &**c.shape, 0.0)
+                let p = parry_contact(&Pose::IDENTITY, &t, &c.pose, &**c.shape)
                     .ok()
                     .flatten()
                     .map_or(t.a, |k| k.point1);

@@ -27,6 +27,21 @@ pub(crate) fn check_poses(pose_a: &Isometry3<f64>, pose_b: &Isometry3<f64>) -> R
     check_pose(pose_b, "pose of shape B")
 }
 
+/// parry's contact query between `g1` at `pos1` and `g2` at `pos2`. parry's EPA panics on a
+/// degenerate simplex (an index past its face list); that panic is a failed query like any
+/// other, reported as `Unsupported` so that each caller takes its own fallback.
+pub(crate) fn parry_contact(
+    pos1: &Pose,
+    g1: &dyn parry3d_f64::shape::Shape,
+    pos2: &Pose,
+    g2: &dyn parry3d_f64::shape::Shape,
+) -> std::result::Result<Option<parry3d_f64::query::Contact>, parry3d_f64::query::Unsupported> {
+    std::panic::catch_unwind(std::panic::AssertUnwindSafe(|| {
+        parry3d_f64::query::contact(pos1, g1, pos2, g2, 0.0)
+    }))
+    .unwrap_or(Err(parry3d_f64::query::Unsupported))
+}
+
 /// parry triangle from three points in the mesh frame.
 #[inline]
 pub(crate) fn parry_triangle(t: &[Point3<f64>; 3]) -> Triangle {
